@@ -1,0 +1,50 @@
+//! `agv map ...`: decomposition and validation of map files.
+
+use crate::map::{decompose as split_links, read_map, write_map};
+use anyhow::{bail, Context, Result};
+use std::path::Path;
+
+pub fn decompose(input: &Path, output: &Path, link_m: f64) -> Result<()> {
+    if !(link_m.is_finite() && link_m > 0.0) {
+        bail!("--link: expected a length in metres > 0, found {link_m}");
+    }
+    let map = read_map(input)?;
+    let out =
+        split_links(&map, link_m).with_context(|| format!("decomposing {}", input.display()))?;
+    std::fs::write(output, write_map(&out))
+        .with_context(|| format!("writing {}", output.display()))?;
+    println!(
+        "{}: {} nodes, {} links -> {}: {} nodes, {} links",
+        input.display(),
+        map.node_count(),
+        map.links().len(),
+        output.display(),
+        out.node_count(),
+        out.links().len()
+    );
+    Ok(())
+}
+
+pub fn check(input: &Path) -> Result<()> {
+    let map = read_map(input)?;
+    let lengths = map.links().iter().map(|l| l.length_m);
+    let shortest = lengths.clone().fold(f64::INFINITY, f64::min);
+    let longest = lengths.fold(0.0, f64::max);
+    let dead_ends = (0..map.node_count())
+        .filter(|&i| map.degree(crate::map::NodeIdx(i as u32)) == 1)
+        .count();
+    println!(
+        "{}: map `{}`, {} x {} m, {} nodes, {} links ({:.3}-{:.3} m), {} stations, {} dead ends",
+        input.display(),
+        map.name,
+        map.width_m,
+        map.height_m,
+        map.node_count(),
+        map.links().len(),
+        shortest,
+        longest,
+        map.stations().len(),
+        dead_ends
+    );
+    Ok(())
+}

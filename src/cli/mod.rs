@@ -1,0 +1,96 @@
+//! The command line: clap definitions and dispatch. This is the imperative shell: it reads
+//! files, reads the clock and writes to the terminal; everything it calls is pure.
+
+mod map;
+mod plan;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "agv",
+    version,
+    about = "Supervise a fleet of AGVs that stays safe when the radio fails"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan a mission with TEA* and print each robot's steps and command packet.
+    Plan {
+        /// The mission file (TOML).
+        #[arg(long)]
+        mission: PathBuf,
+        /// Use this map instead of the one the mission names.
+        #[arg(long)]
+        map: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Work with map files.
+    Map {
+        #[command(subcommand)]
+        command: MapCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum MapCommand {
+    /// Split links longer than twice the target length (thesis 3.2.2, Map Decomposition Module).
+    Decompose {
+        /// The map to decompose.
+        input: PathBuf,
+        /// Where to write the decomposed map.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Target link length in metres.
+        #[arg(long, default_value_t = 0.15)]
+        link: f64,
+    },
+    /// Validate a map and print a summary of it.
+    Check {
+        /// The map to check.
+        input: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
+/// Runs the command line; exit code 2 on bad input or an infeasible mission.
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Plan {
+            mission,
+            map,
+            format,
+        } => plan::run(&mission, map.as_deref(), format),
+        Command::Map {
+            command:
+                MapCommand::Decompose {
+                    input,
+                    output,
+                    link,
+                },
+        } => map::decompose(&input, &output, link),
+        Command::Map {
+            command: MapCommand::Check { input },
+        } => map::check(&input),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

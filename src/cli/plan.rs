@@ -1,0 +1,160 @@
+//! `agv plan`: one TEA* plan of a mission, as a step table or as JSON.
+
+use super::Format;
+use crate::map::Map;
+use crate::mission::load_mission;
+use crate::plan::{FleetPlan, PlanRequest, Planner, RobotPlan};
+use crate::proto::command::{CommandPacket, CommandStep};
+use anyhow::{Context, Result};
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// The JSON layout other tools read: `{"makespan", "planning_us", "robots": [...]}`.
+#[derive(Serialize)]
+struct PlanReport {
+    makespan: u32,
+    planning_us: u64,
+    robots: Vec<RobotReport>,
+}
+
+#[derive(Serialize)]
+struct RobotReport {
+    id: u32,
+    priority: u32,
+    steps: Vec<StepReport>,
+}
+
+#[derive(Serialize)]
+struct StepReport {
+    k: u32,
+    node: u32,
+    x: f64,
+    y: f64,
+    heading: u8,
+    action: &'static str,
+}
+
+pub fn run(mission_path: &Path, map_override: Option<&Path>, format: Format) -> Result<()> {
+    let (mission, map) = load_mission(mission_path, map_override)?;
+    let request = PlanRequest::from_mission(&mission, &map);
+    let mut planner = Planner::new(&map);
+    let started = Instant::now();
+    let plan = planner
+        .plan(&request)
+        .with_context(|| format!("{}: no plan", mission_path.display()))?;
+    let planning_us = started.elapsed().as_micros() as u64;
+    match format {
+        Format::Json => {
+            let report = PlanReport {
+                makespan: plan.makespan.0,
+                planning_us,
+                robots: plan.robots.iter().map(|r| robot_report(&map, r)).collect(),
+            };
+            println!("{}", serde_json::to_string_pretty(&report)?);
+        }
+        Format::Text => print!("{}", text_report(&mission.name, &map, &plan, planning_us)),
+    }
+    Ok(())
+}
+
+fn robot_report(map: &Map, robot: &RobotPlan) -> RobotReport {
+    let steps = robot
+        .steps
+        .iter()
+        .map(|s| {
+            let p = map.position(s.node);
+            StepReport {
+                k: s.k.0,
+                node: map.id(s.node).0,
+                x: p.x_m,
+                y: p.y_m,
+                heading: s.heading.compass(),
+                action: s.action.name(),
+            }
+        })
+        .collect();
+    RobotReport {
+        id: robot.id.0,
+        priority: robot.priority,
+        steps,
+    }
+}
+
+/// The command list of a fresh plan: every step after k = 0 (thesis Fig. 3.10).
+pub fn command_packet(map: &Map, robot: &RobotPlan) -> CommandPacket {
+    let steps: Vec<CommandStep> = robot
+        .steps
+        .iter()
+        .skip(1)
+        .map(|s| {
+            let p = map.position(s.node);
+            CommandStep {
+                index: s.k.0,
+                x_m: p.x_m,
+                y_m: p.y_m,
+                heading: s.heading,
+            }
+        })
+        .collect();
+    let at_destination = steps.is_empty();
+    CommandPacket {
+        robot: robot.id.0,
+        priority: robot.priority,
+        steps,
+        at_destination,
+    }
+}
+
+fn text_report(name: &str, map: &Map, plan: &FleetPlan, planning_us: u64) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{name} on map `{}` ({} nodes): {} robots, makespan {} steps, planned in {} us{}",
+        map.name,
+        map.node_count(),
+        plan.robots.len(),
+        plan.makespan,
+        planning_us,
+        if plan.priority_raises > 0 {
+            format!(", {} priority raises", plan.priority_raises)
+        } else {
+            String::new()
+        }
+    );
+    for robot in &plan.robots {
+        let _ = writeln!(
+            out,
+            "\nRobot {} (priority {}), {} steps",
+            robot.id.0,
+            robot.priority,
+            robot.steps.len() - 1
+        );
+        let _ = writeln!(
+            out,
+            "{:>4} {:>5} {:>6} {:>6} {:>7}  action",
+            "k", "node", "x", "y", "heading"
+        );
+        for s in &robot.steps {
+            let p = map.position(s.node);
+            let station = map
+                .station_at(s.node)
+                .map(|st| format!("  (station {st})"))
+                .unwrap_or_default();
+            let _ = writeln!(
+                out,
+                "{:>4} {:>5} {:>6.3} {:>6.3} {:>7}  {}{}",
+                s.k,
+                map.id(s.node),
+                p.x_m,
+                p.y_m,
+                s.heading,
+                s.action.name(),
+                station
+            );
+        }
+        let _ = writeln!(out, "packet: {}", command_packet(map, robot));
+    }
+    out
+}

@@ -1,0 +1,163 @@
+//! Map-frame points and the discrete compass of the planner.
+//!
+//! The map frame has its origin at the top-left corner of the shop floor, X to the right and Y
+//! down (thesis Fig. 3.5). Angles in degrees follow the thesis tables: counter-clockwise as seen
+//! on the map, 0 = +X, 90 = up (-Y), -90 = down (+Y), 180 = left. The planner's heading is the
+//! thesis's D field (3.4.2, Fig. 3.11): 0 is -90 degrees (moving toward +Y), then
+//! counter-clockwise in 45-degree steps.
+
+use serde::Serialize;
+use std::fmt;
+
+/// A position in the map frame, in metres.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Point {
+    pub x_m: f64,
+    pub y_m: f64,
+}
+
+impl Point {
+    pub fn new(x_m: f64, y_m: f64) -> Self {
+        Self { x_m, y_m }
+    }
+
+    pub fn distance_m(self, other: Point) -> f64 {
+        (self.x_m - other.x_m).hypot(self.y_m - other.y_m)
+    }
+}
+
+/// One of the eight compass directions of thesis Fig. 3.11, as the integer D (0-7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(transparent)]
+pub struct Heading(u8);
+
+impl Heading {
+    pub const COUNT: usize = 8;
+
+    /// The compass value D; `None` outside 0-7.
+    pub fn new(compass: u8) -> Option<Self> {
+        (usize::from(compass) < Self::COUNT).then_some(Self(compass))
+    }
+
+    /// The heading for a table index, taken modulo 8.
+    pub fn wrapping(index: usize) -> Self {
+        Self((index % Self::COUNT) as u8)
+    }
+
+    pub fn compass(self) -> u8 {
+        self.0
+    }
+
+    pub fn index(self) -> usize {
+        usize::from(self.0)
+    }
+
+    /// Thesis-table degrees to D. Only multiples of 45 degrees are headings the planner can hold.
+    pub fn from_degrees(degrees: f64) -> Option<Self> {
+        if !degrees.is_finite() {
+            return None;
+        }
+        let eighths = (degrees + 90.0) / 45.0;
+        let rounded = eighths.round();
+        if (eighths - rounded).abs() > 1e-6 {
+            return None;
+        }
+        Some(Self((rounded as i64).rem_euclid(8) as u8))
+    }
+
+    /// D to thesis-table degrees, in (-180, 180].
+    pub fn to_degrees(self) -> f64 {
+        let degrees = f64::from(self.0) * 45.0 - 90.0;
+        if degrees > 180.0 {
+            degrees - 360.0
+        } else {
+            degrees
+        }
+    }
+
+    /// The angle in radians in the thesis convention (counter-clockwise on the map, 0 = +X).
+    pub fn to_radians(self) -> f64 {
+        self.to_degrees().to_radians()
+    }
+
+    /// The direction of a map-frame displacement, rounded to the nearest 45 degrees.
+    pub fn of_displacement(dx_m: f64, dy_m: f64) -> Self {
+        // Y points down in the map frame, so "up" on the map is -Y (thesis Fig. 3.5).
+        let degrees = (-dy_m).atan2(dx_m).to_degrees();
+        let eighths = ((degrees + 90.0) / 45.0).round() as i64;
+        Self(eighths.rem_euclid(8) as u8)
+    }
+
+    /// This heading turned counter-clockwise by `eighths` x 45 degrees (negative: clockwise).
+    pub fn turned(self, eighths: i8) -> Self {
+        Self((i16::from(self.0) + i16::from(eighths)).rem_euclid(8) as u8)
+    }
+
+    pub fn reversed(self) -> Self {
+        self.turned(4)
+    }
+
+    /// Plan steps needed to turn from `self` to `other`: one step turns by 45 or 90 degrees.
+    pub fn turn_steps(self, other: Heading) -> u32 {
+        let diff = (i16::from(other.0) - i16::from(self.0)).rem_euclid(8);
+        let eighths = diff.min(8 - diff) as u32;
+        eighths.div_ceil(2)
+    }
+}
+
+impl fmt::Display for Heading {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_compass_values() {
+        // Thesis Fig. 3.11: 0 = -90 degrees (+Y), 2 = 0 degrees, 4 = 90 degrees, 6 = 180 degrees.
+        assert_eq!(Heading::from_degrees(-90.0), Heading::new(0));
+        assert_eq!(Heading::from_degrees(0.0), Heading::new(2));
+        assert_eq!(Heading::from_degrees(90.0), Heading::new(4));
+        assert_eq!(Heading::from_degrees(180.0), Heading::new(6));
+        assert_eq!(Heading::from_degrees(-180.0), Heading::new(6));
+        assert_eq!(Heading::from_degrees(270.0), Heading::new(0));
+        assert_eq!(Heading::from_degrees(45.0), Heading::new(3));
+        assert_eq!(Heading::from_degrees(30.0), None);
+        assert_eq!(Heading::from_degrees(f64::NAN), None);
+        assert_eq!(Heading::new(8), None);
+    }
+
+    #[test]
+    fn degrees_round_trip() {
+        for d in 0..8 {
+            let h = Heading::new(d).unwrap();
+            assert_eq!(Heading::from_degrees(h.to_degrees()), Some(h));
+        }
+        assert_eq!(Heading::new(6).unwrap().to_degrees(), 180.0);
+        assert_eq!(Heading::new(7).unwrap().to_degrees(), -135.0);
+    }
+
+    #[test]
+    fn displacement_directions_in_map_frame() {
+        assert_eq!(Heading::of_displacement(0.0, 1.0).compass(), 0); // down the map, +Y
+        assert_eq!(Heading::of_displacement(1.0, 0.0).compass(), 2); // right, +X
+        assert_eq!(Heading::of_displacement(0.0, -1.0).compass(), 4); // up, -Y
+        assert_eq!(Heading::of_displacement(-1.0, 0.0).compass(), 6); // left, -X
+        assert_eq!(Heading::of_displacement(1.0, -1.0).compass(), 3);
+        assert_eq!(Heading::of_displacement(1.0, -0.1).compass(), 2);
+    }
+
+    #[test]
+    fn turning_costs_one_step_per_quarter_turn() {
+        let north = Heading::new(4).unwrap();
+        assert_eq!(north.turn_steps(north), 0);
+        assert_eq!(north.turn_steps(north.turned(1)), 1);
+        assert_eq!(north.turn_steps(north.turned(2)), 1);
+        assert_eq!(north.turn_steps(north.turned(-2)), 1);
+        assert_eq!(north.turn_steps(north.turned(3)), 2);
+        assert_eq!(north.turn_steps(north.reversed()), 2);
+    }
+}

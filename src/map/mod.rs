@@ -1,0 +1,10 @@
+//! The shop-floor graph: nodes, links and stations (thesis 3.2.2), its XML file and the Map
+//! Decomposition Module that splits long links.
+
+mod decompose;
+mod file;
+mod graph;
+
+pub use decompose::decompose;
+pub use file::{parse_map, read_map, write_map, MapError, MapErrorKind};
+pub use graph::{GraphError, Link, Map, MapBuilder, Node, NodeId, NodeIdx, StationId};

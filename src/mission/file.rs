@@ -1,0 +1,565 @@
+//! The TOML mission file (the layout other tools read; documented in the README). This module
+//! owns that schema: it parses the file, then resolves stations against the map, and every error
+//! names the file, the field and, where it can, the line.
+
+use super::{
+    Kinematics, Mission, PlannerConfig, RobotId, RobotTask, SupervisorConfig, SupervisorMode,
+};
+use crate::geometry::Heading;
+use crate::map::{read_map, Map, MapError, NodeId, NodeIdx, StationId};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// A mission file that could not be used.
+#[derive(Debug, thiserror::Error)]
+#[error("{}{}: {field}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct MissionError {
+    pub path: PathBuf,
+    pub line: Option<u32>,
+    /// The field at fault, e.g. `robots[2].rest`.
+    pub field: String,
+    pub message: String,
+}
+
+/// Either file of a mission could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error(transparent)]
+    Mission(#[from] MissionError),
+    #[error(transparent)]
+    Map(#[from] MapError),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMission {
+    name: String,
+    map: String,
+    faults: Option<String>,
+    #[serde(default)]
+    supervisor: RawSupervisor,
+    #[serde(default)]
+    planner: RawPlanner,
+    #[serde(default)]
+    kinematics: RawKinematics,
+    #[serde(default)]
+    robots: Vec<Spanned<RawRobot>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawSupervisor {
+    mode: Option<SupervisorMode>,
+    distance_threshold_m: Option<Spanned<f64>>,
+    max_step_difference: Option<u32>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawPlanner {
+    fault_cost: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawKinematics {
+    linear_speed_mps: Option<Spanned<f64>>,
+    angular_speed_radps: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    id: Spanned<u32>,
+    start: Option<Spanned<u32>>,
+    start_node: Option<Spanned<u32>>,
+    heading_deg: Spanned<toml::Value>,
+    #[serde(default)]
+    workstations: Vec<Spanned<u32>>,
+    rest: Spanned<toml::Value>,
+}
+
+/// A parsed mission file, not yet resolved against a map.
+pub struct MissionFile {
+    path: PathBuf,
+    text: String,
+    raw: RawMission,
+    /// The map path, relative paths taken from the mission file's folder.
+    pub map_path: PathBuf,
+    pub faults_path: Option<PathBuf>,
+}
+
+/// Parses mission TOML; `path` labels errors and anchors relative paths.
+pub fn parse_mission(text: &str, path: &Path) -> Result<MissionFile, MissionError> {
+    let raw: RawMission = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| line_at(text, s.start));
+        MissionError {
+            path: path.to_owned(),
+            line,
+            field: "toml".into(),
+            message: e.message().to_owned(),
+        }
+    })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let map_path = base.join(&raw.map);
+    let faults_path = raw.faults.as_ref().map(|f| base.join(f));
+    Ok(MissionFile {
+        path: path.to_owned(),
+        text: text.to_owned(),
+        raw,
+        map_path,
+        faults_path,
+    })
+}
+
+/// Reads a mission and its map (`map_override` replaces the mission's `map`).
+pub fn load_mission(path: &Path, map_override: Option<&Path>) -> Result<(Mission, Map), LoadError> {
+    let text = std::fs::read_to_string(path).map_err(|e| MissionError {
+        path: path.to_owned(),
+        line: None,
+        field: "file".into(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    let mut file = parse_mission(&text, path)?;
+    if let Some(map) = map_override {
+        file.map_path = map.to_owned();
+    }
+    let map = read_map(&file.map_path)?;
+    let mission = file.resolve(&map)?;
+    Ok((mission, map))
+}
+
+fn line_at(text: &str, offset: usize) -> u32 {
+    let end = offset.min(text.len());
+    text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count() as u32
+        + 1
+}
+
+impl MissionFile {
+    fn error<T>(
+        &self,
+        span: Option<std::ops::Range<usize>>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Result<T, MissionError> {
+        Err(MissionError {
+            path: self.path.clone(),
+            line: span.map(|s| line_at(&self.text, s.start)),
+            field: field.into(),
+            message: message.into(),
+        })
+    }
+
+    fn positive(
+        &self,
+        value: &Option<Spanned<f64>>,
+        field: &str,
+        default: f64,
+        allow_zero: bool,
+    ) -> Result<f64, MissionError> {
+        match value {
+            None => Ok(default),
+            Some(v)
+                if v.get_ref().is_finite()
+                    && (*v.get_ref() > 0.0 || (allow_zero && *v.get_ref() == 0.0)) =>
+            {
+                Ok(*v.get_ref())
+            }
+            Some(v) => {
+                let expected = if allow_zero {
+                    "a number >= 0"
+                } else {
+                    "a number > 0"
+                };
+                self.error(
+                    Some(v.span()),
+                    field,
+                    format!("expected {expected}, found {}", v.get_ref()),
+                )
+            }
+        }
+    }
+
+    fn station(
+        &self,
+        map: &Map,
+        value: &Spanned<u32>,
+        field: &str,
+    ) -> Result<(StationId, NodeIdx), MissionError> {
+        let id = StationId(*value.get_ref());
+        match map.station_node(id) {
+            Some(node) => Ok((id, node)),
+            None => {
+                let known = map
+                    .stations()
+                    .keys()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                self.error(
+                    Some(value.span()),
+                    field,
+                    format!(
+                        "unknown station {id} (map `{}` has stations {known})",
+                        map.name
+                    ),
+                )
+            }
+        }
+    }
+
+    /// Resolves stations and nodes against `map` and checks the fleet-level rules.
+    pub fn resolve(&self, map: &Map) -> Result<Mission, MissionError> {
+        let raw = &self.raw;
+        let supervisor = SupervisorConfig {
+            mode: raw.supervisor.mode.unwrap_or_default(),
+            distance_threshold_m: self.positive(
+                &raw.supervisor.distance_threshold_m,
+                "supervisor.distance_threshold_m",
+                0.10,
+                false,
+            )?,
+            max_step_difference: raw.supervisor.max_step_difference.unwrap_or(1),
+        };
+        let planner = PlannerConfig {
+            fault_cost: self.positive(&raw.planner.fault_cost, "planner.fault_cost", 10.0, true)?,
+        };
+        let defaults = Kinematics::default();
+        let kinematics = Kinematics {
+            linear_speed_mps: self.positive(
+                &raw.kinematics.linear_speed_mps,
+                "kinematics.linear_speed_mps",
+                defaults.linear_speed_mps,
+                false,
+            )?,
+            angular_speed_radps: self.positive(
+                &raw.kinematics.angular_speed_radps,
+                "kinematics.angular_speed_radps",
+                defaults.angular_speed_radps,
+                false,
+            )?,
+        };
+        if raw.robots.is_empty() {
+            return self.error(
+                None,
+                "robots",
+                "a mission needs at least one [[robots]] entry",
+            );
+        }
+
+        struct Partial {
+            id: RobotId,
+            start: NodeIdx,
+            start_station: Option<StationId>,
+            heading: Heading,
+            workstations: Vec<StationId>,
+            rest: Option<StationId>,
+        }
+        let mut partials = Vec::new();
+        let mut ids = BTreeMap::new();
+        let mut starts: BTreeMap<NodeIdx, RobotId> = BTreeMap::new();
+        let mut rest_spans = Vec::new();
+        for (i, spanned) in raw.robots.iter().enumerate() {
+            let robot = spanned.get_ref();
+            let field = |name: &str| format!("robots[{i}].{name}");
+            let id = RobotId(*robot.id.get_ref());
+            if let Some(first) = ids.insert(id, i) {
+                return self.error(
+                    Some(robot.id.span()),
+                    field("id"),
+                    format!("duplicate robot id {} (also robots[{first}])", id.0),
+                );
+            }
+            let (start, start_station) = match (&robot.start, &robot.start_node) {
+                (Some(s), None) => {
+                    let (sid, node) = self.station(map, s, &field("start"))?;
+                    (node, Some(sid))
+                }
+                (None, Some(n)) => match map.index_of(NodeId(*n.get_ref())) {
+                    Some(node) => (node, map.station_at(node)),
+                    None => {
+                        return self.error(
+                            Some(n.span()),
+                            field("start_node"),
+                            format!("unknown node {}", n.get_ref()),
+                        )
+                    }
+                },
+                (Some(s), Some(_)) => {
+                    return self.error(
+                        Some(s.span()),
+                        field("start"),
+                        "give either `start` (a station) or `start_node`, not both",
+                    )
+                }
+                (None, None) => {
+                    return self.error(
+                        Some(spanned.span()),
+                        field("start"),
+                        "missing: give `start` (a station) or `start_node`",
+                    )
+                }
+            };
+            if let Some(other) = starts.insert(start, id) {
+                let start_span = robot
+                    .start
+                    .as_ref()
+                    .or(robot.start_node.as_ref())
+                    .map(|s| s.span());
+                return self.error(
+                    start_span,
+                    field("start"),
+                    format!(
+                        "robots {} and {} both start on node {}",
+                        other.0,
+                        id.0,
+                        map.id(start)
+                    ),
+                );
+            }
+            let heading = match robot.heading_deg.get_ref() {
+                toml::Value::Integer(d) => Heading::from_degrees(*d as f64),
+                toml::Value::Float(d) => Heading::from_degrees(*d),
+                _ => None,
+            };
+            let Some(heading) = heading else {
+                return self.error(
+                    Some(robot.heading_deg.span()),
+                    field("heading_deg"),
+                    format!(
+                        "expected degrees that are a multiple of 45 (0 = +X, 90 = up), found {}",
+                        robot.heading_deg.get_ref()
+                    ),
+                );
+            };
+            let mut workstations = Vec::new();
+            for (w, ws) in robot.workstations.iter().enumerate() {
+                workstations.push(
+                    self.station(map, ws, &field(&format!("workstations[{w}]")))?
+                        .0,
+                );
+            }
+            let rest = match robot.rest.get_ref() {
+                toml::Value::Integer(s) if *s >= 0 && *s <= i64::from(u32::MAX) => {
+                    let s = Spanned::new(robot.rest.span(), *s as u32);
+                    Some(self.station(map, &s, &field("rest"))?.0)
+                }
+                toml::Value::String(s) if s == "nearest" => None,
+                other => {
+                    return self.error(
+                        Some(robot.rest.span()),
+                        field("rest"),
+                        format!("expected a station number or \"nearest\", found {other}"),
+                    )
+                }
+            };
+            rest_spans.push(robot.rest.span());
+            partials.push(Partial {
+                id,
+                start,
+                start_station,
+                heading,
+                workstations,
+                rest,
+            });
+        }
+
+        let workstation_owner: BTreeMap<StationId, RobotId> = partials
+            .iter()
+            .flat_map(|p| p.workstations.iter().map(move |w| (*w, p.id)))
+            .collect();
+        let mut rest_owner: BTreeMap<StationId, RobotId> = BTreeMap::new();
+        for (i, p) in partials.iter().enumerate() {
+            let Some(rest) = p.rest else { continue };
+            if let Some(owner) = partials
+                .iter()
+                .find(|o| o.id != p.id && o.workstations.contains(&rest))
+            {
+                return self.error(
+                    Some(rest_spans[i].clone()),
+                    format!("robots[{i}].rest"),
+                    format!("station {rest} is a workstation of robot {}", owner.id.0),
+                );
+            }
+            if let Some(other) = rest_owner.insert(rest, p.id) {
+                return self.error(
+                    Some(rest_spans[i].clone()),
+                    format!("robots[{i}].rest"),
+                    format!(
+                        "station {rest} is already the rest station of robot {}",
+                        other.0
+                    ),
+                );
+            }
+        }
+
+        let mut robots = Vec::new();
+        for (i, p) in partials.iter().enumerate() {
+            let (rest, rest_is_nearest) = match p.rest {
+                Some(r) => (r, false),
+                None => {
+                    // Thesis 4.1: the nearest station that is no workstation of the mission and is
+                    // not assigned to another robot; measured along links from the last goal.
+                    let from = p
+                        .workstations
+                        .last()
+                        .and_then(|w| map.station_node(*w))
+                        .unwrap_or(p.start);
+                    let dist = map.distances_m(from);
+                    let choice = map
+                        .stations()
+                        .iter()
+                        .filter(|(s, _)| {
+                            !workstation_owner.contains_key(s) && !rest_owner.contains_key(s)
+                        })
+                        .min_by(|a, b| {
+                            dist[a.1.index()]
+                                .total_cmp(&dist[b.1.index()])
+                                .then(a.0.cmp(b.0))
+                        });
+                    let Some((&station, _)) = choice else {
+                        return self.error(
+                            Some(rest_spans[i].clone()),
+                            format!("robots[{i}].rest"),
+                            "no free station left for \"nearest\"",
+                        );
+                    };
+                    rest_owner.insert(station, p.id);
+                    (station, true)
+                }
+            };
+            robots.push(RobotTask {
+                id: p.id,
+                start: p.start,
+                start_station: p.start_station,
+                heading: p.heading,
+                workstations: p.workstations.clone(),
+                rest,
+                rest_is_nearest,
+            });
+        }
+        Ok(Mission {
+            name: raw.name.clone(),
+            source: self.path.clone(),
+            map_path: self.map_path.clone(),
+            faults_path: self.faults_path.clone(),
+            supervisor,
+            planner,
+            kinematics,
+            robots,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::parse_map;
+
+    fn map() -> Map {
+        // A 3 x 2 grid with stations on every node.
+        let mut xml = String::from(r#"<map name="grid" width_m="1" height_m="1">"#);
+        for i in 0..6u32 {
+            xml += &format!(
+                r#"<node id="{}" x="{}" y="{}"/>"#,
+                i + 1,
+                f64::from(i % 3) * 0.2,
+                f64::from(i / 3) * 0.2
+            );
+            xml += &format!(r#"<station id="{}" node="{}"/>"#, i + 1, i + 1);
+        }
+        for (a, b) in [(1, 2), (2, 3), (4, 5), (5, 6), (1, 4), (2, 5), (3, 6)] {
+            xml += &format!(r#"<link from="{a}" to="{b}"/>"#);
+        }
+        xml += "</map>";
+        parse_map(&xml, Path::new("grid.xml")).unwrap()
+    }
+
+    const GOOD: &str = r#"name = "T"
+map = "grid.xml"
+
+[[robots]]
+id = 1
+start = 1
+heading_deg = 0
+workstations = [3]
+rest = 4
+
+[[robots]]
+id = 2
+start_node = 6
+heading_deg = 180
+workstations = [2]
+rest = "nearest"
+"#;
+
+    fn resolve(text: &str) -> Result<Mission, MissionError> {
+        parse_mission(text, Path::new("m/t.toml"))?.resolve(&map())
+    }
+
+    #[test]
+    fn resolves_stations_headings_and_nearest_rest() {
+        let m = resolve(GOOD).unwrap();
+        assert_eq!(m.map_path, Path::new("m/grid.xml"));
+        assert_eq!(m.robots[0].heading, Heading::new(2).unwrap());
+        assert_eq!(m.robots[1].heading, Heading::new(6).unwrap());
+        assert_eq!(m.robots[1].start_station, Some(StationId(6)));
+        // From workstation 2 (node 2): stations 1 and 5 are one link away; 1 wins the tie.
+        assert_eq!(m.robots[1].rest, StationId(1));
+        assert!(m.robots[1].rest_is_nearest);
+        assert_eq!(m.supervisor, SupervisorConfig::default());
+    }
+
+    fn error_of(text: &str) -> String {
+        resolve(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_file_line_and_field() {
+        assert_eq!(
+            error_of(&GOOD.replace("workstations = [3]", "workstations = [9]")),
+            "m/t.toml:8: robots[0].workstations[0]: unknown station 9 (map `grid` has stations 1, 2, 3, 4, 5, 6)"
+        );
+        assert_eq!(
+            error_of(&GOOD.replace("id = 2", "id = 1")),
+            "m/t.toml:12: robots[1].id: duplicate robot id 1 (also robots[0])"
+        );
+        assert_eq!(
+            error_of(&GOOD.replace("start_node = 6", "start_node = 1")),
+            "m/t.toml:13: robots[1].start: robots 1 and 2 both start on node 1"
+        );
+        assert_eq!(
+            error_of(&GOOD.replace("rest = 4", "rest = 2")),
+            "m/t.toml:9: robots[0].rest: station 2 is a workstation of robot 2"
+        );
+        assert_eq!(
+            error_of(&GOOD.replace("heading_deg = 180", "heading_deg = \"west\"")),
+            "m/t.toml:14: robots[1].heading_deg: expected degrees that are a multiple of 45 (0 = +X, 90 = up), found \"west\""
+        );
+        assert_eq!(
+            error_of(&GOOD.replace("heading_deg = 180", "heading_deg = 100")),
+            "m/t.toml:14: robots[1].heading_deg: expected degrees that are a multiple of 45 (0 = +X, 90 = up), found 100"
+        );
+        assert_eq!(
+            error_of(&GOOD.replace("rest = 4", "rest = true")),
+            "m/t.toml:9: robots[0].rest: expected a station number or \"nearest\", found true"
+        );
+        assert!(
+            error_of(&GOOD.replace("name = \"T\"", "name = \"T\"\ncolour = 1"))
+                .starts_with("m/t.toml:2: toml: unknown field `colour`")
+        );
+        assert!(error_of(&format!("{GOOD}\n[supervisor]\nmode = \"lax\"\n"))
+            .starts_with("m/t.toml:19: toml: unknown variant `lax`"));
+        assert_eq!(
+            error_of(&format!(
+                "{GOOD}\n[supervisor]\ndistance_threshold_m = -1.0\n"
+            )),
+            "m/t.toml:19: supervisor.distance_threshold_m: expected a number > 0, found -1"
+        );
+    }
+}

@@ -1,0 +1,112 @@
+//! Missions: which robots start where, which workstations each visits in order, where each
+//! rests, and the supervisor, planner and kinematic parameters of the run (thesis 4.1, 4.2, 5).
+
+mod file;
+
+pub use file::{load_mission, parse_mission, LoadError, MissionError, MissionFile};
+
+use crate::geometry::Heading;
+use crate::map::{NodeIdx, StationId};
+use serde::Serialize;
+use std::fmt;
+use std::path::PathBuf;
+
+/// A robot's number, as in the mission file and the command packet's N field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(transparent)]
+pub struct RobotId(pub u32);
+
+impl fmt::Display for RobotId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "R{}", self.0)
+    }
+}
+
+/// How the Planning Supervision Sub-Module reacts to robots drifting out of sync (thesis 4.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SupervisorMode {
+    /// Replan only on the three critical conditions (Tests A, C, D, D').
+    #[default]
+    Critical,
+    /// Replan whenever any robot is out of sync (Test B).
+    Strict,
+    /// Never replan for synchronisation.
+    Off,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SupervisorConfig {
+    pub mode: SupervisorMode,
+    /// Condition 1 of thesis 4.1: 10 cm in Tests A-C, 15 cm in D, 13 cm in D'.
+    pub distance_threshold_m: f64,
+    /// Condition 2 of thesis 4.1.
+    pub max_step_difference: u32,
+}
+
+impl Default for SupervisorConfig {
+    fn default() -> Self {
+        Self {
+            mode: SupervisorMode::Critical,
+            distance_threshold_m: 0.10,
+            max_step_difference: 1,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannerConfig {
+    /// COST of thesis eq. 4.2, in plan steps per unit of fault probability; 0 disables it.
+    pub fault_cost: f64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self { fault_cost: 10.0 }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Kinematics {
+    /// 800 steps/s of the thesis's stepper motors = 4.09 cm/s (thesis 3.4.3).
+    pub linear_speed_mps: f64,
+    /// Nominal angular speed; the thesis's quarter turn takes about 4.3 s (Table 3.2).
+    pub angular_speed_radps: f64,
+}
+
+impl Default for Kinematics {
+    fn default() -> Self {
+        Self {
+            linear_speed_mps: 0.0409,
+            angular_speed_radps: 0.4,
+        }
+    }
+}
+
+/// One robot's assignment, resolved against the map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotTask {
+    pub id: RobotId,
+    #[serde(skip)]
+    pub start: NodeIdx,
+    pub start_station: Option<StationId>,
+    pub heading: Heading,
+    /// Visited in order (thesis Table 5.6 gives robots several).
+    pub workstations: Vec<StationId>,
+    pub rest: StationId,
+    /// Whether `rest` was chosen as the nearest free station rather than named in the file.
+    pub rest_is_nearest: bool,
+}
+
+/// A mission resolved against its map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mission {
+    pub name: String,
+    pub source: PathBuf,
+    pub map_path: PathBuf,
+    pub faults_path: Option<PathBuf>,
+    pub supervisor: SupervisorConfig,
+    pub planner: PlannerConfig,
+    pub kinematics: Kinematics,
+    pub robots: Vec<RobotTask>,
+}

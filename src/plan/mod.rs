@@ -1,0 +1,458 @@
+//! TEA*, the Time Enhanced A* of the Path Planning Sub-Module (thesis 2.2.2.2, 3.4.2, 4.2.3):
+//! prioritised multi-robot planning over time layers, with waits and rotations as steps, the
+//! paths of higher-priority robots as moving obstacles, locked fault areas as immovable
+//! obstacles, and a dynamic cost on fault-prone nodes.
+//!
+//! Fleet rules, in the order the planner applies them:
+//! - Robots with goals are planned in priority order (lower number first, then robot id). Each
+//!   planned path is reserved node-at-k; a later robot may neither enter a reserved node-layer nor
+//!   swap places with a robot along a link.
+//! - Robots not yet planned are obstacles at their current node at k = 0 and k = 1 only, the
+//!   thesis's deadlock rule.
+//! - A robot holds its final node from its arrival to the horizon, so it may only end its path at
+//!   a node that no earlier path visits later. A robot without goals is a static obstacle.
+//! - The horizon is `T_max = (longest goal chain lower bound) + nodes + 4 x robots`: room for
+//!   every robot to wait out every other robot's path on small floors, bounded on large ones.
+//! - A robot that finds no path is raised to the front of the order and the fleet replanned
+//!   (thesis 2.1.2, adaptive priority), at most once per robot; if it still fails, the error
+//!   names the robot and the cause.
+//!
+//! Pure: no I/O, no clock, no randomness; the same request gives the same plan.
+
+mod heuristic;
+mod reservation;
+mod search;
+mod step;
+
+pub use step::{Action, PlanStep, Step};
+
+use crate::geometry::Heading;
+use crate::map::{Map, NodeId, NodeIdx};
+use crate::mission::{Mission, RobotId};
+use heuristic::{Heuristics, UNREACHABLE};
+use reservation::Reservations;
+use search::{Failure, Obstacles, Query, Scratch, NO_NODE, STEP_COST};
+
+/// Bound on one robot's search, so that a blocked robot costs bounded time (about 0.1 s).
+const MAX_EXPANSIONS: u32 = 2_000_000;
+
+/// One robot's state and remaining goals at replan time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotRequest {
+    pub id: RobotId,
+    pub node: NodeIdx,
+    pub heading: Heading,
+    /// Remaining workstations in order, then the rest station; empty when the mission is over.
+    pub goals: Vec<NodeIdx>,
+    /// Lower plans first.
+    pub priority: u32,
+    /// Recovery Mode: the robot may cross locked nodes and pays no fault cost (thesis 5).
+    pub ignore_faults: bool,
+}
+
+/// Everything a replan needs besides the map.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanRequest {
+    pub robots: Vec<RobotRequest>,
+    /// Per node (map order): probability of a communication fault; empty means none anywhere.
+    pub fault_probability: Vec<f64>,
+    /// COST of thesis eq. 4.2, in steps.
+    pub fault_cost: f64,
+    /// Nodes of locked fault areas.
+    pub locked: Vec<NodeIdx>,
+}
+
+impl PlanRequest {
+    /// The initial request of a mission: every robot at its start with all its goals, priority
+    /// in file order.
+    pub fn from_mission(mission: &Mission, map: &Map) -> Self {
+        let robots = mission
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let mut goals: Vec<NodeIdx> = r
+                    .workstations
+                    .iter()
+                    .filter_map(|w| map.station_node(*w))
+                    .collect();
+                goals.extend(map.station_node(r.rest));
+                RobotRequest {
+                    id: r.id,
+                    node: r.start,
+                    heading: r.heading,
+                    goals,
+                    priority: i as u32 + 1,
+                    ignore_faults: false,
+                }
+            })
+            .collect();
+        Self {
+            robots,
+            fault_probability: Vec::new(),
+            fault_cost: mission.planner.fault_cost,
+            locked: Vec::new(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotPlan {
+    pub id: RobotId,
+    /// 1 = planned first, after any adaptive raise.
+    pub priority: u32,
+    /// k = 0 (the start) to the arrival at the rest station.
+    pub steps: Vec<PlanStep>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct FleetPlan {
+    /// In the order of the request.
+    pub robots: Vec<RobotPlan>,
+    /// The last layer at which any robot arrives.
+    pub makespan: Step,
+    /// How many times a robot was raised to the front (adaptive priority).
+    pub priority_raises: u32,
+    /// Search expansions over all robots and attempts.
+    pub expansions: u64,
+}
+
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    #[error("robot {0} appears twice in the request")]
+    DuplicateRobot(RobotId),
+    #[error("robot {robot}: node index {index} is not on the map")]
+    UnknownNode { robot: RobotId, index: u32 },
+    #[error("robots {0} and {1} are both on node {2}")]
+    SharedNode(RobotId, RobotId, NodeId),
+    #[error("robot {robot}: node {goal} cannot be reached from node {from}")]
+    Unreachable {
+        robot: RobotId,
+        from: NodeId,
+        goal: NodeId,
+    },
+    #[error("robot {robot}: node {goal} is cut off from node {from} by locked fault areas")]
+    CutOff {
+        robot: RobotId,
+        from: NodeId,
+        goal: NodeId,
+    },
+    #[error("robot {robot}: no conflict-free path within {horizon} steps, even planned first (other robots block it)")]
+    NoConflictFreePath { robot: RobotId, horizon: u32 },
+    #[error("too many robots for one plan ({0}; at most 65534)")]
+    TooManyRobots(usize),
+}
+
+/// The planner for one map: its move table, cached heuristic tables and reusable buffers.
+pub struct Planner {
+    node_ids: Vec<NodeId>,
+    move_target: Vec<u32>,
+    heuristics: Heuristics,
+    scratch: Scratch,
+    reservations: Reservations,
+    pending_starts: Vec<u16>,
+    locked: Vec<bool>,
+    fault_extra: Vec<u32>,
+}
+
+impl Planner {
+    pub fn new(map: &Map) -> Self {
+        let nodes = map.node_count();
+        let mut move_target = vec![NO_NODE; nodes * Heading::COUNT];
+        for i in 0..nodes {
+            for h in 0..Heading::COUNT {
+                if let Some(t) = map.move_target(NodeIdx(i as u32), Heading::wrapping(h)) {
+                    move_target[i * Heading::COUNT + h] = t.0;
+                }
+            }
+        }
+        Self {
+            node_ids: map.nodes().iter().map(|n| n.id).collect(),
+            heuristics: Heuristics::new(nodes, &move_target),
+            move_target,
+            scratch: Scratch::default(),
+            reservations: Reservations::new(nodes),
+            pending_starts: vec![0; nodes],
+            locked: vec![false; nodes],
+            fault_extra: vec![0; nodes],
+        }
+    }
+
+    fn nodes(&self) -> usize {
+        self.node_ids.len()
+    }
+
+    /// The exact time-free steps from (node, heading) to `goal`, or `None` if unreachable.
+    pub fn steps_to(&mut self, node: NodeIdx, heading: Heading, goal: NodeIdx) -> Option<u32> {
+        let d = self.heuristics.table(goal)[node.index() * Heading::COUNT + heading.index()];
+        (d != UNREACHABLE).then_some(u32::from(d))
+    }
+
+    /// Plans every robot of the request (thesis TEA*, with adaptive priority).
+    pub fn plan(&mut self, request: &PlanRequest) -> Result<FleetPlan, PlanError> {
+        self.validate(request)?;
+        let nodes = self.nodes();
+        self.locked.fill(false);
+        for n in &request.locked {
+            self.locked[n.index()] = true;
+        }
+        for (i, extra) in self.fault_extra.iter_mut().enumerate() {
+            let p = request.fault_probability.get(i).copied().unwrap_or(0.0);
+            let cost = request.fault_cost * p * f64::from(STEP_COST);
+            *extra = if cost.is_finite() && cost > 0.0 {
+                cost.round().min(1e9) as u32
+            } else {
+                0
+            };
+        }
+
+        let mut chain_bounds = Vec::with_capacity(request.robots.len());
+        for robot in &request.robots {
+            let mut chain = vec![0u32; robot.goals.len()];
+            for j in (1..robot.goals.len()).rev() {
+                let d = self
+                    .heuristics
+                    .node_distance(robot.goals[j - 1], robot.goals[j]);
+                if d == UNREACHABLE {
+                    let (from, goal) = (
+                        self.node_ids[robot.goals[j - 1].index()],
+                        self.node_ids[robot.goals[j].index()],
+                    );
+                    return Err(PlanError::Unreachable {
+                        robot: robot.id,
+                        from,
+                        goal,
+                    });
+                }
+                chain[j - 1] = chain[j] + u32::from(d);
+            }
+            chain_bounds.push(chain);
+        }
+        let mut active: Vec<usize> = (0..request.robots.len())
+            .filter(|&i| !request.robots[i].goals.is_empty())
+            .collect();
+        active.sort_by_key(|&i| (request.robots[i].priority, request.robots[i].id));
+        let finished: Vec<usize> = (0..request.robots.len())
+            .filter(|&i| request.robots[i].goals.is_empty())
+            .collect();
+
+        let mut longest_chain = 0u32;
+        for &i in &active {
+            let r = &request.robots[i];
+            let first = self.heuristics.table(r.goals[0])
+                [r.node.index() * Heading::COUNT + r.heading.index()];
+            if first == UNREACHABLE {
+                let (from, goal) = (
+                    self.node_ids[r.node.index()],
+                    self.node_ids[r.goals[0].index()],
+                );
+                return Err(PlanError::Unreachable {
+                    robot: r.id,
+                    from,
+                    goal,
+                });
+            }
+            longest_chain = longest_chain.max(u32::from(first) + chain_bounds[i][0]);
+        }
+        let horizon = longest_chain + nodes as u32 + 4 * active.len() as u32;
+
+        let mut raised = vec![false; request.robots.len()];
+        let mut priority_raises = 0;
+        let mut expansions = 0u64;
+        'attempt: loop {
+            self.reservations.reset(horizon);
+            self.pending_starts.fill(0);
+            for &i in &active {
+                self.pending_starts[request.robots[i].node.index()] += 1;
+            }
+            for (slot, &i) in finished.iter().enumerate() {
+                self.reservations.hold(
+                    request.robots[i].node.index(),
+                    0,
+                    (active.len() + slot) as u16,
+                );
+            }
+            let mut paths: Vec<Option<Vec<(u32, Heading)>>> = vec![None; request.robots.len()];
+            for (slot, &i) in active.iter().enumerate() {
+                let robot = &request.robots[i];
+                self.pending_starts[robot.node.index()] -= 1;
+                for g in &robot.goals {
+                    self.heuristics.table(*g);
+                }
+                let tables: Vec<&[u16]> = robot
+                    .goals
+                    .iter()
+                    .map(|g| self.heuristics.cached(*g))
+                    .collect();
+                let goals: Vec<u32> = robot.goals.iter().map(|g| g.0).collect();
+                let query = Query {
+                    start_node: robot.node.0,
+                    start_heading: robot.heading,
+                    goals: &goals,
+                    tables: &tables,
+                    chain: &chain_bounds[i],
+                    ignore_faults: robot.ignore_faults,
+                    horizon,
+                    max_expansions: MAX_EXPANSIONS,
+                };
+                let obstacles = Obstacles {
+                    reservations: &self.reservations,
+                    pending_starts: &self.pending_starts,
+                    locked: &self.locked,
+                    fault_extra: &self.fault_extra,
+                };
+                match self
+                    .scratch
+                    .search(nodes, &self.move_target, &query, &obstacles)
+                {
+                    Ok(found) => {
+                        expansions += u64::from(found.expansions);
+                        let last = found.states.len() as u32 - 1;
+                        for (k, &(n, _)) in found.states.iter().enumerate() {
+                            self.reservations.reserve(n as usize, k as u32, slot as u16);
+                        }
+                        self.reservations.hold(
+                            found.states[last as usize].0 as usize,
+                            last,
+                            slot as u16,
+                        );
+                        paths[i] = Some(found.states);
+                    }
+                    Err(failure) => {
+                        if slot > 0 && !raised[i] {
+                            // Adaptive priority (thesis 2.1.2): plan the blocked robot first.
+                            raised[i] = true;
+                            priority_raises += 1;
+                            active.remove(slot);
+                            active.insert(0, i);
+                            continue 'attempt;
+                        }
+                        return Err(self.explain(robot, failure, horizon));
+                    }
+                }
+            }
+            let mut robots = Vec::with_capacity(request.robots.len());
+            let mut makespan = Step(0);
+            for (i, robot) in request.robots.iter().enumerate() {
+                let rank = active.iter().position(|&a| a == i).or_else(|| {
+                    finished
+                        .iter()
+                        .position(|&f| f == i)
+                        .map(|p| p + active.len())
+                });
+                let states = paths[i]
+                    .take()
+                    .unwrap_or_else(|| vec![(robot.node.0, robot.heading)]);
+                let steps = steps_of(&states);
+                makespan = makespan.max(Step(states.len() as u32 - 1));
+                robots.push(RobotPlan {
+                    id: robot.id,
+                    priority: rank.unwrap_or(0) as u32 + 1,
+                    steps,
+                });
+            }
+            return Ok(FleetPlan {
+                robots,
+                makespan,
+                priority_raises,
+                expansions,
+            });
+        }
+    }
+
+    fn validate(&self, request: &PlanRequest) -> Result<(), PlanError> {
+        if request.robots.len() >= usize::from(u16::MAX) {
+            return Err(PlanError::TooManyRobots(request.robots.len()));
+        }
+        let mut on_node: Vec<Option<RobotId>> = vec![None; self.nodes()];
+        let mut ids = std::collections::BTreeSet::new();
+        for r in &request.robots {
+            if !ids.insert(r.id) {
+                return Err(PlanError::DuplicateRobot(r.id));
+            }
+            for n in std::iter::once(&r.node).chain(&r.goals) {
+                if n.index() >= self.nodes() {
+                    return Err(PlanError::UnknownNode {
+                        robot: r.id,
+                        index: n.0,
+                    });
+                }
+            }
+            if let Some(other) = on_node[r.node.index()].replace(r.id) {
+                return Err(PlanError::SharedNode(
+                    other,
+                    r.id,
+                    self.node_ids[r.node.index()],
+                ));
+            }
+        }
+        if let Some(n) = request.locked.iter().find(|n| n.index() >= self.nodes()) {
+            return Err(PlanError::UnknownNode {
+                robot: RobotId(0),
+                index: n.0,
+            });
+        }
+        Ok(())
+    }
+
+    /// Turns a search failure into the cause an operator can act on.
+    fn explain(&self, robot: &RobotRequest, failure: Failure, horizon: u32) -> PlanError {
+        let from = self.node_ids[robot.node.index()];
+        if !robot.ignore_faults {
+            // Which goal, if any, do the locked nodes cut off? A time-free flood fill tells.
+            let mut seen = vec![false; self.nodes()];
+            let mut stack = vec![robot.node.index()];
+            seen[robot.node.index()] = true;
+            while let Some(u) = stack.pop() {
+                for h in 0..Heading::COUNT {
+                    let v = self.move_target[u * Heading::COUNT + h];
+                    if v != NO_NODE && !seen[v as usize] && !self.locked[v as usize] {
+                        seen[v as usize] = true;
+                        stack.push(v as usize);
+                    }
+                }
+            }
+            if let Some(goal) = robot.goals.iter().find(|g| !seen[g.index()]) {
+                return PlanError::CutOff {
+                    robot: robot.id,
+                    from,
+                    goal: self.node_ids[goal.index()],
+                };
+            }
+        }
+        match failure {
+            Failure::Unreachable => PlanError::Unreachable {
+                robot: robot.id,
+                from,
+                goal: self.node_ids[robot.goals[0].index()],
+            },
+            Failure::Horizon | Failure::Expansions => PlanError::NoConflictFreePath {
+                robot: robot.id,
+                horizon,
+            },
+        }
+    }
+}
+
+/// Labels each state of a path with the action that reached it.
+fn steps_of(states: &[(u32, Heading)]) -> Vec<PlanStep> {
+    let mut steps = Vec::with_capacity(states.len());
+    for (k, &(node, heading)) in states.iter().enumerate() {
+        let action = match k.checked_sub(1).map(|p| states[p]) {
+            None => Action::Start,
+            Some((prev_node, _)) if prev_node != node => Action::Move,
+            Some((_, prev_heading)) if prev_heading != heading => Action::Rotate,
+            Some(_) => Action::Wait,
+        };
+        steps.push(PlanStep {
+            k: Step(k as u32),
+            node: NodeIdx(node),
+            heading,
+            action,
+        });
+    }
+    steps
+}
+
+#[cfg(test)]
+mod tests;

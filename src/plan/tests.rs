@@ -1,0 +1,333 @@
+//! Planner tests on small built floors. Grid nodes are numbered row by row from 1, 0.2 m apart.
+
+use super::*;
+use crate::geometry::Point;
+use crate::map::{MapBuilder, NodeId};
+
+/// The nodes of a `w x h` grid that the given links touch, 0.2 m spacing, id = 1 + x + y * w.
+fn grid(w: u32, h: u32, links: &[(u32, u32)]) -> Map {
+    let mut b = MapBuilder::new("grid", f64::from(w) * 0.2, f64::from(h) * 0.2);
+    for y in 0..h {
+        for x in 0..w {
+            let id = 1 + x + y * w;
+            if links.iter().any(|&(a, c)| a == id || c == id) {
+                b.node(
+                    NodeId(id),
+                    Point::new(f64::from(x) * 0.2, f64::from(y) * 0.2),
+                )
+                .unwrap();
+            }
+        }
+    }
+    for &(a, c) in links {
+        b.link(NodeId(a), NodeId(c)).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// Every link of a full `w x h` grid.
+fn full_grid_links(w: u32, h: u32) -> Vec<(u32, u32)> {
+    let mut links = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let id = 1 + x + y * w;
+            if x + 1 < w {
+                links.push((id, id + 1));
+            }
+            if y + 1 < h {
+                links.push((id, id + w));
+            }
+        }
+    }
+    links
+}
+
+const EAST: u8 = 2;
+const NORTH: u8 = 4;
+const WEST: u8 = 6;
+
+fn robot(map: &Map, id: u32, node: u32, heading: u8, goals: &[u32]) -> RobotRequest {
+    RobotRequest {
+        id: RobotId(id),
+        node: map.index_of(NodeId(node)).unwrap(),
+        heading: Heading::new(heading).unwrap(),
+        goals: goals
+            .iter()
+            .map(|g| map.index_of(NodeId(*g)).unwrap())
+            .collect(),
+        priority: id,
+        ignore_faults: false,
+    }
+}
+
+fn request(robots: Vec<RobotRequest>) -> PlanRequest {
+    PlanRequest {
+        robots,
+        fault_probability: Vec::new(),
+        fault_cost: 10.0,
+        locked: Vec::new(),
+    }
+}
+
+fn nodes_of(map: &Map, plan: &RobotPlan) -> Vec<u32> {
+    plan.steps.iter().map(|s| map.id(s.node).0).collect()
+}
+
+fn actions_of(plan: &RobotPlan) -> String {
+    plan.steps.iter().map(|s| &s.action.name()[..1]).collect()
+}
+
+#[test]
+fn straight_run_is_one_move_per_link() {
+    let map = grid(4, 1, &[(1, 2), (2, 3), (3, 4)]);
+    let plan = Planner::new(&map)
+        .plan(&request(vec![robot(&map, 1, 1, EAST, &[4])]))
+        .unwrap();
+    assert_eq!(nodes_of(&map, &plan.robots[0]), [1, 2, 3, 4]);
+    assert_eq!(actions_of(&plan.robots[0]), "smmm");
+    assert_eq!(plan.makespan, Step(3));
+}
+
+#[test]
+fn quarter_turn_is_one_step_and_half_turn_two() {
+    let map = grid(4, 1, &[(1, 2), (2, 3), (3, 4)]);
+    let mut planner = Planner::new(&map);
+    let north = planner
+        .plan(&request(vec![robot(&map, 1, 1, NORTH, &[4])]))
+        .unwrap();
+    assert_eq!(actions_of(&north.robots[0]), "srmmm");
+    let west = planner
+        .plan(&request(vec![robot(&map, 1, 1, WEST, &[4])]))
+        .unwrap();
+    assert_eq!(actions_of(&west.robots[0]), "srrmmm");
+    assert_eq!(west.robots[0].steps[3].heading.compass(), EAST);
+}
+
+#[test]
+fn workstations_are_visited_in_order_in_one_continuous_path() {
+    let map = grid(3, 3, &full_grid_links(3, 3));
+    let plan = Planner::new(&map)
+        .plan(&request(vec![robot(&map, 1, 5, EAST, &[3, 7, 9])]))
+        .unwrap();
+    let nodes = nodes_of(&map, &plan.robots[0]);
+    let at = |n| nodes.iter().position(|&x| x == n).unwrap();
+    assert!(at(3) < at(7) && at(7) < nodes.len() - 1);
+    assert_eq!(*nodes.last().unwrap(), 9);
+    for (k, s) in plan.robots[0].steps.iter().enumerate() {
+        assert_eq!(s.k, Step(k as u32));
+    }
+}
+
+#[test]
+fn head_on_robots_never_swap_and_one_gives_way() {
+    // A corridor 1-2-3-4-5 with a siding (node 9) under node 4, next to robot 2's start. The
+    // first-planned robot sees robot 2 only at k = 0 and 1, so robot 2 must duck into the siding.
+    let map = grid(5, 2, &[(1, 2), (2, 3), (3, 4), (4, 5), (4, 9)]);
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[5]),
+        robot(&map, 2, 5, WEST, &[1]),
+    ]);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert_conflict_free(&plan);
+    let second = nodes_of(&map, &plan.robots[1]);
+    assert!(
+        second.contains(&9),
+        "robot 2 must use the siding: {second:?}"
+    );
+    assert_eq!(*nodes_of(&map, &plan.robots[0]).last().unwrap(), 5);
+    assert_eq!(*second.last().unwrap(), 1);
+}
+
+#[test]
+fn locked_nodes_are_avoided_unless_the_robot_ignores_faults() {
+    let map = grid(3, 2, &full_grid_links(3, 2));
+    let mut req = request(vec![robot(&map, 1, 1, EAST, &[3])]);
+    req.locked = vec![map.index_of(NodeId(2)).unwrap()];
+    let mut planner = Planner::new(&map);
+    let around = planner.plan(&req).unwrap();
+    assert!(!nodes_of(&map, &around.robots[0]).contains(&2));
+    req.robots[0].ignore_faults = true;
+    let through = planner.plan(&req).unwrap();
+    assert_eq!(nodes_of(&map, &through.robots[0]), [1, 2, 3]);
+}
+
+#[test]
+fn fault_cost_detours_only_when_it_outweighs_the_detour() {
+    // 1-2-3 straight, or round 4-5-6: 4 extra steps (2 moves, 2 turns... see below).
+    let map = grid(3, 2, &full_grid_links(3, 2));
+    let mut req = request(vec![robot(&map, 1, 1, EAST, &[3])]);
+    let mut p = vec![0.0; map.node_count()];
+    p[map.index_of(NodeId(2)).unwrap().index()] = 0.5;
+    req.fault_probability = p;
+    let mut planner = Planner::new(&map);
+    req.fault_cost = 0.0;
+    assert_eq!(
+        nodes_of(&map, &planner.plan(&req).unwrap().robots[0]),
+        [1, 2, 3]
+    );
+    // Straight: 2 steps. Round: turn, move, turn, move, move, turn, move = 7 steps.
+    req.fault_cost = 9.0; // 4.5 extra steps < 5: stay straight
+    assert_eq!(
+        nodes_of(&map, &planner.plan(&req).unwrap().robots[0]),
+        [1, 2, 3]
+    );
+    req.fault_cost = 11.0; // 5.5 extra steps > 5: go round
+    assert!(!nodes_of(&map, &planner.plan(&req).unwrap().robots[0]).contains(&2));
+}
+
+#[test]
+fn a_robot_may_not_end_where_an_earlier_path_passes_later() {
+    // Robot 1 drives 1 -> 4 through 2 and 3; robot 2 wants to rest at 3, next to its start 7.
+    let map = grid(4, 2, &[(1, 2), (2, 3), (3, 4), (3, 7)]);
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[4]),
+        robot(&map, 2, 7, NORTH, &[3]),
+    ]);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert_conflict_free(&plan);
+    let one = &plan.robots[0];
+    let passes_3 = one
+        .steps
+        .iter()
+        .filter(|s| map.id(s.node) == NodeId(3))
+        .map(|s| s.k)
+        .max()
+        .unwrap();
+    let two = &plan.robots[1];
+    assert!(two.steps.last().unwrap().k > passes_3);
+}
+
+#[test]
+fn unplanned_robots_block_their_node_only_at_k0_and_k1() {
+    // Robot 1 (planned first) must pass node 2, where robot 2 stands; robot 2 can step aside to 6.
+    let map = grid(4, 2, &[(1, 2), (2, 3), (3, 4), (2, 6)]);
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[4]),
+        robot(&map, 2, 2, EAST, &[6]),
+    ]);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert_conflict_free(&plan);
+    let one = &plan.robots[0];
+    let at_2 = one
+        .steps
+        .iter()
+        .find(|s| map.id(s.node) == NodeId(2))
+        .unwrap()
+        .k;
+    assert!(
+        at_2 >= Step(2),
+        "robot 1 may enter node 2 only from k = 2, entered at {at_2}"
+    );
+}
+
+#[test]
+fn blocked_robot_is_raised_to_the_front() {
+    // Robot 2 starts in the dead end 5 behind node 1; robot 1 (first) wants to rest on node 1.
+    // Planned in file order robot 2 is walled in for ever, so it must be raised and leave first,
+    // for the siding 7 under node 3, before robot 1 passes.
+    let map = grid(4, 2, &[(1, 2), (2, 3), (3, 4), (1, 5), (3, 7)]);
+    let req = request(vec![
+        robot(&map, 1, 4, WEST, &[1]),
+        robot(&map, 2, 5, NORTH, &[7]),
+    ]);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert_eq!(plan.priority_raises, 1);
+    assert_eq!(plan.robots[1].priority, 1);
+    assert_eq!(plan.robots[0].priority, 2);
+    assert_conflict_free(&plan);
+}
+
+#[test]
+fn finished_robots_are_static_obstacles() {
+    let map = grid(3, 2, &full_grid_links(3, 2));
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[3]),
+        robot(&map, 2, 2, EAST, &[]),
+    ]);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert!(!nodes_of(&map, &plan.robots[0]).contains(&2));
+    assert_eq!(plan.robots[1].steps.len(), 1);
+}
+
+#[test]
+fn errors_name_the_robot_and_the_cause() {
+    let map = grid(3, 2, &full_grid_links(3, 2));
+    let mut planner = Planner::new(&map);
+    let mut req = request(vec![robot(&map, 1, 1, EAST, &[3])]);
+    req.locked = [2, 5]
+        .iter()
+        .map(|n| map.index_of(NodeId(*n)).unwrap())
+        .collect();
+    assert_eq!(
+        planner.plan(&req).unwrap_err().to_string(),
+        "robot R1: node 3 is cut off from node 1 by locked fault areas"
+    );
+    let shared = request(vec![
+        robot(&map, 1, 1, EAST, &[3]),
+        robot(&map, 2, 1, EAST, &[6]),
+    ]);
+    assert_eq!(
+        planner.plan(&shared).unwrap_err(),
+        PlanError::SharedNode(RobotId(1), RobotId(2), NodeId(1))
+    );
+    // Two robots that both want to rest on the same node cannot both hold it.
+    let same_rest = request(vec![
+        robot(&map, 1, 1, EAST, &[3]),
+        robot(&map, 2, 4, EAST, &[3]),
+    ]);
+    assert!(matches!(
+        planner.plan(&same_rest).unwrap_err(),
+        PlanError::NoConflictFreePath {
+            robot: RobotId(_),
+            ..
+        }
+    ));
+}
+
+#[test]
+fn same_request_same_plan() {
+    let map = grid(5, 5, &full_grid_links(5, 5));
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[25, 5]),
+        robot(&map, 2, 25, WEST, &[1]),
+        robot(&map, 3, 13, NORTH, &[21, 3]),
+    ]);
+    let first = Planner::new(&map).plan(&req).unwrap();
+    let mut warm = Planner::new(&map);
+    warm.plan(&req).unwrap();
+    assert_eq!(warm.plan(&req).unwrap(), first);
+    assert_conflict_free(&first);
+}
+
+/// No two robots on one node at one layer, no swaps, and robots hold their final nodes.
+pub(super) fn assert_conflict_free(plan: &FleetPlan) {
+    let at = |r: &RobotPlan, k: u32| {
+        r.steps
+            .get(k as usize)
+            .unwrap_or_else(|| r.steps.last().unwrap())
+            .node
+    };
+    for k in 0..=plan.makespan.0 + 1 {
+        for (i, a) in plan.robots.iter().enumerate() {
+            for b in &plan.robots[i + 1..] {
+                assert_ne!(
+                    at(a, k),
+                    at(b, k),
+                    "robots {} and {} meet at k = {k}",
+                    a.id,
+                    b.id
+                );
+                if k > 0 {
+                    let swap = at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1);
+                    assert!(
+                        !swap,
+                        "robots {} and {} swap between k = {} and {k}",
+                        a.id,
+                        b.id,
+                        k - 1
+                    );
+                }
+            }
+        }
+    }
+}
