@@ -14,7 +14,8 @@ pub fn decompose(map: &Map, target_link_m: f64) -> Result<Map, GraphError> {
     let mut next_id = map.nodes().iter().map(|n| n.id.0).max().unwrap_or(0) + 1;
     for link in map.links() {
         let (a, b) = (map.node(link.a), map.node(link.b));
-        if !(target_link_m > 0.0) || link.length_m <= 2.0 * target_link_m {
+        let splits = target_link_m > 0.0 && link.length_m > 2.0 * target_link_m;
+        if !splits {
             builder.link(a.id, b.id)?;
             continue;
         }

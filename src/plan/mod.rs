@@ -11,11 +11,14 @@
 //!   thesis's deadlock rule.
 //! - A robot holds its final node from its arrival to the horizon, so it may only end its path at
 //!   a node that no earlier path visits later. A robot without goals is a static obstacle.
-//! - The horizon is `T_max = (longest goal chain lower bound) + nodes + 4 x robots`: room for
+//! - The horizon is `T_max = (longest goal chain lower bound) + nodes + 4 x robots + window`: room for
 //!   every robot to wait out every other robot's path on small floors, bounded on large ones.
 //! - A robot that finds no path is raised to the front of the order and the fleet replanned
-//!   (thesis 2.1.2, adaptive priority), at most once per robot; if it still fails, the error
-//!   names the robot and the cause.
+//!   (thesis 2.1.2, adaptive priority), at most `2 x robots` times.
+//! - Beyond the thesis: if every order fails, the rounds repeat with robots not yet planned
+//!   blocking their node for 4, 8, then 16 layers, so that an earlier robot waits for a later one
+//!   to clear a corridor instead of walling it in. Only then is the error returned, naming the
+//!   robot and the cause.
 //!
 //! Pure: no I/O, no clock, no randomness; the same request gives the same plan.
 
@@ -32,6 +35,11 @@ use crate::mission::{Mission, RobotId};
 use heuristic::{Heuristics, UNREACHABLE};
 use reservation::Reservations;
 use search::{Failure, Obstacles, Query, Scratch, NO_NODE, STEP_COST};
+
+/// How long robots not yet planned block their current node, tried in turn: the thesis's
+/// k = 0 and 1 first (2.2.2.2), then longer, so that robots planned earlier wait for a later
+/// robot to leave a corridor instead of walling it in.
+const DEADLOCK_WINDOWS: [u32; 4] = [2, 4, 8, 16];
 
 /// Bound on one robot's search, so that a blocked robot costs bounded time (about 0.1 s).
 const MAX_EXPANSIONS: u32 = 2_000_000;
@@ -141,6 +149,17 @@ pub enum PlanError {
     NoConflictFreePath { robot: RobotId, horizon: u32 },
     #[error("too many robots for one plan ({0}; at most 65534)")]
     TooManyRobots(usize),
+}
+
+/// One try at planning the fleet in a given order.
+struct Attempt<'a> {
+    request: &'a PlanRequest,
+    order: &'a [usize],
+    finished: &'a [usize],
+    chain_bounds: &'a [Vec<u32>],
+    horizon: u32,
+    /// Robots not yet planned block their node for layers `k < window`.
+    window: u32,
 }
 
 /// The planner for one map: its move table, cached heuristic tables and reusable buffers.
@@ -254,110 +273,131 @@ impl Planner {
             }
             longest_chain = longest_chain.max(u32::from(first) + chain_bounds[i][0]);
         }
-        let horizon = longest_chain + nodes as u32 + 4 * active.len() as u32;
-
-        let mut raised = vec![false; request.robots.len()];
-        let mut priority_raises = 0;
+        let initial_order = active;
         let mut expansions = 0u64;
-        'attempt: loop {
-            self.reservations.reset(horizon);
-            self.pending_starts.fill(0);
-            for &i in &active {
-                self.pending_starts[request.robots[i].node.index()] += 1;
-            }
-            for (slot, &i) in finished.iter().enumerate() {
-                self.reservations.hold(
-                    request.robots[i].node.index(),
-                    0,
-                    (active.len() + slot) as u16,
-                );
-            }
-            let mut paths: Vec<Option<Vec<(u32, Heading)>>> = vec![None; request.robots.len()];
-            for (slot, &i) in active.iter().enumerate() {
-                let robot = &request.robots[i];
-                self.pending_starts[robot.node.index()] -= 1;
-                for g in &robot.goals {
-                    self.heuristics.table(*g);
-                }
-                let tables: Vec<&[u16]> = robot
-                    .goals
-                    .iter()
-                    .map(|g| self.heuristics.cached(*g))
-                    .collect();
-                let goals: Vec<u32> = robot.goals.iter().map(|g| g.0).collect();
-                let query = Query {
-                    start_node: robot.node.0,
-                    start_heading: robot.heading,
-                    goals: &goals,
-                    tables: &tables,
-                    chain: &chain_bounds[i],
-                    ignore_faults: robot.ignore_faults,
+        let mut priority_raises = 0;
+        let mut last_failure = None;
+        for window in DEADLOCK_WINDOWS {
+            let horizon = longest_chain + nodes as u32 + 4 * initial_order.len() as u32 + window;
+            let mut order = initial_order.clone();
+            let mut raises = 0;
+            loop {
+                let ctx = Attempt {
+                    request,
+                    order: &order,
+                    finished: &finished,
+                    chain_bounds: &chain_bounds,
                     horizon,
-                    max_expansions: MAX_EXPANSIONS,
+                    window,
                 };
-                let obstacles = Obstacles {
-                    reservations: &self.reservations,
-                    pending_starts: &self.pending_starts,
-                    locked: &self.locked,
-                    fault_extra: &self.fault_extra,
-                };
-                match self
-                    .scratch
-                    .search(nodes, &self.move_target, &query, &obstacles)
-                {
-                    Ok(found) => {
-                        expansions += u64::from(found.expansions);
-                        let last = found.states.len() as u32 - 1;
-                        for (k, &(n, _)) in found.states.iter().enumerate() {
-                            self.reservations.reserve(n as usize, k as u32, slot as u16);
+                match self.attempt(&ctx, &mut expansions) {
+                    Ok(mut paths) => {
+                        let mut robots = Vec::with_capacity(request.robots.len());
+                        let mut makespan = Step(0);
+                        for (i, robot) in request.robots.iter().enumerate() {
+                            let rank = order.iter().position(|&a| a == i).or_else(|| {
+                                finished
+                                    .iter()
+                                    .position(|&f| f == i)
+                                    .map(|p| p + order.len())
+                            });
+                            let states = paths[i]
+                                .take()
+                                .unwrap_or_else(|| vec![(robot.node.0, robot.heading)]);
+                            makespan = makespan.max(Step(states.len() as u32 - 1));
+                            robots.push(RobotPlan {
+                                id: robot.id,
+                                priority: rank.unwrap_or(0) as u32 + 1,
+                                steps: steps_of(&states),
+                            });
                         }
-                        self.reservations.hold(
-                            found.states[last as usize].0 as usize,
-                            last,
-                            slot as u16,
-                        );
-                        paths[i] = Some(found.states);
+                        return Ok(FleetPlan {
+                            robots,
+                            makespan,
+                            priority_raises,
+                            expansions,
+                        });
                     }
-                    Err(failure) => {
-                        if slot > 0 && !raised[i] {
-                            // Adaptive priority (thesis 2.1.2): plan the blocked robot first.
-                            raised[i] = true;
-                            priority_raises += 1;
-                            active.remove(slot);
-                            active.insert(0, i);
-                            continue 'attempt;
+                    Err((slot, failure)) => {
+                        last_failure = Some((order[slot], failure, horizon));
+                        if slot == 0 || raises >= 2 * order.len() {
+                            break;
                         }
-                        return Err(self.explain(robot, failure, horizon));
+                        // Adaptive priority (thesis 2.1.2): plan the blocked robot first.
+                        raises += 1;
+                        priority_raises += 1;
+                        let blocked = order.remove(slot);
+                        order.insert(0, blocked);
                     }
                 }
             }
-            let mut robots = Vec::with_capacity(request.robots.len());
-            let mut makespan = Step(0);
-            for (i, robot) in request.robots.iter().enumerate() {
-                let rank = active.iter().position(|&a| a == i).or_else(|| {
-                    finished
-                        .iter()
-                        .position(|&f| f == i)
-                        .map(|p| p + active.len())
-                });
-                let states = paths[i]
-                    .take()
-                    .unwrap_or_else(|| vec![(robot.node.0, robot.heading)]);
-                let steps = steps_of(&states);
-                makespan = makespan.max(Step(states.len() as u32 - 1));
-                robots.push(RobotPlan {
-                    id: robot.id,
-                    priority: rank.unwrap_or(0) as u32 + 1,
-                    steps,
-                });
-            }
-            return Ok(FleetPlan {
-                robots,
-                makespan,
-                priority_raises,
-                expansions,
-            });
         }
+        let (robot, failure, horizon) = last_failure.expect("an attempt ran and failed");
+        Err(self.explain(&request.robots[robot], failure, horizon))
+    }
+
+    /// Plans the robots in `ctx.order`; on failure, the slot of the robot that found no path.
+    #[allow(clippy::type_complexity)]
+    fn attempt(
+        &mut self,
+        ctx: &Attempt,
+        expansions: &mut u64,
+    ) -> Result<Vec<Option<Vec<(u32, Heading)>>>, (usize, Failure)> {
+        let nodes = self.nodes();
+        let robots = &ctx.request.robots;
+        self.reservations.reset(ctx.horizon);
+        self.pending_starts.fill(0);
+        for &i in ctx.order {
+            self.pending_starts[robots[i].node.index()] += 1;
+        }
+        for (slot, &i) in ctx.finished.iter().enumerate() {
+            self.reservations
+                .hold(robots[i].node.index(), 0, (ctx.order.len() + slot) as u16);
+        }
+        let mut paths: Vec<Option<Vec<(u32, Heading)>>> = vec![None; robots.len()];
+        for (slot, &i) in ctx.order.iter().enumerate() {
+            let robot = &robots[i];
+            self.pending_starts[robot.node.index()] -= 1;
+            for g in &robot.goals {
+                self.heuristics.table(*g);
+            }
+            let tables: Vec<&[u16]> = robot
+                .goals
+                .iter()
+                .map(|g| self.heuristics.cached(*g))
+                .collect();
+            let goals: Vec<u32> = robot.goals.iter().map(|g| g.0).collect();
+            let query = Query {
+                start_node: robot.node.0,
+                start_heading: robot.heading,
+                goals: &goals,
+                tables: &tables,
+                chain: &ctx.chain_bounds[i],
+                ignore_faults: robot.ignore_faults,
+                horizon: ctx.horizon,
+                max_expansions: MAX_EXPANSIONS,
+            };
+            let obstacles = Obstacles {
+                reservations: &self.reservations,
+                pending_starts: &self.pending_starts,
+                pending_window: ctx.window,
+                locked: &self.locked,
+                fault_extra: &self.fault_extra,
+            };
+            let found = self
+                .scratch
+                .search(nodes, &self.move_target, &query, &obstacles)
+                .map_err(|f| (slot, f))?;
+            *expansions += u64::from(found.expansions);
+            let last = found.states.len() as u32 - 1;
+            for (k, &(n, _)) in found.states.iter().enumerate() {
+                self.reservations.reserve(n as usize, k as u32, slot as u16);
+            }
+            self.reservations
+                .hold(found.states[last as usize].0 as usize, last, slot as u16);
+            paths[i] = Some(found.states);
+        }
+        Ok(paths)
     }
 
     fn validate(&self, request: &PlanRequest) -> Result<(), PlanError> {

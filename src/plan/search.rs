@@ -72,9 +72,11 @@ pub struct Scratch {
 /// What the other robots and the fault map make of the floor for this search.
 pub struct Obstacles<'a> {
     pub reservations: &'a Reservations,
-    /// Per node: robots not yet planned that stand there now; obstacles at k = 0 and 1 only,
-    /// the thesis's deadlock rule (2.2.2.2).
+    /// Per node: robots not yet planned that stand there now; obstacles for the first layers
+    /// only, the thesis's deadlock rule (2.2.2.2).
     pub pending_starts: &'a [u16],
+    /// Layers `k < pending_window` at which `pending_starts` block (2 in the thesis).
+    pub pending_window: u32,
     /// Fault areas locked by the Communication Supervision: immovable obstacles.
     pub locked: &'a [bool],
     /// Per node: COST x p(n) in thousandths of a step (thesis eq. 4.2).
@@ -166,7 +168,7 @@ impl Scratch {
 
         let free = |n: u32, k: u32| {
             obs.reservations.is_free(n as usize, k)
-                && (k > 1 || obs.pending_starts[n as usize] == 0)
+                && (k >= obs.pending_window || obs.pending_starts[n as usize] == 0)
         };
         let mut expansions = 0u32;
         while let Some(Open { g, state, .. }) = self.open.pop() {

@@ -1,0 +1,142 @@
+//! The `agv` binary end to end: every thesis mission plans conflict-free as JSON, and every
+//! broken map and mission in `maps/invalid/` and `missions/invalid/` exits 2 with the error its
+//! first line expects (file, line, field, problem).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn agv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_agv")).args(args).current_dir(root()).output().expect("agv runs")
+}
+
+fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .collect();
+    out.sort();
+    out
+}
+
+const THESIS_MISSIONS: &[&str] = &[
+    "test-a", "test-b", "test-c", "test-d", "test-d-prime", "fault-mission", "test-e", "test-f", "test-g", "test-g-prime",
+    "test-h", "test-h-prime",
+];
+
+#[test]
+fn every_thesis_mission_plans_conflict_free() {
+    for name in THESIS_MISSIONS {
+        let mission = format!("missions/{name}.toml");
+        let out = agv(&["plan", "--mission", &mission, "--format", "json"]);
+        assert!(out.status.success(), "{mission}: {}", String::from_utf8_lossy(&out.stderr));
+        let plan: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{mission}: bad JSON: {e}"));
+        let keys: Vec<&str> = plan.as_object().unwrap().keys().map(String::as_str).collect();
+        assert_eq!(keys, ["makespan", "planning_us", "robots"], "{mission}");
+        let robots = plan["robots"].as_array().unwrap();
+        assert!(!robots.is_empty());
+        let mut paths = Vec::new();
+        for robot in robots {
+            let steps = robot["steps"].as_array().unwrap();
+            for (k, step) in steps.iter().enumerate() {
+                let keys: Vec<&str> = step.as_object().unwrap().keys().map(String::as_str).collect();
+                assert_eq!(keys, ["k", "node", "x", "y", "heading", "action"]);
+                assert_eq!(step["k"].as_u64(), Some(k as u64));
+                assert!(step["heading"].as_u64().unwrap() < 8);
+                let action = step["action"].as_str().unwrap();
+                assert_eq!(action == "start", k == 0, "{mission}: action {action} at k = {k}");
+                assert!(["start", "wait", "rotate", "move"].contains(&action));
+            }
+            paths.push(steps.iter().map(|s| s["node"].as_u64().unwrap()).collect::<Vec<_>>());
+        }
+        let makespan = plan["makespan"].as_u64().unwrap() as usize;
+        assert_eq!(makespan + 1, paths.iter().map(Vec::len).max().unwrap(), "{mission}");
+        let at = |p: &Vec<u64>, k: usize| p[k.min(p.len() - 1)];
+        for k in 0..=makespan + 1 {
+            for (i, a) in paths.iter().enumerate() {
+                for b in &paths[i + 1..] {
+                    assert_ne!(at(a, k), at(b, k), "{mission}: two robots on one node at k = {k}");
+                    if k > 0 {
+                        assert!(!(at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1)), "{mission}: swap at k = {k}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn text_plan_shows_steps_and_the_command_packet() {
+    let out = agv(&["plan", "--mission", "missions/test-a.toml"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("   k  node      x      y heading  action"), "{text}");
+    let packets: Vec<&str> = text.lines().filter(|l| l.starts_with("packet: N")).collect();
+    assert_eq!(packets.len(), 3, "{text}");
+    for p in packets {
+        assert!(p.ends_with("T0F") && p.contains("S") && p.contains("I1X"), "{p}");
+    }
+}
+
+/// The expectation on a data file's first line: `<!-- expect: TEXT -->` or `# expect: TEXT`.
+fn expectation(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let first = text.lines().next().unwrap();
+    first.split("expect: ").nth(1).unwrap().trim_end_matches("-->").trim().to_owned()
+}
+
+#[test]
+fn broken_maps_exit_2_naming_file_and_line() {
+    let maps = files("maps/invalid", "xml");
+    assert!(maps.len() >= 10);
+    for map in maps {
+        let rel = map.strip_prefix(root()).unwrap().to_str().unwrap().to_owned();
+        let out = agv(&["plan", "--mission", "missions/test-a.toml", "--map", &rel]);
+        assert_eq!(out.status.code(), Some(2), "{rel}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let want = format!("{rel}{}", expectation(&map));
+        assert!(stderr.contains(&want), "{rel}: expected {want:?} in {stderr:?}");
+    }
+}
+
+#[test]
+fn broken_missions_exit_2_naming_file_and_field() {
+    let missions = files("missions/invalid", "toml");
+    assert!(missions.len() >= 6);
+    for mission in missions {
+        let rel = mission.strip_prefix(root()).unwrap().to_str().unwrap().to_owned();
+        let out = agv(&["plan", "--mission", &rel]);
+        assert_eq!(out.status.code(), Some(2), "{rel}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let want = format!("{rel}{}", expectation(&mission));
+        assert!(stderr.contains(&want), "{rel}: expected {want:?} in {stderr:?}");
+    }
+}
+
+#[test]
+fn decompose_splits_long_links_and_writes_a_valid_map() {
+    let dir = std::env::temp_dir().join(format!("agv-decompose-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("long.xml");
+    std::fs::write(
+        &input,
+        r#"<map name="long" width_m="1" height_m="1">
+  <node id="1" x="0" y="0"/><node id="2" x="0.6" y="0"/><node id="3" x="0.6" y="0.25"/>
+  <link from="1" to="2"/><link from="2" to="3"/><station id="1" node="3"/>
+</map>"#,
+    )
+    .unwrap();
+    let output = dir.join("out.xml");
+    let out = agv(&["map", "decompose", input.to_str().unwrap(), "-o", output.to_str().unwrap(), "--link", "0.15"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let check = agv(&["map", "check", output.to_str().unwrap()]);
+    let summary = String::from_utf8(check.stdout).unwrap();
+    // 0.6 m -> 4 links of 0.15 m; 0.25 m stays whole.
+    assert!(summary.contains("6 nodes, 5 links (0.150-0.250 m), 1 stations"), "{summary}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,313 @@
+//! Property tests of the TEA* planner over random connected floors and random missions
+//! (1-8 robots): conflict-free, legal, goals in order, and optimal for a single robot.
+
+use agv_supervisor::geometry::{Heading, Point};
+use agv_supervisor::map::{Map, MapBuilder, NodeId, NodeIdx};
+use agv_supervisor::mission::RobotId;
+use agv_supervisor::plan::{Action, FleetPlan, PlanError, PlanRequest, Planner, RobotRequest};
+use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use proptest::test_runner::{Config, TestRunner};
+use std::collections::VecDeque;
+
+/// A random connected floor: a `w x h` grid, a random spanning tree of its links plus each
+/// other link with probability `extra`.
+#[derive(Clone, Debug)]
+struct Floor {
+    w: u32,
+    h: u32,
+    links: Vec<(u32, u32)>,
+}
+
+fn floor() -> impl Strategy<Value = Floor> {
+    (3u32..7, 2u32..6, any::<u64>(), 0.0f64..0.6).prop_map(|(w, h, seed, extra)| {
+        let mut rng = seed | 1;
+        let mut next = move || {
+            // xorshift64: the test's own seeded generator, so a failing case replays exactly.
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng
+        };
+        let id = |x: u32, y: u32| 1 + x + y * w;
+        let mut all = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                if x + 1 < w {
+                    all.push((id(x, y), id(x + 1, y)));
+                }
+                if y + 1 < h {
+                    all.push((id(x, y), id(x, y + 1)));
+                }
+            }
+        }
+        // Randomised Kruskal: shuffle, then keep links that join two components.
+        for i in (1..all.len()).rev() {
+            all.swap(i, (next() % (i as u64 + 1)) as usize);
+        }
+        let mut parent: Vec<u32> = (0..=w * h).collect();
+        fn find(p: &mut [u32], mut x: u32) -> u32 {
+            while p[x as usize] != x {
+                p[x as usize] = p[p[x as usize] as usize];
+                x = p[x as usize];
+            }
+            x
+        }
+        let mut links = Vec::new();
+        for (a, b) in all {
+            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+            if ra != rb {
+                parent[ra as usize] = rb;
+                links.push((a, b));
+            } else if (next() % 1000) as f64 / 1000.0 < extra {
+                links.push((a, b));
+            }
+        }
+        Floor { w, h, links }
+    })
+}
+
+fn build(floor: &Floor) -> Map {
+    let mut b = MapBuilder::new("random", f64::from(floor.w) * 0.2, f64::from(floor.h) * 0.2);
+    for y in 0..floor.h {
+        for x in 0..floor.w {
+            b.node(
+                NodeId(1 + x + y * floor.w),
+                Point::new(f64::from(x) * 0.2, f64::from(y) * 0.2),
+            )
+            .unwrap();
+        }
+    }
+    for &(a, c) in &floor.links {
+        b.link(NodeId(a), NodeId(c)).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// Robots: distinct start nodes, distinct rest nodes, up to two workstations each.
+#[derive(Clone, Debug)]
+struct Task {
+    start: usize,
+    heading: u8,
+    workstations: Vec<usize>,
+    rest: usize,
+}
+
+fn scenario(max_robots: usize) -> impl Strategy<Value = (Floor, Vec<Task>)> {
+    floor().prop_flat_map(move |f| {
+        let n = (f.w * f.h) as usize;
+        let robots = 1..=max_robots.min(n / 2);
+        let task = (0..n, 0u8..8, prop::collection::vec(0..n, 0..3), 0..n);
+        let tasks = prop::collection::vec(task, robots).prop_map(move |raw| {
+            let mut starts = Vec::new();
+            let mut rests = Vec::new();
+            let mut out = Vec::new();
+            for (start, heading, workstations, rest) in raw {
+                // Move clashing starts and rests to the next free node, keeping them distinct.
+                let start = (0..n)
+                    .map(|d| (start + d) % n)
+                    .find(|s| !starts.contains(s))
+                    .unwrap();
+                let rest = (0..n)
+                    .map(|d| (rest + d) % n)
+                    .find(|r| !rests.contains(r))
+                    .unwrap();
+                starts.push(start);
+                rests.push(rest);
+                out.push(Task {
+                    start,
+                    heading,
+                    workstations,
+                    rest,
+                });
+            }
+            out
+        });
+        (Just(f), tasks)
+    })
+}
+
+fn request(tasks: &[Task]) -> PlanRequest {
+    let robots = tasks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| RobotRequest {
+            id: RobotId(i as u32 + 1),
+            node: NodeIdx(t.start as u32),
+            heading: Heading::new(t.heading).unwrap(),
+            goals: t
+                .workstations
+                .iter()
+                .chain(std::iter::once(&t.rest))
+                .map(|&g| NodeIdx(g as u32))
+                .collect(),
+            priority: i as u32 + 1,
+            ignore_faults: false,
+        })
+        .collect();
+    PlanRequest {
+        robots,
+        fault_probability: Vec::new(),
+        fault_cost: 0.0,
+        locked: vec![],
+    }
+}
+
+/// Checks every invariant of a fleet plan; returns a description of the first breach.
+fn check(map: &Map, req: &PlanRequest, plan: &FleetPlan) -> Result<(), String> {
+    let at = |r: usize, k: usize| {
+        let steps = &plan.robots[r].steps;
+        steps.get(k).unwrap_or(steps.last().unwrap()).node
+    };
+    for (r, (robot, want)) in plan.robots.iter().zip(&req.robots).enumerate() {
+        let steps = &robot.steps;
+        if steps[0].node != want.node
+            || steps[0].heading != want.heading
+            || steps[0].action != Action::Start
+        {
+            return Err(format!("robot {r}: plan does not start where the robot is"));
+        }
+        for (k, pair) in steps.windows(2).enumerate() {
+            let (a, b) = (pair[0], pair[1]);
+            if b.k.0 != a.k.0 + 1 {
+                return Err(format!("robot {r}: k jumps from {} to {}", a.k, b.k));
+            }
+            let legal = match b.action {
+                Action::Move => {
+                    a.heading == b.heading && map.move_target(a.node, a.heading) == Some(b.node)
+                }
+                Action::Rotate => a.node == b.node && a.heading.turn_steps(b.heading) == 1,
+                Action::Wait => a.node == b.node && a.heading == b.heading,
+                Action::Start => false,
+            };
+            if !legal {
+                return Err(format!(
+                    "robot {r}: illegal {:?} at k = {}",
+                    b.action,
+                    k + 1
+                ));
+            }
+        }
+        // Goals in order: each goal is reached after the previous one; the path ends at the last.
+        let mut k = 0;
+        for g in &want.goals {
+            match steps[k..].iter().position(|s| s.node == *g) {
+                Some(p) => k += p,
+                None => return Err(format!("robot {r}: goal {} missed or out of order", g.0)),
+            }
+        }
+        if steps.last().unwrap().node != *want.goals.last().unwrap() {
+            return Err(format!("robot {r}: does not end at its rest node"));
+        }
+    }
+    let horizon = plan.makespan.0 as usize + 2;
+    for k in 0..horizon {
+        for a in 0..plan.robots.len() {
+            for b in a + 1..plan.robots.len() {
+                if at(a, k) == at(b, k) {
+                    return Err(format!(
+                        "robots {a} and {b} share node {} at k = {k}",
+                        at(a, k).0
+                    ));
+                }
+                if k > 0 && at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1) {
+                    return Err(format!("robots {a} and {b} swap at k = {k}"));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Plain breadth-first search over (node, heading, goals reached): the optimum plan length of a
+/// robot alone on the floor, written independently of the planner.
+fn optimum_steps(map: &Map, start: NodeIdx, heading: Heading, goals: &[NodeIdx]) -> Option<usize> {
+    let g = goals.len();
+    let idx =
+        |n: NodeIdx, h: Heading, gi: usize| (gi * map.node_count() + n.index()) * 8 + h.index();
+    let mut dist = vec![usize::MAX; g * map.node_count() * 8 + 8];
+    let advance = |mut gi: usize, n: NodeIdx| {
+        while gi < g && goals[gi] == n {
+            gi += 1;
+        }
+        gi
+    };
+    let gi0 = advance(0, start);
+    if gi0 == g {
+        return Some(0);
+    }
+    let mut queue = VecDeque::from([(start, heading, gi0)]);
+    dist[idx(start, heading, gi0)] = 0;
+    while let Some((n, h, gi)) = queue.pop_front() {
+        let d = dist[idx(n, h, gi)];
+        let mut next = vec![
+            (n, h.turned(1), gi),
+            (n, h.turned(-1), gi),
+            (n, h.turned(2), gi),
+            (n, h.turned(-2), gi),
+        ];
+        if let Some(m) = map.move_target(n, h) {
+            next.push((m, h, advance(gi, m)));
+        }
+        for (m, hh, gj) in next {
+            if gj == g {
+                return Some(d + 1);
+            }
+            if dist[idx(m, hh, gj)] == usize::MAX {
+                dist[idx(m, hh, gj)] = d + 1;
+                queue.push_back((m, hh, gj));
+            }
+        }
+    }
+    None
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 300, ..Config::default() })]
+
+    #[test]
+    fn fleet_plans_are_conflict_free_and_legal((floor, tasks) in scenario(8)) {
+        let map = build(&floor);
+        let req = request(&tasks);
+        match Planner::new(&map).plan(&req) {
+            Ok(plan) => prop_assert_eq!(check(&map, &req, &plan), Ok(())),
+            // Prioritised planning is incomplete: a crowded random floor may have no plan in any
+            // order the adaptive priority tries. That must be reported, never a broken plan.
+            Err(e) => prop_assert!(matches!(e, PlanError::NoConflictFreePath { .. }), "{e}"),
+        }
+    }
+
+    #[test]
+    fn a_lone_robot_gets_the_optimal_plan((floor, tasks) in scenario(1)) {
+        let map = build(&floor);
+        let req = request(&tasks);
+        let plan = Planner::new(&map).plan(&req).expect("a lone robot on a connected floor always has a plan");
+        prop_assert_eq!(check(&map, &req, &plan), Ok(()));
+        let r = &req.robots[0];
+        let best = optimum_steps(&map, r.node, r.heading, &r.goals).unwrap();
+        prop_assert_eq!(plan.robots[0].steps.len() - 1, best);
+    }
+}
+
+/// The planner solves most random missions of up to four robots (adaptive priority included);
+/// a regression in completeness shows here before it shows on the floor.
+#[test]
+fn most_random_missions_have_a_plan() {
+    let mut runner = TestRunner::deterministic();
+    let strategy = scenario(4);
+    let (mut solved, total) = (0, 400);
+    for _ in 0..total {
+        let (floor, tasks) = strategy.new_tree(&mut runner).unwrap().current();
+        let map = build(&floor);
+        let req = request(&tasks);
+        if let Ok(plan) = Planner::new(&map).plan(&req) {
+            assert_eq!(check(&map, &req, &plan), Ok(()));
+            solved += 1;
+        }
+    }
+    println!("{solved} of {total} planned");
+    assert!(
+        solved * 100 >= total * 90,
+        "only {solved} of {total} random missions planned"
+    );
+}

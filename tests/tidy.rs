@@ -1,0 +1,46 @@
+//! Architecture invariants that a grep can check (ARCHITECTURE.md, "Invariants"):
+//! the pure core reads no clock, draws no randomness, opens no socket and starts no thread, and
+//! only the format owners (`*/file.rs`) touch the file system.
+
+use std::path::{Path, PathBuf};
+
+const CORE: &[&str] = &["src/geometry.rs", "src/map", "src/mission", "src/plan"];
+const NEVER_IN_CORE: &[&str] =
+    &["Instant::now", "SystemTime", "std::net", "std::thread", "tokio", "rand::", "ratatui", "crossterm", "println!", "eprintln!"];
+
+fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
+    if path.is_dir() {
+        for entry in std::fs::read_dir(path).unwrap() {
+            rust_files(&entry.unwrap().path(), out);
+        }
+    } else if path.extension().is_some_and(|e| e == "rs") {
+        out.push(path.to_owned());
+    }
+}
+
+#[test]
+fn the_core_does_no_io_and_reads_no_clock() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in CORE {
+        rust_files(&root.join(dir), &mut files);
+    }
+    assert!(files.len() >= 10, "the core moved? found {files:?}");
+    let mut breaches = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let is_format_owner = file.file_name().is_some_and(|n| n == "file.rs");
+        for (i, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            for word in NEVER_IN_CORE {
+                if code.contains(word) {
+                    breaches.push(format!("{}:{}: {word}", file.display(), i + 1));
+                }
+            }
+            if !is_format_owner && code.contains("std::fs") {
+                breaches.push(format!("{}:{}: std::fs outside a format owner", file.display(), i + 1));
+            }
+        }
+    }
+    assert!(breaches.is_empty(), "core breaches:\n{}", breaches.join("\n"));
+}
