@@ -39,8 +39,9 @@ fn shopfloor_replan(bencher: divan::Bencher, mission: &str) {
     bencher.bench_local(|| planner.plan(divan::black_box(&request)).map(|p| p.makespan));
 }
 
-/// `robots` robots on distinct random nodes, each with one random workstation and a distinct
-/// random rest node; a fixed seed, so every run plans the same fleet.
+/// `robots` robots parked on distinct random aisle nodes (not stations, nor the node in front of
+/// one, where a parked robot would wall the station off); each fetches from a random station and
+/// returns to its parking node. A fixed seed, so every run plans the same fleet.
 fn random_fleet(map: &Map, robots: usize, seed: u64) -> PlanRequest {
     let mut state = seed;
     let mut next = move |bound: usize| {
@@ -51,40 +52,31 @@ fn random_fleet(map: &Map, robots: usize, seed: u64) -> PlanRequest {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) % bound as u64) as usize
     };
-    let n = map.node_count();
     let stations: Vec<NodeIdx> = map.stations().values().copied().collect();
-    let mut starts = Vec::new();
-    let mut rests = Vec::new();
+    let in_front = |n: &NodeIdx| map.neighbours(*n).any(|(m, _)| stations.contains(&m));
+    let mut parking: Vec<NodeIdx> = (0..map.node_count() as u32)
+        .map(NodeIdx)
+        .filter(|n| !stations.contains(n) && !in_front(n))
+        .collect();
     let mut fleet = Vec::new();
     for i in 0..robots {
-        let start = loop {
-            let c = next(n);
-            if !starts.contains(&c) {
-                break c;
-            }
-        };
-        let rest = loop {
-            let c = next(n);
-            if !rests.contains(&c) {
-                break c;
-            }
-        };
-        starts.push(start);
-        rests.push(rest);
+        let home = parking.swap_remove(next(parking.len()));
         fleet.push(RobotRequest {
             id: RobotId(i as u32 + 1),
-            node: NodeIdx(start as u32),
+            node: home,
             heading: Heading::wrapping(next(8)),
-            goals: vec![stations[next(stations.len())], NodeIdx(rest as u32)],
+            goals: vec![stations[next(stations.len())], home],
             priority: i as u32 + 1,
             ignore_faults: false,
         });
     }
+    // Fleet scale: the greedier search, each path within 1.5 x its optimum (see PlanRequest).
     PlanRequest {
         robots: fleet,
         fault_probability: Vec::new(),
         fault_cost: 10.0,
         locked: Vec::new(),
+        heuristic_weight: 1.5,
     }
 }
 

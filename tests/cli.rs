@@ -11,7 +11,11 @@ fn root() -> &'static Path {
 }
 
 fn agv(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_agv")).args(args).current_dir(root()).output().expect("agv runs")
+    Command::new(env!("CARGO_BIN_EXE_agv"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("agv runs")
 }
 
 fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
@@ -25,8 +29,18 @@ fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
 }
 
 const THESIS_MISSIONS: &[&str] = &[
-    "test-a", "test-b", "test-c", "test-d", "test-d-prime", "fault-mission", "test-e", "test-f", "test-g", "test-g-prime",
-    "test-h", "test-h-prime",
+    "test-a",
+    "test-b",
+    "test-c",
+    "test-d",
+    "test-d-prime",
+    "fault-mission",
+    "test-e",
+    "test-f",
+    "test-g",
+    "test-g-prime",
+    "test-h",
+    "test-h-prime",
 ];
 
 #[test]
@@ -34,9 +48,19 @@ fn every_thesis_mission_plans_conflict_free() {
     for name in THESIS_MISSIONS {
         let mission = format!("missions/{name}.toml");
         let out = agv(&["plan", "--mission", &mission, "--format", "json"]);
-        assert!(out.status.success(), "{mission}: {}", String::from_utf8_lossy(&out.stderr));
-        let plan: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{mission}: bad JSON: {e}"));
-        let keys: Vec<&str> = plan.as_object().unwrap().keys().map(String::as_str).collect();
+        assert!(
+            out.status.success(),
+            "{mission}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let plan: Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{mission}: bad JSON: {e}"));
+        let keys: Vec<&str> = plan
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
         assert_eq!(keys, ["makespan", "planning_us", "robots"], "{mission}");
         let robots = plan["robots"].as_array().unwrap();
         assert!(!robots.is_empty());
@@ -44,25 +68,51 @@ fn every_thesis_mission_plans_conflict_free() {
         for robot in robots {
             let steps = robot["steps"].as_array().unwrap();
             for (k, step) in steps.iter().enumerate() {
-                let keys: Vec<&str> = step.as_object().unwrap().keys().map(String::as_str).collect();
-                assert_eq!(keys, ["k", "node", "x", "y", "heading", "action"]);
+                let keys: Vec<&str> = step
+                    .as_object()
+                    .unwrap()
+                    .keys()
+                    .map(String::as_str)
+                    .collect();
+                // serde_json's Value sorts keys; the set is what other tools rely on.
+                assert_eq!(keys, ["action", "heading", "k", "node", "x", "y"]);
                 assert_eq!(step["k"].as_u64(), Some(k as u64));
                 assert!(step["heading"].as_u64().unwrap() < 8);
                 let action = step["action"].as_str().unwrap();
-                assert_eq!(action == "start", k == 0, "{mission}: action {action} at k = {k}");
+                assert_eq!(
+                    action == "start",
+                    k == 0,
+                    "{mission}: action {action} at k = {k}"
+                );
                 assert!(["start", "wait", "rotate", "move"].contains(&action));
             }
-            paths.push(steps.iter().map(|s| s["node"].as_u64().unwrap()).collect::<Vec<_>>());
+            paths.push(
+                steps
+                    .iter()
+                    .map(|s| s["node"].as_u64().unwrap())
+                    .collect::<Vec<_>>(),
+            );
         }
         let makespan = plan["makespan"].as_u64().unwrap() as usize;
-        assert_eq!(makespan + 1, paths.iter().map(Vec::len).max().unwrap(), "{mission}");
+        assert_eq!(
+            makespan + 1,
+            paths.iter().map(Vec::len).max().unwrap(),
+            "{mission}"
+        );
         let at = |p: &Vec<u64>, k: usize| p[k.min(p.len() - 1)];
         for k in 0..=makespan + 1 {
             for (i, a) in paths.iter().enumerate() {
                 for b in &paths[i + 1..] {
-                    assert_ne!(at(a, k), at(b, k), "{mission}: two robots on one node at k = {k}");
+                    assert_ne!(
+                        at(a, k),
+                        at(b, k),
+                        "{mission}: two robots on one node at k = {k}"
+                    );
                     if k > 0 {
-                        assert!(!(at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1)), "{mission}: swap at k = {k}");
+                        assert!(
+                            !(at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1)),
+                            "{mission}: swap at k = {k}"
+                        );
                     }
                 }
             }
@@ -75,11 +125,20 @@ fn text_plan_shows_steps_and_the_command_packet() {
     let out = agv(&["plan", "--mission", "missions/test-a.toml"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("   k  node      x      y heading  action"), "{text}");
-    let packets: Vec<&str> = text.lines().filter(|l| l.starts_with("packet: N")).collect();
+    assert!(
+        text.contains("   k  node      x      y heading  action"),
+        "{text}"
+    );
+    let packets: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("packet: N"))
+        .collect();
     assert_eq!(packets.len(), 3, "{text}");
     for p in packets {
-        assert!(p.ends_with("T0F") && p.contains("S") && p.contains("I1X"), "{p}");
+        assert!(
+            p.ends_with("T0F") && p.contains("S") && p.contains("I1X"),
+            "{p}"
+        );
     }
 }
 
@@ -87,7 +146,13 @@ fn text_plan_shows_steps_and_the_command_packet() {
 fn expectation(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap();
     let first = text.lines().next().unwrap();
-    first.split("expect: ").nth(1).unwrap().trim_end_matches("-->").trim().to_owned()
+    first
+        .split("expect: ")
+        .nth(1)
+        .unwrap()
+        .trim_end_matches("-->")
+        .trim()
+        .to_owned()
 }
 
 #[test]
@@ -95,12 +160,20 @@ fn broken_maps_exit_2_naming_file_and_line() {
     let maps = files("maps/invalid", "xml");
     assert!(maps.len() >= 10);
     for map in maps {
-        let rel = map.strip_prefix(root()).unwrap().to_str().unwrap().to_owned();
+        let rel = map
+            .strip_prefix(root())
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_owned();
         let out = agv(&["plan", "--mission", "missions/test-a.toml", "--map", &rel]);
         assert_eq!(out.status.code(), Some(2), "{rel}");
         let stderr = String::from_utf8_lossy(&out.stderr);
         let want = format!("{rel}{}", expectation(&map));
-        assert!(stderr.contains(&want), "{rel}: expected {want:?} in {stderr:?}");
+        assert!(
+            stderr.contains(&want),
+            "{rel}: expected {want:?} in {stderr:?}"
+        );
     }
 }
 
@@ -109,12 +182,20 @@ fn broken_missions_exit_2_naming_file_and_field() {
     let missions = files("missions/invalid", "toml");
     assert!(missions.len() >= 6);
     for mission in missions {
-        let rel = mission.strip_prefix(root()).unwrap().to_str().unwrap().to_owned();
+        let rel = mission
+            .strip_prefix(root())
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_owned();
         let out = agv(&["plan", "--mission", &rel]);
         assert_eq!(out.status.code(), Some(2), "{rel}");
         let stderr = String::from_utf8_lossy(&out.stderr);
         let want = format!("{rel}{}", expectation(&mission));
-        assert!(stderr.contains(&want), "{rel}: expected {want:?} in {stderr:?}");
+        assert!(
+            stderr.contains(&want),
+            "{rel}: expected {want:?} in {stderr:?}"
+        );
     }
 }
 
@@ -132,11 +213,26 @@ fn decompose_splits_long_links_and_writes_a_valid_map() {
     )
     .unwrap();
     let output = dir.join("out.xml");
-    let out = agv(&["map", "decompose", input.to_str().unwrap(), "-o", output.to_str().unwrap(), "--link", "0.15"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = agv(&[
+        "map",
+        "decompose",
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+        "--link",
+        "0.15",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let check = agv(&["map", "check", output.to_str().unwrap()]);
     let summary = String::from_utf8(check.stdout).unwrap();
     // 0.6 m -> 4 links of 0.15 m; 0.25 m stays whole.
-    assert!(summary.contains("6 nodes, 5 links (0.150-0.250 m), 1 stations"), "{summary}");
+    assert!(
+        summary.contains("6 nodes, 5 links (0.150-0.250 m), 1 stations"),
+        "{summary}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -150,6 +150,7 @@ fn request(tasks: &[Task]) -> PlanRequest {
         fault_probability: Vec::new(),
         fault_cost: 0.0,
         locked: vec![],
+        heuristic_weight: 1.0,
     }
 }
 

@@ -5,8 +5,18 @@
 use std::path::{Path, PathBuf};
 
 const CORE: &[&str] = &["src/geometry.rs", "src/map", "src/mission", "src/plan"];
-const NEVER_IN_CORE: &[&str] =
-    &["Instant::now", "SystemTime", "std::net", "std::thread", "tokio", "rand::", "ratatui", "crossterm", "println!", "eprintln!"];
+const NEVER_IN_CORE: &[&str] = &[
+    "Instant::now",
+    "SystemTime",
+    "std::net",
+    "std::thread",
+    "tokio",
+    "rand::",
+    "ratatui",
+    "crossterm",
+    "println!",
+    "eprintln!",
+];
 
 fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
     if path.is_dir() {
@@ -38,9 +48,17 @@ fn the_core_does_no_io_and_reads_no_clock() {
                 }
             }
             if !is_format_owner && code.contains("std::fs") {
-                breaches.push(format!("{}:{}: std::fs outside a format owner", file.display(), i + 1));
+                breaches.push(format!(
+                    "{}:{}: std::fs outside a format owner",
+                    file.display(),
+                    i + 1
+                ));
             }
         }
     }
-    assert!(breaches.is_empty(), "core breaches:\n{}", breaches.join("\n"));
+    assert!(
+        breaches.is_empty(),
+        "core breaches:\n{}",
+        breaches.join("\n")
+    );
 }

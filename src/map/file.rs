@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 
 /// A map file that could not be used: where, and why.
 #[derive(Debug, thiserror::Error)]
-#[error("{}:{line}: {kind}", path.display())]
+#[error("{}{}: {kind}", path.display(), if *line > 0 { format!(":{line}") } else { String::new() })]
 pub struct MapError {
     pub path: PathBuf,
     /// 1-based line in the file; 0 when the file could not be read at all.

@@ -6,7 +6,7 @@ use super::{
     Kinematics, Mission, PlannerConfig, RobotId, RobotTask, SupervisorConfig, SupervisorMode,
 };
 use crate::geometry::Heading;
-use crate::map::{read_map, Map, MapError, NodeId, NodeIdx, StationId};
+use crate::map::{read_map, Map, MapError, MapErrorKind, NodeId, NodeIdx, StationId};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -36,7 +36,7 @@ pub enum LoadError {
 #[serde(deny_unknown_fields)]
 struct RawMission {
     name: String,
-    map: String,
+    map: Spanned<String>,
     faults: Option<String>,
     #[serde(default)]
     supervisor: RawSupervisor,
@@ -103,7 +103,7 @@ pub fn parse_mission(text: &str, path: &Path) -> Result<MissionFile, MissionErro
         }
     })?;
     let base = path.parent().unwrap_or(Path::new(""));
-    let map_path = base.join(&raw.map);
+    let map_path = base.join(raw.map.get_ref());
     let faults_path = raw.faults.as_ref().map(|f| base.join(f));
     Ok(MissionFile {
         path: path.to_owned(),
@@ -126,7 +126,24 @@ pub fn load_mission(path: &Path, map_override: Option<&Path>) -> Result<(Mission
     if let Some(map) = map_override {
         file.map_path = map.to_owned();
     }
-    let map = read_map(&file.map_path)?;
+    let map = match read_map(&file.map_path) {
+        Ok(map) => map,
+        // A map that cannot be read at all is the mission's fault: say which field named it.
+        Err(MapError {
+            kind: MapErrorKind::Io(io),
+            ..
+        }) if map_override.is_none() => {
+            let span = Some(file.raw.map.span());
+            return Err(file
+                .error_at(
+                    span,
+                    "map",
+                    format!("cannot read {}: {io}", file.map_path.display()),
+                )
+                .into());
+        }
+        Err(e) => return Err(e.into()),
+    };
     let mission = file.resolve(&map)?;
     Ok((mission, map))
 }
@@ -141,18 +158,27 @@ fn line_at(text: &str, offset: usize) -> u32 {
 }
 
 impl MissionFile {
+    fn error_at(
+        &self,
+        span: Option<std::ops::Range<usize>>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> MissionError {
+        MissionError {
+            path: self.path.clone(),
+            line: span.map(|s| line_at(&self.text, s.start)),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
     fn error<T>(
         &self,
         span: Option<std::ops::Range<usize>>,
         field: impl Into<String>,
         message: impl Into<String>,
     ) -> Result<T, MissionError> {
-        Err(MissionError {
-            path: self.path.clone(),
-            line: span.map(|s| line_at(&self.text, s.start)),
-            field: field.into(),
-            message: message.into(),
-        })
+        Err(self.error_at(span, field, message))
     }
 
     fn positive(

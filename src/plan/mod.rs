@@ -11,8 +11,8 @@
 //!   thesis's deadlock rule.
 //! - A robot holds its final node from its arrival to the horizon, so it may only end its path at
 //!   a node that no earlier path visits later. A robot without goals is a static obstacle.
-//! - The horizon is `T_max = (longest goal chain lower bound) + nodes + 4 x robots + window`: room for
-//!   every robot to wait out every other robot's path on small floors, bounded on large ones.
+//! - The horizon is `T_max = 2 x (longest goal-chain lower bound) + 4 x robots + 16 + window`
+//!   (window at most 16): room for detours and for every robot to wait a few steps for each other.
 //! - A robot that finds no path is raised to the front of the order and the fleet replanned
 //!   (thesis 2.1.2, adaptive priority), at most `2 x robots` times.
 //! - Beyond the thesis: if every order fails, the rounds repeat with robots not yet planned
@@ -37,12 +37,16 @@ use reservation::Reservations;
 use search::{Failure, Obstacles, Query, Scratch, NO_NODE, STEP_COST};
 
 /// How long robots not yet planned block their current node, tried in turn: the thesis's
-/// k = 0 and 1 first (2.2.2.2), then longer, so that robots planned earlier wait for a later
-/// robot to leave a corridor instead of walling it in.
-const DEADLOCK_WINDOWS: [u32; 4] = [2, 4, 8, 16];
+/// k = 0 and 1 first (2.2.2.2), then 8 layers, then for good. Longer windows make robots planned
+/// earlier wait for, or drive round, a robot that is still parked, instead of boxing it in.
+const DEADLOCK_WINDOWS: [u32; 3] = [2, 8, u32::MAX];
 
-/// Bound on one robot's search, so that a blocked robot costs bounded time (about 0.1 s).
-const MAX_EXPANSIONS: u32 = 2_000_000;
+/// Bound on one robot's search (a few tens of milliseconds), so a walled-in robot costs little.
+const MAX_SEARCH_EXPANSIONS: u32 = 100_000;
+/// Bound on one whole replan, every order and window included (well under a second).
+const MAX_PLAN_EXPANSIONS: u64 = 4_000_000;
+/// Adaptive-priority raises per deadlock window, at most.
+const MAX_RAISES_PER_WINDOW: usize = 4;
 
 /// One robot's state and remaining goals at replan time.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,7 +63,7 @@ pub struct RobotRequest {
 }
 
 /// Everything a replan needs besides the map.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlanRequest {
     pub robots: Vec<RobotRequest>,
     /// Per node (map order): probability of a communication fault; empty means none anywhere.
@@ -68,6 +72,11 @@ pub struct PlanRequest {
     pub fault_cost: f64,
     /// Nodes of locked fault areas.
     pub locked: Vec<NodeIdx>,
+    /// Weight on the heuristic: 1.0 is plain A*, optimal for each robot given the robots before
+    /// it, as the thesis's TEA*. Above 1 the search is greedier and each path at most that factor
+    /// costlier than its optimum: for large fleets, where waits make plain A* expand every
+    /// detour that fits in a wait.
+    pub heuristic_weight: f64,
 }
 
 impl PlanRequest {
@@ -100,6 +109,7 @@ impl PlanRequest {
             fault_probability: Vec::new(),
             fault_cost: mission.planner.fault_cost,
             locked: Vec::new(),
+            heuristic_weight: 1.0,
         }
     }
 }
@@ -145,8 +155,12 @@ pub enum PlanError {
         from: NodeId,
         goal: NodeId,
     },
-    #[error("robot {robot}: no conflict-free path within {horizon} steps, even planned first (other robots block it)")]
+    #[error("robot {robot}: no conflict-free path within {horizon} steps, in any priority order tried (other robots block it)")]
     NoConflictFreePath { robot: RobotId, horizon: u32 },
+    #[error("robot {robot}: a goal is held for good by a robot that rests there first, in every order tried")]
+    GoalHeld { robot: RobotId },
+    #[error("robot {robot}: no path found within the planner's search budget (a crowded or walled-in floor)")]
+    SearchBudget { robot: RobotId },
     #[error("too many robots for one plan ({0}; at most 65534)")]
     TooManyRobots(usize),
 }
@@ -160,6 +174,7 @@ struct Attempt<'a> {
     horizon: u32,
     /// Robots not yet planned block their node for layers `k < window`.
     window: u32,
+    weight_milli: u32,
 }
 
 /// The planner for one map: its move table, cached heuristic tables and reusable buffers.
@@ -210,7 +225,6 @@ impl Planner {
     /// Plans every robot of the request (thesis TEA*, with adaptive priority).
     pub fn plan(&mut self, request: &PlanRequest) -> Result<FleetPlan, PlanError> {
         self.validate(request)?;
-        let nodes = self.nodes();
         self.locked.fill(false);
         for n in &request.locked {
             self.locked[n.index()] = true;
@@ -273,12 +287,21 @@ impl Planner {
             }
             longest_chain = longest_chain.max(u32::from(first) + chain_bounds[i][0]);
         }
+        let weight = if request.heuristic_weight.is_finite() {
+            request.heuristic_weight.clamp(1.0, 10.0)
+        } else {
+            1.0
+        };
+        let weight_milli = (weight * 1000.0).round() as u32;
         let initial_order = active;
         let mut expansions = 0u64;
         let mut priority_raises = 0;
         let mut last_failure = None;
         for window in DEADLOCK_WINDOWS {
-            let horizon = longest_chain + nodes as u32 + 4 * initial_order.len() as u32 + window;
+            if expansions >= MAX_PLAN_EXPANSIONS {
+                break;
+            }
+            let horizon = 2 * longest_chain + 4 * initial_order.len() as u32 + 16 + window.min(16);
             let mut order = initial_order.clone();
             let mut raises = 0;
             loop {
@@ -289,6 +312,7 @@ impl Planner {
                     chain_bounds: &chain_bounds,
                     horizon,
                     window,
+                    weight_milli,
                 };
                 match self.attempt(&ctx, &mut expansions) {
                     Ok(mut paths) => {
@@ -320,7 +344,10 @@ impl Planner {
                     }
                     Err((slot, failure)) => {
                         last_failure = Some((order[slot], failure, horizon));
-                        if slot == 0 || raises >= 2 * order.len() {
+                        if slot == 0
+                            || raises >= (2 * order.len()).min(MAX_RAISES_PER_WINDOW)
+                            || expansions >= MAX_PLAN_EXPANSIONS
+                        {
                             break;
                         }
                         // Adaptive priority (thesis 2.1.2): plan the blocked robot first.
@@ -350,9 +377,8 @@ impl Planner {
         for &i in ctx.order {
             self.pending_starts[robots[i].node.index()] += 1;
         }
-        for (slot, &i) in ctx.finished.iter().enumerate() {
-            self.reservations
-                .hold(robots[i].node.index(), 0, (ctx.order.len() + slot) as u16);
+        for &i in ctx.finished {
+            self.reservations.hold(robots[i].node.index(), 0);
         }
         let mut paths: Vec<Option<Vec<(u32, Heading)>>> = vec![None; robots.len()];
         for (slot, &i) in ctx.order.iter().enumerate() {
@@ -375,7 +401,9 @@ impl Planner {
                 chain: &ctx.chain_bounds[i],
                 ignore_faults: robot.ignore_faults,
                 horizon: ctx.horizon,
-                max_expansions: MAX_EXPANSIONS,
+                weight_milli: ctx.weight_milli,
+                max_expansions: MAX_SEARCH_EXPANSIONS
+                    .min(MAX_PLAN_EXPANSIONS.saturating_sub(*expansions) as u32),
             };
             let obstacles = Obstacles {
                 reservations: &self.reservations,
@@ -384,17 +412,17 @@ impl Planner {
                 locked: &self.locked,
                 fault_extra: &self.fault_extra,
             };
-            let found = self
+            let result = self
                 .scratch
-                .search(nodes, &self.move_target, &query, &obstacles)
-                .map_err(|f| (slot, f))?;
-            *expansions += u64::from(found.expansions);
+                .search(nodes, &self.move_target, &query, &obstacles);
+            *expansions += u64::from(self.scratch.expansions);
+            let found = result.map_err(|f| (slot, f))?;
             let last = found.states.len() as u32 - 1;
             for (k, &(n, _)) in found.states.iter().enumerate() {
                 self.reservations.reserve(n as usize, k as u32, slot as u16);
             }
             self.reservations
-                .hold(found.states[last as usize].0 as usize, last, slot as u16);
+                .hold(found.states[last as usize].0 as usize, last);
             paths[i] = Some(found.states);
         }
         Ok(paths)
@@ -461,12 +489,14 @@ impl Planner {
             }
         }
         match failure {
+            Failure::GoalHeld => PlanError::GoalHeld { robot: robot.id },
             Failure::Unreachable => PlanError::Unreachable {
                 robot: robot.id,
                 from,
                 goal: self.node_ids[robot.goals[0].index()],
             },
-            Failure::Horizon | Failure::Expansions => PlanError::NoConflictFreePath {
+            Failure::Expansions => PlanError::SearchBudget { robot: robot.id },
+            Failure::Horizon => PlanError::NoConflictFreePath {
                 robot: robot.id,
                 horizon,
             },

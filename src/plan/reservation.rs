@@ -1,6 +1,7 @@
 //! The reservation table of prioritised TEA*: which robot holds each node at each time layer.
 //! Earlier-planned paths become moving obstacles for the robots after them (thesis 2.2.2.2). It
-//! is a dense `layers x nodes` array, so a query is one load and a reset one `fill`.
+//! is a dense `layers x nodes` array, so a query is one or two loads; a robot holding its final
+//! node is one number per node, not a run of cells; and a reset clears only the cells written.
 
 /// No robot holds the node.
 const FREE: u16 = 0;
@@ -10,8 +11,12 @@ pub struct Reservations {
     layers: usize,
     /// `owner[k * nodes + n]`: 1 + the planning slot of the robot at node n at layer k.
     owner: Vec<u16>,
+    /// Indices of `owner` written since the last reset.
+    written: Vec<u32>,
     /// Per node: the first layer from which no robot ever holds it again (0: never held).
     free_from: Vec<u32>,
+    /// Per node: the layer from which a robot holds it to the horizon (`u32::MAX`: nobody).
+    held_from: Vec<u32>,
 }
 
 impl Reservations {
@@ -20,19 +25,27 @@ impl Reservations {
             nodes,
             layers: 0,
             owner: Vec::new(),
+            written: Vec::new(),
             free_from: vec![0; nodes],
+            held_from: vec![u32::MAX; nodes],
         }
     }
 
     /// Clears the table for layers `0..=horizon`.
     pub fn reset(&mut self, horizon: u32) {
+        for &i in &self.written {
+            self.owner[i as usize] = FREE;
+        }
+        self.written.clear();
         self.layers = horizon as usize + 1;
-        self.owner.clear();
-        self.owner.resize(self.layers * self.nodes, FREE);
+        if self.owner.len() < self.layers * self.nodes {
+            self.owner.resize(self.layers * self.nodes, FREE);
+        }
         self.free_from.fill(0);
+        self.held_from.fill(u32::MAX);
     }
 
-    /// The planning slot (0-based) holding node `n` at layer `k`, if any.
+    /// The planning slot (0-based) moving through node `n` at layer `k`, if any (holds aside).
     #[cfg(test)]
     pub fn owner(&self, n: usize, k: u32) -> Option<u16> {
         let o = self.owner[k as usize * self.nodes + n];
@@ -41,7 +54,7 @@ impl Reservations {
 
     #[inline]
     pub fn is_free(&self, n: usize, k: u32) -> bool {
-        self.owner[k as usize * self.nodes + n] == FREE
+        self.owner[k as usize * self.nodes + n] == FREE && k < self.held_from[n]
     }
 
     /// Whether moving from `from` to `to` between layers k and k+1 swaps places with a robot
@@ -58,18 +71,25 @@ impl Reservations {
         self.free_from[n]
     }
 
+    /// The layer from which some robot holds node `n` for good, if one does.
+    #[inline]
+    pub fn held_from(&self, n: usize) -> Option<u32> {
+        let h = self.held_from[n];
+        (h != u32::MAX).then_some(h)
+    }
+
     /// Reserves node `n` at layer `k` for `slot`.
     pub fn reserve(&mut self, n: usize, k: u32, slot: u16) {
-        self.owner[k as usize * self.nodes + n] = slot + 1;
+        let i = k as usize * self.nodes + n;
+        self.owner[i] = slot + 1;
+        self.written.push(i as u32);
         self.free_from[n] = self.free_from[n].max(k + 1);
     }
 
-    /// Reserves node `n` for `slot` from layer `from` to the horizon: a robot holds its final node.
-    pub fn hold(&mut self, n: usize, from: u32, slot: u16) {
-        for k in from..self.layers as u32 {
-            self.owner[k as usize * self.nodes + n] = slot + 1;
-        }
+    /// Holds node `n` from layer `from` to the horizon: a robot rests on its final node.
+    pub fn hold(&mut self, n: usize, from: u32) {
         self.free_from[n] = self.layers as u32;
+        self.held_from[n] = self.held_from[n].min(from);
     }
 }
 
@@ -89,11 +109,13 @@ mod tests {
         assert!(r.is_swap(1, 0, 0));
         assert!(!r.is_swap(2, 0, 0));
         assert_eq!(r.free_from(1), 2);
-        r.hold(2, 3, 1);
-        assert_eq!(r.owner(2, 5), Some(1));
+        r.hold(2, 3);
+        assert!(!r.is_free(2, 5) && !r.is_free(2, 3) && r.is_free(2, 2));
         assert_eq!(r.free_from(2), 6);
-        r.reset(5);
-        assert!(r.is_free(0, 0));
+        assert_eq!(r.held_from(2), Some(3));
+        assert_eq!(r.held_from(1), None);
+        r.reset(7);
+        assert!(r.is_free(0, 0) && r.is_free(1, 1) && r.is_free(2, 7));
         assert_eq!(r.free_from(2), 0);
     }
 }

@@ -16,6 +16,7 @@
 use super::heuristic::UNREACHABLE;
 use super::reservation::Reservations;
 use crate::geometry::Heading;
+use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -27,12 +28,17 @@ const NO_PARENT: u32 = u32::MAX;
 /// Rotations in push order: +90, -90, +45, -45 degrees (counter-clockwise positive).
 const TURNS: [usize; 4] = [2, 6, 1, 7];
 
-#[derive(Clone, Copy, Default)]
-struct Slot {
-    stamp: u32,
-    closed: bool,
+/// One reached search state. The states a search touches are few (thousands) next to the
+/// space-time it could touch (millions), so they live in a compact arena behind a hash index:
+/// every lookup stays in cache.
+#[derive(Clone, Copy)]
+struct Record {
+    /// `(k << 32) | (goal index * nodes + node) * 8 + heading`.
+    state: u64,
     g: u32,
+    /// Index of the parent record, `NO_PARENT` for the start.
     parent: u32,
+    closed: bool,
 }
 
 #[derive(PartialEq, Eq)]
@@ -40,7 +46,7 @@ struct Open {
     f: u32,
     g: u32,
     seq: u32,
-    state: u32,
+    record: u32,
 }
 
 impl Ord for Open {
@@ -60,13 +66,18 @@ impl PartialOrd for Open {
     }
 }
 
-/// Buffers reused across searches so that a search allocates only when it reaches deeper time
-/// layers than any search before it.
+/// Buffers reused across searches so that a search allocates only when it touches more states
+/// than any search before it.
 #[derive(Default)]
 pub struct Scratch {
-    slots: Vec<Slot>,
-    stamp: u32,
+    records: Vec<Record>,
+    index: FxHashMap<u64, u32>,
     open: BinaryHeap<Open>,
+    /// States expanded by the last search, found or not.
+    pub expansions: u32,
+    /// Per node: the walled breadth-first distance from the start (see `walled_off`).
+    distance: Vec<u32>,
+    queue: std::collections::VecDeque<u32>,
 }
 
 /// What the other robots and the fault map make of the floor for this search.
@@ -96,10 +107,14 @@ pub struct Query<'a> {
     pub ignore_faults: bool,
     pub horizon: u32,
     pub max_expansions: u32,
+    /// f = g + weight x h, in thousandths; 1000 is plain (optimal) A*.
+    pub weight_milli: u32,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Failure {
+    /// A goal is held for good by a robot planned earlier before this robot can get there.
+    GoalHeld,
     /// No sequence of moves reaches the goals at all.
     Unreachable,
     /// Every state up to the horizon was tried.
@@ -111,7 +126,6 @@ pub enum Failure {
 pub struct Found {
     /// (node, heading) at k = 0, 1, ..., arrival at the rest station.
     pub states: Vec<(u32, Heading)>,
-    pub expansions: u32,
 }
 
 impl Scratch {
@@ -123,9 +137,8 @@ impl Scratch {
         obs: &Obstacles,
     ) -> Result<Found, Failure> {
         let goal_count = q.goals.len();
-        let layer = goal_count * nodes * Heading::COUNT;
-        let index = |k: u32, gi: usize, n: u32, h: usize| {
-            ((k as usize * goal_count + gi) * nodes + n as usize) * Heading::COUNT + h
+        let pack = |k: u32, gi: usize, n: u32, h: usize| {
+            (u64::from(k) << 32) | (((gi * nodes + n as usize) * Heading::COUNT + h) as u64)
         };
         let last = goal_count - 1;
         let advance = |mut gi: usize, n: u32| {
@@ -134,36 +147,58 @@ impl Scratch {
             }
             gi
         };
-        let heuristic = |gi: usize, n: u32, h: usize| {
+        // The robot cannot finish before its rest node is free for good, so the heuristic is the
+        // larger of the time-free distance and the wait for that node. Both are consistent, so
+        // their maximum is; without the second term a robot that must wait for its rest node
+        // would make A* expand every detour that fits in the wait.
+        let rest_free_from = obs.reservations.free_from(q.goals[last] as usize);
+        let heuristic = |gi: usize, n: u32, h: usize, k: u32| {
             let d = q.tables[gi][n as usize * Heading::COUNT + h];
-            (d != UNREACHABLE).then(|| (u32::from(d) + q.chain[gi]) * STEP_COST)
+            (d != UNREACHABLE).then(|| {
+                (u32::from(d) + q.chain[gi]).max(rest_free_from.saturating_sub(k)) * STEP_COST
+            })
         };
 
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.slots.fill(Slot::default());
-            self.stamp = 1;
-        }
+        self.records.clear();
+        self.index.clear();
         self.open.clear();
+        self.expansions = 0;
         let mut seq = 0u32;
 
         let gi0 = advance(0, q.start_node);
-        let Some(h0) = heuristic(gi0, q.start_node, q.start_heading.index()) else {
+        let Some(h0) = heuristic(gi0, q.start_node, q.start_heading.index(), 0) else {
             return Err(Failure::Unreachable);
         };
-        let s0 = index(0, gi0, q.start_node, q.start_heading.index());
-        self.ensure(s0, layer);
-        self.slots[s0] = Slot {
-            stamp: self.stamp,
-            closed: false,
+        // A goal held for good from layer t can only be visited before t (never, for the rest
+        // station): fail at once instead of searching the whole space-time for it.
+        let first_steps = u32::from(
+            q.tables[gi0][q.start_node as usize * Heading::COUNT + q.start_heading.index()],
+        );
+        for gi in gi0..goal_count {
+            let Some(held) = obs.reservations.held_from(q.goals[gi] as usize) else {
+                continue;
+            };
+            let earliest = first_steps + q.chain[gi0] - q.chain[gi];
+            if gi == last || earliest >= held {
+                return Err(Failure::GoalHeld);
+            }
+        }
+        if self.walled_off(nodes, move_target, q, obs) {
+            return Err(Failure::GoalHeld);
+        }
+        let s0 = pack(0, gi0, q.start_node, q.start_heading.index());
+        self.records.push(Record {
+            state: s0,
             g: 0,
             parent: NO_PARENT,
-        };
+            closed: false,
+        });
+        self.index.insert(s0, 0);
         self.open.push(Open {
             f: h0,
             g: 0,
             seq,
-            state: s0 as u32,
+            record: 0,
         });
 
         let free = |n: u32, k: u32| {
@@ -171,25 +206,26 @@ impl Scratch {
                 && (k >= obs.pending_window || obs.pending_starts[n as usize] == 0)
         };
         let mut expansions = 0u32;
-        while let Some(Open { g, state, .. }) = self.open.pop() {
-            let s = state as usize;
-            let slot = self.slots[s];
-            if slot.closed || slot.g != g {
+        while let Some(Open { g, record, .. }) = self.open.pop() {
+            let rec = self.records[record as usize];
+            if rec.closed || rec.g != g {
                 continue;
             }
-            self.slots[s].closed = true;
+            self.records[record as usize].closed = true;
+            let s = (rec.state & 0xFFFF_FFFF) as usize;
+            let k = (rec.state >> 32) as u32;
             let h = s % Heading::COUNT;
             let n = ((s / Heading::COUNT) % nodes) as u32;
-            let gi = (s / (Heading::COUNT * nodes)) % goal_count;
-            let k = (s / layer) as u32;
-            if gi == last && n == q.goals[last] && k >= obs.reservations.free_from(n as usize) {
+            let gi = s / (Heading::COUNT * nodes);
+            if gi == last && n == q.goals[last] && k >= rest_free_from {
+                self.expansions = expansions;
                 return Ok(Found {
-                    states: self.reconstruct(s, nodes),
-                    expansions,
+                    states: self.reconstruct(record, nodes),
                 });
             }
             expansions += 1;
             if expansions > q.max_expansions {
+                self.expansions = expansions;
                 return Err(Failure::Expansions);
             }
             if k >= q.horizon {
@@ -197,28 +233,39 @@ impl Scratch {
             }
             let k1 = k + 1;
             let mut push = |scratch: &mut Scratch, gi: usize, n: u32, h: usize, cost: u32| {
-                let Some(hv) = heuristic(gi, n, h) else {
+                let Some(hv) = heuristic(gi, n, h, k1) else {
                     return;
                 };
-                let t = index(k1, gi, n, h);
-                scratch.ensure(t, layer);
-                let ng = g + cost;
-                let slot = &mut scratch.slots[t];
-                if slot.stamp == scratch.stamp && (slot.closed || slot.g <= ng) {
-                    return;
+                if k1 + hv / STEP_COST > q.horizon {
+                    return; // cannot reach the rest station within the horizon from here
                 }
-                *slot = Slot {
-                    stamp: scratch.stamp,
-                    closed: false,
-                    g: ng,
-                    parent: state,
-                };
+                let state = pack(k1, gi, n, h);
+                let ng = g + cost;
+                let next = scratch.records.len() as u32;
+                let target = *scratch.index.entry(state).or_insert(next);
+                if target == next {
+                    scratch.records.push(Record {
+                        state,
+                        g: ng,
+                        parent: record,
+                        closed: false,
+                    });
+                } else {
+                    let r = &mut scratch.records[target as usize];
+                    if r.closed || r.g <= ng {
+                        return;
+                    }
+                    r.g = ng;
+                    r.parent = record;
+                }
                 seq += 1;
                 scratch.open.push(Open {
-                    f: ng + hv,
+                    f: ng
+                        + (u64::from(hv) * u64::from(q.weight_milli) / 1000)
+                            .min(u64::from(u32::MAX / 2)) as u32,
                     g: ng,
                     seq,
-                    state: t as u32,
+                    record: target,
                 });
             };
             let m = move_target[n as usize * Heading::COUNT + h];
@@ -241,28 +288,61 @@ impl Scratch {
                 push(self, gi, n, h, STEP_COST);
             }
         }
+        self.expansions = expansions;
         Err(Failure::Horizon)
     }
 
-    fn ensure(&mut self, state: usize, layer: usize) {
-        if state >= self.slots.len() {
-            // Grow by whole layers, at least doubling, so deep searches resize rarely.
-            let layers = (state / layer + 1).max(self.slots.len() / layer.max(1) * 2);
-            self.slots.resize(layers * layer, Slot::default());
+    /// Whether robots resting for good (and locks) wall a goal off from the start. A node is a
+    /// wall when it is locked, or held for good from a layer no later than the earliest the
+    /// robot could reach it through non-wall nodes. Sound: the first wall a real path met would
+    /// have to be entered at or after that earliest layer, when it is already held.
+    fn walled_off(
+        &mut self,
+        nodes: usize,
+        move_target: &[u32],
+        q: &Query,
+        obs: &Obstacles,
+    ) -> bool {
+        self.distance.clear();
+        self.distance.resize(nodes, u32::MAX);
+        self.queue.clear();
+        self.distance[q.start_node as usize] = 0;
+        self.queue.push_back(q.start_node);
+        while let Some(u) = self.queue.pop_front() {
+            let next = self.distance[u as usize] + 1;
+            for &v in &move_target[u as usize * Heading::COUNT..(u as usize + 1) * Heading::COUNT] {
+                if v == NO_NODE || self.distance[v as usize] != u32::MAX {
+                    continue;
+                }
+                let locked = !q.ignore_faults && obs.locked[v as usize];
+                let held = obs
+                    .reservations
+                    .held_from(v as usize)
+                    .is_some_and(|h| h <= next);
+                if !locked && !held {
+                    self.distance[v as usize] = next;
+                    self.queue.push_back(v);
+                }
+            }
         }
+        q.goals
+            .iter()
+            .any(|&g| self.distance[g as usize] == u32::MAX)
     }
 
-    fn reconstruct(&self, mut s: usize, nodes: usize) -> Vec<(u32, Heading)> {
+    fn reconstruct(&self, mut record: u32, nodes: usize) -> Vec<(u32, Heading)> {
         let mut states = Vec::new();
         loop {
-            let h = s % Heading::COUNT;
-            let n = ((s / Heading::COUNT) % nodes) as u32;
-            states.push((n, Heading::wrapping(h)));
-            let parent = self.slots[s].parent;
-            if parent == NO_PARENT {
+            let rec = self.records[record as usize];
+            let s = (rec.state & 0xFFFF_FFFF) as usize;
+            states.push((
+                ((s / Heading::COUNT) % nodes) as u32,
+                Heading::wrapping(s % Heading::COUNT),
+            ));
+            if rec.parent == NO_PARENT {
                 break;
             }
-            s = parent as usize;
+            record = rec.parent;
         }
         states.reverse();
         states

@@ -66,6 +66,7 @@ fn request(robots: Vec<RobotRequest>) -> PlanRequest {
         fault_probability: Vec::new(),
         fault_cost: 10.0,
         locked: Vec::new(),
+        heuristic_weight: 1.0,
     }
 }
 
@@ -173,6 +174,12 @@ fn fault_cost_detours_only_when_it_outweighs_the_detour() {
     );
     req.fault_cost = 11.0; // 5.5 extra steps > 5: go round
     assert!(!nodes_of(&map, &planner.plan(&req).unwrap().robots[0]).contains(&2));
+    // A greedier search (weight 1.5) may accept up to 50% more cost and stays straight.
+    req.heuristic_weight = 1.5;
+    assert_eq!(
+        nodes_of(&map, &planner.plan(&req).unwrap().robots[0]),
+        [1, 2, 3]
+    );
 }
 
 #[test]
@@ -275,13 +282,10 @@ fn errors_name_the_robot_and_the_cause() {
         robot(&map, 1, 1, EAST, &[3]),
         robot(&map, 2, 4, EAST, &[3]),
     ]);
-    assert!(matches!(
-        planner.plan(&same_rest).unwrap_err(),
-        PlanError::NoConflictFreePath {
-            robot: RobotId(_),
-            ..
-        }
-    ));
+    assert_eq!(
+        planner.plan(&same_rest).unwrap_err().to_string(),
+        "robot R2: a goal is held for good by a robot that rests there first, in every order tried"
+    );
 }
 
 #[test]
