@@ -180,6 +180,7 @@ struct Attempt<'a> {
 /// The planner for one map: its move table, cached heuristic tables and reusable buffers.
 pub struct Planner {
     node_ids: Vec<NodeId>,
+    diagonal_links: bool,
     move_target: Vec<u32>,
     heuristics: Heuristics,
     scratch: Scratch,
@@ -200,8 +201,13 @@ impl Planner {
                 }
             }
         }
+        let diagonal_links = move_target
+            .iter()
+            .enumerate()
+            .any(|(s, &t)| t != NO_NODE && s % 2 == 1);
         Self {
             node_ids: map.nodes().iter().map(|n| n.id).collect(),
+            diagonal_links,
             heuristics: Heuristics::new(nodes, &move_target),
             move_target,
             scratch: Scratch::default(),
@@ -402,6 +408,7 @@ impl Planner {
                 ignore_faults: robot.ignore_faults,
                 horizon: ctx.horizon,
                 weight_milli: ctx.weight_milli,
+                diagonal_links: self.diagonal_links,
                 max_expansions: MAX_SEARCH_EXPANSIONS
                     .min(MAX_PLAN_EXPANSIONS.saturating_sub(*expansions) as u32),
             };

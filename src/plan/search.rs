@@ -109,6 +109,10 @@ pub struct Query<'a> {
     pub max_expansions: u32,
     /// f = g + weight x h, in thousandths; 1000 is plain (optimal) A*.
     pub weight_milli: u32,
+    /// Whether any link of the map is diagonal. If none is, a 45-degree turn from an axis
+    /// heading only leads to headings that cannot move, and two of them cost what one 90-degree
+    /// turn does, so the search skips them: half the rotation branching, the same plans.
+    pub diagonal_links: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -282,7 +286,12 @@ impl Scratch {
                 push(self, advance(gi, m), m, h, STEP_COST + extra);
             }
             if free(n, k1) {
-                for turn in TURNS {
+                let turns = if q.diagonal_links || h % 2 == 1 {
+                    &TURNS[..]
+                } else {
+                    &TURNS[..2]
+                };
+                for &turn in turns {
                     push(self, gi, n, (h + turn) % Heading::COUNT, STEP_COST);
                 }
                 push(self, gi, n, h, STEP_COST);
