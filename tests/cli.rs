@@ -129,6 +129,11 @@ fn text_plan_shows_steps_and_the_command_packet() {
         text.contains("   k  node      x      y heading  action"),
         "{text}"
     );
+    // Rows are aligned under the header: k, node, x, y, heading, action (station).
+    assert!(
+        text.contains("\n   0    34  1.580  0.040       6  start  (station 8)\n"),
+        "{text}"
+    );
     let packets: Vec<&str> = text
         .lines()
         .filter(|l| l.starts_with("packet: N"))

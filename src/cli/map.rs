@@ -13,15 +13,15 @@ pub fn decompose(input: &Path, output: &Path, link_m: f64) -> Result<()> {
         split_links(&map, link_m).with_context(|| format!("decomposing {}", input.display()))?;
     std::fs::write(output, write_map(&out))
         .with_context(|| format!("writing {}", output.display()))?;
-    println!(
-        "{}: {} nodes, {} links -> {}: {} nodes, {} links",
+    super::emit(&format!(
+        "{}: {} nodes, {} links -> {}: {} nodes, {} links\n",
         input.display(),
         map.node_count(),
         map.links().len(),
         output.display(),
         out.node_count(),
         out.links().len()
-    );
+    ))?;
     Ok(())
 }
 
@@ -33,8 +33,8 @@ pub fn check(input: &Path) -> Result<()> {
     let dead_ends = (0..map.node_count())
         .filter(|&i| map.degree(crate::map::NodeIdx(i as u32)) == 1)
         .count();
-    println!(
-        "{}: map `{}`, {} x {} m, {} nodes, {} links ({:.3}-{:.3} m), {} stations, {} dead ends",
+    super::emit(&format!(
+        "{}: map `{}`, {} x {} m, {} nodes, {} links ({:.3}-{:.3} m), {} stations, {} dead ends\n",
         input.display(),
         map.name,
         map.width_m,
@@ -45,6 +45,6 @@ pub fn check(input: &Path) -> Result<()> {
         longest,
         map.stations().len(),
         dead_ends
-    );
+    ))?;
     Ok(())
 }

@@ -51,9 +51,9 @@ pub fn run(mission_path: &Path, map_override: Option<&Path>, format: Format) -> 
                 planning_us,
                 robots: plan.robots.iter().map(|r| robot_report(&map, r)).collect(),
             };
-            println!("{}", serde_json::to_string_pretty(&report)?);
+            super::emit(&format!("{}\n", serde_json::to_string_pretty(&report)?))?;
         }
-        Format::Text => print!("{}", text_report(&mission.name, &map, &plan, planning_us)),
+        Format::Text => super::emit(&text_report(&mission.name, &map, &plan, planning_us))?,
     }
     Ok(())
 }
@@ -145,11 +145,11 @@ fn text_report(name: &str, map: &Map, plan: &FleetPlan, planning_us: u64) -> Str
             let _ = writeln!(
                 out,
                 "{:>4} {:>5} {:>6.3} {:>6.3} {:>7}  {}{}",
-                s.k,
-                map.id(s.node),
+                s.k.0,
+                map.id(s.node).0,
                 p.x_m,
                 p.y_m,
-                s.heading,
+                s.heading.compass(),
                 s.action.name(),
                 station
             );
