@@ -17,7 +17,6 @@ use super::heuristic::UNREACHABLE;
 use super::reservation::Reservations;
 use crate::geometry::Heading;
 use rustc_hash::FxHashMap;
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// The cost of one plan step, in thousandths.
@@ -41,28 +40,26 @@ struct Record {
     closed: bool,
 }
 
-#[derive(PartialEq, Eq)]
-struct Open {
-    f: u32,
-    g: u32,
-    seq: u32,
-    record: u32,
-}
+/// An open-list entry packed into one integer, so that the heap compares with one instruction:
+/// the greatest key pops first, which is the lowest f, then the highest g, then the earliest
+/// push (thesis-independent tie-breaking, documented at the top of this file).
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Open(u128);
 
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // BinaryHeap pops the greatest: lowest f, then highest g, then earliest push.
-        other
-            .f
-            .cmp(&self.f)
-            .then(self.g.cmp(&other.g))
-            .then(other.seq.cmp(&self.seq))
+impl Open {
+    fn new(f: u32, g: u32, seq: u32, record: u32) -> Self {
+        let key = (u128::from(u32::MAX - f) << 96)
+            | (u128::from(g) << 64)
+            | (u128::from(u32::MAX - seq) << 32);
+        Self(key | u128::from(record))
     }
-}
 
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
+    fn g(self) -> u32 {
+        (self.0 >> 64) as u32
+    }
+
+    fn record(self) -> u32 {
+        self.0 as u32
     }
 }
 
@@ -198,19 +195,15 @@ impl Scratch {
             closed: false,
         });
         self.index.insert(s0, 0);
-        self.open.push(Open {
-            f: h0,
-            g: 0,
-            seq,
-            record: 0,
-        });
+        self.open.push(Open::new(h0, 0, seq, 0));
 
         let free = |n: u32, k: u32| {
             obs.reservations.is_free(n as usize, k)
                 && (k >= obs.pending_window || obs.pending_starts[n as usize] == 0)
         };
         let mut expansions = 0u32;
-        while let Some(Open { g, record, .. }) = self.open.pop() {
+        while let Some(open) = self.open.pop() {
+            let (g, record) = (open.g(), open.record());
             let rec = self.records[record as usize];
             if rec.closed || rec.g != g {
                 continue;
@@ -263,14 +256,11 @@ impl Scratch {
                     r.parent = record;
                 }
                 seq += 1;
-                scratch.open.push(Open {
-                    f: ng
-                        + (u64::from(hv) * u64::from(q.weight_milli) / 1000)
-                            .min(u64::from(u32::MAX / 2)) as u32,
-                    g: ng,
-                    seq,
-                    record: target,
-                });
+                let weighted = (u64::from(hv) * u64::from(q.weight_milli) / 1000)
+                    .min(u64::from(u32::MAX / 2)) as u32;
+                scratch
+                    .open
+                    .push(Open::new(ng.saturating_add(weighted), ng, seq, target));
             };
             let m = move_target[n as usize * Heading::COUNT + h];
             if m != NO_NODE
