@@ -4,7 +4,7 @@
      10 stations, links between 15.6 cm and 25.15 cm. Frame: origin top-left, X right, Y down, m.
      Reconstructed: the thesis figures survive only as garbled text, so node placement follows
      the label order of Fig. 5.6, the node/station statements of Ch. 4-5 and the Table 3.1 X
-     coordinates of the y~0.2 row; see /tmp/thesis_data.md of the session that built it. -->
+     coordinates of the y~0.2 row; see docs/thesis-notes.md. -->
 <map name="shopfloor" width_m="1.73" height_m="1.23">
   <node id="1" x="1.33" y="1.21"/>
   <node id="2" x="0.94" y="0.61"/>

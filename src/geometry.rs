@@ -6,11 +6,10 @@
 //! thesis's D field (3.4.2, Fig. 3.11): 0 is -90 degrees (moving toward +Y), then
 //! counter-clockwise in 45-degree steps.
 
-use serde::Serialize;
 use std::fmt;
 
 /// A position in the map frame, in metres.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point {
     pub x_m: f64,
     pub y_m: f64,
@@ -27,8 +26,7 @@ impl Point {
 }
 
 /// One of the eight compass directions of thesis Fig. 3.11, as the integer D (0-7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Heading(u8);
 
 impl Heading {
@@ -54,7 +52,8 @@ impl Heading {
 
     /// Thesis-table degrees to D. Only multiples of 45 degrees are headings the planner can hold.
     pub fn from_degrees(degrees: f64) -> Option<Self> {
-        if !degrees.is_finite() {
+        // Beyond a few turns a value is a typo, not a heading (and 1e300 would saturate below).
+        if !degrees.is_finite() || degrees.abs() > 3600.0 {
             return None;
         }
         let eighths = (degrees + 90.0) / 45.0;
@@ -78,6 +77,11 @@ impl Heading {
     /// The angle in radians in the thesis convention (counter-clockwise on the map, 0 = +X).
     pub fn to_radians(self) -> f64 {
         self.to_degrees().to_radians()
+    }
+
+    /// The direction from `from` to `to` on the map, rounded to the nearest 45 degrees.
+    pub fn between(from: Point, to: Point) -> Self {
+        Self::of_displacement(to.x_m - from.x_m, to.y_m - from.y_m)
     }
 
     /// The direction of a map-frame displacement, rounded to the nearest 45 degrees.
@@ -111,6 +115,22 @@ impl fmt::Display for Heading {
     }
 }
 
+/// `value` with at most `places` decimals and no trailing zeros (0.65, not 0.650), as the thesis
+/// writes coordinates; shared by every text format that carries metres.
+pub fn format_decimal(value: f64, places: usize) -> String {
+    let s = format!("{value:.places$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -127,7 +147,17 @@ mod tests {
         assert_eq!(Heading::from_degrees(45.0), Heading::new(3));
         assert_eq!(Heading::from_degrees(30.0), None);
         assert_eq!(Heading::from_degrees(f64::NAN), None);
+        assert_eq!(Heading::from_degrees(1e300), None);
         assert_eq!(Heading::new(8), None);
+    }
+
+    #[test]
+    fn decimals_drop_trailing_zeros() {
+        assert_eq!(format_decimal(0.65, 3), "0.65");
+        assert_eq!(format_decimal(0.2, 3), "0.2");
+        assert_eq!(format_decimal(2.0, 3), "2");
+        assert_eq!(format_decimal(-0.0001, 3), "0");
+        assert_eq!(format_decimal(1.23456789, 6), "1.234568");
     }
 
     #[test]

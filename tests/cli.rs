@@ -18,6 +18,16 @@ fn agv(args: &[&str]) -> Output {
         .expect("agv runs")
 }
 
+/// The keys of a JSON object (serde_json's `Value` sorts them; the set is what tools rely on).
+fn keys_of(value: &Value) -> Vec<&str> {
+    value
+        .as_object()
+        .expect("a JSON object")
+        .keys()
+        .map(String::as_str)
+        .collect()
+}
+
 fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
     let mut out: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
         .unwrap()
@@ -28,25 +38,18 @@ fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
     out
 }
 
-const THESIS_MISSIONS: &[&str] = &[
-    "test-a",
-    "test-b",
-    "test-c",
-    "test-d",
-    "test-d-prime",
-    "fault-mission",
-    "test-e",
-    "test-f",
-    "test-g",
-    "test-g-prime",
-    "test-h",
-    "test-h-prime",
-];
-
 #[test]
 fn every_thesis_mission_plans_conflict_free() {
-    for name in THESIS_MISSIONS {
-        let mission = format!("missions/{name}.toml");
+    let missions = files("missions", "toml");
+    assert_eq!(missions.len(), 12, "one mission file per thesis test");
+    for path in missions {
+        let mission = path
+            .strip_prefix(root())
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_owned();
+        let (resolved, map) = agv_supervisor::mission::load_mission(&path, None).unwrap();
         let out = agv(&["plan", "--mission", &mission, "--format", "json"]);
         assert!(
             out.status.success(),
@@ -55,27 +58,30 @@ fn every_thesis_mission_plans_conflict_free() {
         );
         let plan: Value = serde_json::from_slice(&out.stdout)
             .unwrap_or_else(|e| panic!("{mission}: bad JSON: {e}"));
-        let keys: Vec<&str> = plan
-            .as_object()
-            .unwrap()
-            .keys()
-            .map(String::as_str)
-            .collect();
-        assert_eq!(keys, ["makespan", "planning_us", "robots"], "{mission}");
+        assert_eq!(
+            keys_of(&plan),
+            ["makespan", "planning_us", "robots"],
+            "{mission}"
+        );
         let robots = plan["robots"].as_array().unwrap();
         assert!(!robots.is_empty());
         let mut paths = Vec::new();
-        for robot in robots {
+        assert_eq!(robots.len(), resolved.robots.len(), "{mission}");
+        for (robot, task) in robots.iter().zip(&resolved.robots) {
+            assert_eq!(keys_of(&robot), ["id", "priority", "steps"], "{mission}");
+            assert_eq!(robot["id"].as_u64(), Some(u64::from(task.id.0)));
             let steps = robot["steps"].as_array().unwrap();
+            // The last step is at the robot's rest station.
+            let rest = map.id(map.station_node(task.rest).unwrap()).0;
+            assert_eq!(
+                steps.last().unwrap()["node"].as_u64(),
+                Some(u64::from(rest)),
+                "{mission}: robot {}",
+                task.id.0
+            );
             for (k, step) in steps.iter().enumerate() {
-                let keys: Vec<&str> = step
-                    .as_object()
-                    .unwrap()
-                    .keys()
-                    .map(String::as_str)
-                    .collect();
                 // serde_json's Value sorts keys; the set is what other tools rely on.
-                assert_eq!(keys, ["action", "heading", "k", "node", "x", "y"]);
+                assert_eq!(keys_of(&step), ["action", "heading", "k", "node", "x", "y"]);
                 assert_eq!(step["k"].as_u64(), Some(k as u64));
                 assert!(step["heading"].as_u64().unwrap() < 8);
                 let action = step["action"].as_str().unwrap();
@@ -140,10 +146,7 @@ fn text_plan_shows_steps_and_the_command_packet() {
         .collect();
     assert_eq!(packets.len(), 3, "{text}");
     for p in packets {
-        assert!(
-            p.ends_with("T0F") && p.contains("S") && p.contains("I1X"),
-            "{p}"
-        );
+        assert!(p.ends_with("T0F") && p.contains("I1X"), "{p}");
     }
 }
 

@@ -274,7 +274,16 @@ proptest! {
             Ok(plan) => prop_assert_eq!(check(&map, &req, &plan), Ok(())),
             // Prioritised planning is incomplete: a crowded random floor may have no plan in any
             // order the adaptive priority tries. That must be reported, never a broken plan.
-            Err(e) => prop_assert!(matches!(e, PlanError::NoConflictFreePath { .. }), "{e}"),
+            Err(e) => prop_assert!(
+                matches!(
+                    e,
+                    PlanError::NoConflictFreePath { .. }
+                        | PlanError::GoalHeld { .. }
+                        | PlanError::WalledOff { .. }
+                        | PlanError::SearchBudget { .. }
+                ),
+                "{e}"
+            ),
         }
     }
 

@@ -27,22 +27,24 @@ pub fn decompose(input: &Path, output: &Path, link_m: f64) -> Result<()> {
 
 pub fn check(input: &Path) -> Result<()> {
     let map = read_map(input)?;
-    let lengths = map.links().iter().map(|l| l.length_m);
-    let shortest = lengths.clone().fold(f64::INFINITY, f64::min);
-    let longest = lengths.fold(0.0, f64::max);
+    let shortest = map.links().iter().map(|l| l.length_m).reduce(f64::min);
+    let longest = map.links().iter().map(|l| l.length_m).reduce(f64::max);
+    let lengths = match (shortest, longest) {
+        (Some(s), Some(l)) => format!("{s:.3}-{l:.3} m"),
+        _ => "none".to_owned(),
+    };
     let dead_ends = (0..map.node_count())
         .filter(|&i| map.degree(crate::map::NodeIdx(i as u32)) == 1)
         .count();
     super::emit(&format!(
-        "{}: map `{}`, {} x {} m, {} nodes, {} links ({:.3}-{:.3} m), {} stations, {} dead ends\n",
+        "{}: map `{}`, {} x {} m, {} nodes, {} links ({}), {} stations, {} dead ends\n",
         input.display(),
         map.name,
         map.width_m,
         map.height_m,
         map.node_count(),
         map.links().len(),
-        shortest,
-        longest,
+        lengths,
         map.stations().len(),
         dead_ends
     ))?;

@@ -4,18 +4,47 @@
 
 use super::graph::{GraphError, Map, MapBuilder, NodeId};
 
+/// Targets below a centimetre are typos (the thesis floor uses 15 cm for 11 cm robots).
+pub const MIN_TARGET_LINK_M: f64 = 0.01;
+/// A bound on the nodes one decomposition may add, so a typo cannot make it run for ever.
+pub const MAX_NEW_NODES: usize = 100_000;
+
+#[derive(Debug, thiserror::Error)]
+pub enum DecomposeError {
+    #[error("target link length {0} m is below the {MIN_TARGET_LINK_M} m minimum")]
+    TargetTooShort(f64),
+    #[error("decomposition would add about {0} nodes, more than the {MAX_NEW_NODES} allowed")]
+    TooManyNodes(u64),
+    #[error("node ids run out above 4294967295")]
+    IdsExhausted,
+    #[error(transparent)]
+    Graph(#[from] GraphError),
+}
+
 /// Splits every link longer than `2 x target_link_m` into `round(length / target)` equal parts.
 /// New nodes take ids above the map's largest, in link order, so the output is deterministic.
-pub fn decompose(map: &Map, target_link_m: f64) -> Result<Map, GraphError> {
+pub fn decompose(map: &Map, target_link_m: f64) -> Result<Map, DecomposeError> {
+    if !(MIN_TARGET_LINK_M..=f64::MAX).contains(&target_link_m) {
+        return Err(DecomposeError::TargetTooShort(target_link_m));
+    }
+    let new_nodes: f64 = map
+        .links()
+        .iter()
+        .filter(|l| l.length_m > 2.0 * target_link_m)
+        .map(|l| (l.length_m / target_link_m).round())
+        .sum();
+    if new_nodes > MAX_NEW_NODES as f64 {
+        return Err(DecomposeError::TooManyNodes(new_nodes as u64));
+    }
     let mut builder = MapBuilder::new(map.name.clone(), map.width_m, map.height_m);
     for node in map.nodes() {
         builder.node(node.id, node.position)?;
     }
-    let mut next_id = map.nodes().iter().map(|n| n.id.0).max().unwrap_or(0) + 1;
+    let highest = map.nodes().iter().map(|n| n.id.0).max().unwrap_or(0);
+    let mut next_id = highest.checked_add(1).ok_or(DecomposeError::IdsExhausted)?;
     for link in map.links() {
         let (a, b) = (map.node(link.a), map.node(link.b));
-        let splits = target_link_m > 0.0 && link.length_m > 2.0 * target_link_m;
-        if !splits {
+        if link.length_m <= 2.0 * target_link_m {
             builder.link(a.id, b.id)?;
             continue;
         }
@@ -24,7 +53,7 @@ pub fn decompose(map: &Map, target_link_m: f64) -> Result<Map, GraphError> {
         for i in 1..parts {
             let t = f64::from(i) / f64::from(parts);
             let id = NodeId(next_id);
-            next_id += 1;
+            next_id = next_id.checked_add(1).ok_or(DecomposeError::IdsExhausted)?;
             let p = crate::geometry::Point::new(
                 a.position.x_m + t * (b.position.x_m - a.position.x_m),
                 a.position.y_m + t * (b.position.y_m - a.position.y_m),
@@ -38,7 +67,7 @@ pub fn decompose(map: &Map, target_link_m: f64) -> Result<Map, GraphError> {
     for (station, node) in map.stations() {
         builder.station(*station, map.id(*node))?;
     }
-    builder.build()
+    Ok(builder.build()?)
 }
 
 #[cfg(test)]
@@ -62,5 +91,35 @@ mod tests {
             assert!((link.length_m - 0.155).abs() < 1e-9, "{}", link.length_m);
         }
         assert_eq!(out.id(out.links()[1].b), NodeId(4));
+    }
+
+    #[test]
+    fn refuses_targets_that_would_never_finish_and_ids_that_overflow() {
+        let long = r#"<map name="d" width_m="1" height_m="1">
+  <node id="4294967295" x="0" y="0"/><node id="1" x="1000" y="0"/><link from="1" to="4294967295"/>
+</map>"#;
+        let map = parse_map(long, Path::new("d.xml")).unwrap();
+        assert!(matches!(
+            decompose(&map, 0.001),
+            Err(DecomposeError::TargetTooShort(_))
+        ));
+        assert!(matches!(
+            decompose(&map, 0.009),
+            Err(DecomposeError::TargetTooShort(_))
+        ));
+        assert!(matches!(
+            decompose(&map, 0.15),
+            Err(DecomposeError::IdsExhausted)
+        ));
+        assert!(matches!(
+            decompose(&map, f64::NAN),
+            Err(DecomposeError::TargetTooShort(_))
+        ));
+        let huge = long.replace(r#"x="1000""#, r#"x="100000""#);
+        let map = parse_map(&huge, Path::new("d.xml")).unwrap();
+        assert!(matches!(
+            decompose(&map, 0.5),
+            Err(DecomposeError::TooManyNodes(200_000))
+        ));
     }
 }

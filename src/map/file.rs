@@ -12,7 +12,7 @@
 //! and line, and writing a `Map` back.
 
 use super::graph::{GraphError, Map, MapBuilder, NodeId, StationId};
-use crate::geometry::Point;
+use crate::geometry::{format_decimal, Point};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -179,6 +179,9 @@ fn parse_metres(raw: &str) -> Option<f64> {
     raw.trim().parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
+/// Micrometre precision: enough that no two distinct nodes of a decomposed map collapse.
+const METRE_DECIMALS: usize = 6;
+
 /// Writes a map in the file layout, nodes and links in map order, stations by number.
 pub fn write_map(map: &Map) -> String {
     let mut out = String::new();
@@ -187,16 +190,16 @@ pub fn write_map(map: &Map) -> String {
         out,
         r#"<map name="{}" width_m="{}" height_m="{}">"#,
         escape(&map.name),
-        metres(map.width_m),
-        metres(map.height_m)
+        format_decimal(map.width_m, METRE_DECIMALS),
+        format_decimal(map.height_m, METRE_DECIMALS)
     );
     for node in map.nodes() {
         let _ = writeln!(
             out,
             r#"  <node id="{}" x="{}" y="{}"/>"#,
             node.id,
-            metres(node.position.x_m),
-            metres(node.position.y_m)
+            format_decimal(node.position.x_m, METRE_DECIMALS),
+            format_decimal(node.position.y_m, METRE_DECIMALS)
         );
     }
     for link in map.links() {
@@ -217,17 +220,6 @@ pub fn write_map(map: &Map) -> String {
     }
     out.push_str("</map>\n");
     out
-}
-
-/// Millimetre precision, trailing zeros dropped (0.2, not 0.200).
-fn metres(v: f64) -> String {
-    let s = format!("{v:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_owned()
-    } else {
-        s.to_owned()
-    }
 }
 
 fn escape(s: &str) -> String {
@@ -303,6 +295,20 @@ mod tests {
             error_of(&island),
             "test.xml:6: graph not connected: node 3 cannot be reached from node 1"
         );
+        let with_link = |link: &str| GOOD.replace("  <station", &format!("  {link}\n  <station"));
+        assert_eq!(
+            error_of(&with_link(r#"<link from="2" to="2"/>"#)),
+            "test.xml:5: link from node 2 to itself"
+        );
+        assert_eq!(
+            error_of(&with_link(r#"<link from="2" to="1"/>"#)),
+            "test.xml:5: duplicate link between nodes 2 and 1"
+        );
+        let twin = GOOD.replace(
+            r#"  <link"#,
+            "  <node id=\"2\" x=\"0.5\" y=\"0\"/>\n  <link",
+        );
+        assert_eq!(error_of(&twin), "test.xml:4: duplicate node id 2");
         let station = GOOD.replace(r#"node="2"/>"#, r#"node="5"/>"#);
         assert_eq!(
             error_of(&station),

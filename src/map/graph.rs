@@ -6,13 +6,11 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 /// A node id as written in the map file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct NodeId(pub u32);
 
 /// A station number as written in the map and mission files (1..N).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct StationId(pub u32);
 
 /// A dense index into `Map::nodes`.
@@ -76,6 +74,10 @@ pub enum GraphError {
     Empty,
     #[error("graph not connected: node {0} cannot be reached from node {1}")]
     NotConnected(NodeId, NodeId),
+    #[error(
+        "stations must be numbered 1..N without gaps: station {0} is missing (highest is {1})"
+    )]
+    StationNumbering(StationId, StationId),
 }
 
 /// Collects nodes, links and stations and validates them into a `Map`.
@@ -87,6 +89,8 @@ pub struct MapBuilder {
     nodes: Vec<Node>,
     index_of: BTreeMap<NodeId, NodeIdx>,
     links: Vec<Link>,
+    /// Per node: its neighbours so far, so that each link is checked in O(degree).
+    adjacent: Vec<Vec<NodeIdx>>,
     stations: BTreeMap<StationId, NodeIdx>,
 }
 
@@ -106,6 +110,7 @@ impl MapBuilder {
         }
         let idx = NodeIdx(self.nodes.len() as u32);
         self.nodes.push(Node { id, position });
+        self.adjacent.push(Vec::new());
         self.index_of.insert(id, idx);
         Ok(idx)
     }
@@ -122,11 +127,7 @@ impl MapBuilder {
         if a == b {
             return Err(GraphError::SelfLoop(from));
         }
-        if self
-            .links
-            .iter()
-            .any(|l| (l.a == a && l.b == b) || (l.a == b && l.b == a))
-        {
+        if self.adjacent[a.index()].contains(&b) {
             return Err(GraphError::DuplicateLink(from, to));
         }
         let pa = self.nodes[a.index()].position;
@@ -139,20 +140,16 @@ impl MapBuilder {
         // direction rounded to 45 degrees (thesis 3.4.2), so two links of one node must differ.
         for (near, far) in [(a, b), (b, a)] {
             let dir = self.direction(near, far);
-            if let Some(other) = self.links.iter().find_map(|l| {
-                let o = if l.a == near {
-                    l.b
-                } else if l.b == near {
-                    l.a
-                } else {
-                    return None;
-                };
-                (self.direction(near, o) == dir).then_some(o)
-            }) {
+            if let Some(&other) = self.adjacent[near.index()]
+                .iter()
+                .find(|&&o| self.direction(near, o) == dir)
+            {
                 let id = |i: NodeIdx| self.nodes[i.index()].id;
                 return Err(GraphError::AmbiguousDirection(id(near), id(other), id(far)));
             }
         }
+        self.adjacent[a.index()].push(b);
+        self.adjacent[b.index()].push(a);
         self.links.push(Link { a, b, length_m });
         Ok(())
     }
@@ -173,14 +170,23 @@ impl MapBuilder {
     }
 
     fn direction(&self, from: NodeIdx, to: NodeIdx) -> Heading {
-        let p = self.nodes[from.index()].position;
-        let q = self.nodes[to.index()].position;
-        Heading::of_displacement(q.x_m - p.x_m, q.y_m - p.y_m)
+        Heading::between(
+            self.nodes[from.index()].position,
+            self.nodes[to.index()].position,
+        )
     }
 
     pub fn build(self) -> Result<Map, GraphError> {
         if self.nodes.is_empty() {
             return Err(GraphError::Empty);
+        }
+        // Stations are numbered 1..N (thesis Fig. 4.3; mission files refer to them by number).
+        if let Some(missing) = (1..=self.stations.len() as u32)
+            .map(StationId)
+            .find(|s| !self.stations.contains_key(s))
+        {
+            let highest = self.stations.keys().next_back().copied().unwrap_or(missing);
+            return Err(GraphError::StationNumbering(missing, highest));
         }
         let n = self.nodes.len();
         let mut neighbours = vec![Vec::new(); n];
@@ -279,9 +285,7 @@ impl Map {
 
     /// The heading a robot needs to move from `from` to its neighbour `to`.
     pub fn link_heading(&self, from: NodeIdx, to: NodeIdx) -> Heading {
-        let p = self.position(from);
-        let q = self.position(to);
-        Heading::of_displacement(q.x_m - p.x_m, q.y_m - p.y_m)
+        Heading::between(self.position(from), self.position(to))
     }
 
     pub fn stations(&self) -> &BTreeMap<StationId, NodeIdx> {

@@ -5,6 +5,6 @@ mod decompose;
 mod file;
 mod graph;
 
-pub use decompose::decompose;
+pub use decompose::{decompose, DecomposeError};
 pub use file::{parse_map, read_map, write_map, MapError, MapErrorKind};
 pub use graph::{GraphError, Link, Map, MapBuilder, Node, NodeId, NodeIdx, StationId};

@@ -51,9 +51,28 @@ struct RawMission {
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct RawSupervisor {
-    mode: Option<SupervisorMode>,
+    mode: Option<RawMode>,
     distance_threshold_m: Option<Spanned<f64>>,
     max_step_difference: Option<u32>,
+}
+
+/// The file's spelling of `SupervisorMode`.
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum RawMode {
+    Critical,
+    Strict,
+    Off,
+}
+
+impl From<RawMode> for SupervisorMode {
+    fn from(mode: RawMode) -> Self {
+        match mode {
+            RawMode::Critical => SupervisorMode::Critical,
+            RawMode::Strict => SupervisorMode::Strict,
+            RawMode::Off => SupervisorMode::Off,
+        }
+    }
 }
 
 #[derive(Deserialize, Default)]
@@ -94,11 +113,13 @@ pub struct MissionFile {
 /// Parses mission TOML; `path` labels errors and anchors relative paths.
 pub fn parse_mission(text: &str, path: &Path) -> Result<MissionFile, MissionError> {
     let raw: RawMission = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_at(text, s.start));
+        let start = e.span().map(|s| s.start);
         MissionError {
             path: path.to_owned(),
-            line,
-            field: "toml".into(),
+            line: start.map(|o| line_at(text, o)),
+            field: start
+                .map(|o| field_at(text, o))
+                .unwrap_or_else(|| "toml".into()),
             message: e.message().to_owned(),
         }
     })?;
@@ -148,6 +169,44 @@ pub fn load_mission(path: &Path, map_override: Option<&Path>) -> Result<(Mission
     Ok((mission, map))
 }
 
+/// The dotted field at a byte offset of a mission file, e.g. `robots[1].id`, for errors that
+/// the TOML layer reports by position only.
+fn field_at(text: &str, offset: usize) -> String {
+    let end = offset.min(text.len());
+    let before = &text[..end];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let key = line
+        .split_once('=')
+        .map(|(k, _)| k.trim())
+        .filter(|k| !k.is_empty() && !k.starts_with('['));
+    let mut table = None;
+    let mut robots = 0usize;
+    for header in before[..line_start]
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with('['))
+    {
+        if header.starts_with("[[robots]]") {
+            robots += 1;
+            table = Some(format!("robots[{}]", robots - 1));
+        } else {
+            table = Some(
+                header
+                    .trim_matches(|c| c == '[' || c == ']')
+                    .trim()
+                    .to_owned(),
+            );
+        }
+    }
+    match (table, key) {
+        (Some(t), Some(k)) => format!("{t}.{k}"),
+        (None, Some(k)) => k.to_owned(),
+        (Some(t), None) => t,
+        (None, None) => "toml".to_owned(),
+    }
+}
+
 fn line_at(text: &str, offset: usize) -> u32 {
     let end = offset.min(text.len());
     text.as_bytes()[..end]
@@ -181,7 +240,7 @@ impl MissionFile {
         Err(self.error_at(span, field, message))
     }
 
-    fn positive(
+    fn number_in_range(
         &self,
         value: &Option<Spanned<f64>>,
         field: &str,
@@ -243,8 +302,12 @@ impl MissionFile {
     pub fn resolve(&self, map: &Map) -> Result<Mission, MissionError> {
         let raw = &self.raw;
         let supervisor = SupervisorConfig {
-            mode: raw.supervisor.mode.unwrap_or_default(),
-            distance_threshold_m: self.positive(
+            mode: raw
+                .supervisor
+                .mode
+                .map(SupervisorMode::from)
+                .unwrap_or_default(),
+            distance_threshold_m: self.number_in_range(
                 &raw.supervisor.distance_threshold_m,
                 "supervisor.distance_threshold_m",
                 0.10,
@@ -253,17 +316,22 @@ impl MissionFile {
             max_step_difference: raw.supervisor.max_step_difference.unwrap_or(1),
         };
         let planner = PlannerConfig {
-            fault_cost: self.positive(&raw.planner.fault_cost, "planner.fault_cost", 10.0, true)?,
+            fault_cost: self.number_in_range(
+                &raw.planner.fault_cost,
+                "planner.fault_cost",
+                10.0,
+                true,
+            )?,
         };
         let defaults = Kinematics::default();
         let kinematics = Kinematics {
-            linear_speed_mps: self.positive(
+            linear_speed_mps: self.number_in_range(
                 &raw.kinematics.linear_speed_mps,
                 "kinematics.linear_speed_mps",
                 defaults.linear_speed_mps,
                 false,
             )?,
-            angular_speed_radps: self.positive(
+            angular_speed_radps: self.number_in_range(
                 &raw.kinematics.angular_speed_radps,
                 "kinematics.angular_speed_radps",
                 defaults.angular_speed_radps,
@@ -577,10 +645,10 @@ rest = "nearest"
         );
         assert!(
             error_of(&GOOD.replace("name = \"T\"", "name = \"T\"\ncolour = 1"))
-                .starts_with("m/t.toml:2: toml: unknown field `colour`")
+                .starts_with("m/t.toml:2: colour: unknown field `colour`")
         );
         assert!(error_of(&format!("{GOOD}\n[supervisor]\nmode = \"lax\"\n"))
-            .starts_with("m/t.toml:19: toml: unknown variant `lax`"));
+            .starts_with("m/t.toml:19: supervisor.mode: unknown variant `lax`"));
         assert_eq!(
             error_of(&format!(
                 "{GOOD}\n[supervisor]\ndistance_threshold_m = -1.0\n"

@@ -7,13 +7,11 @@ pub use file::{load_mission, parse_mission, LoadError, MissionError, MissionFile
 
 use crate::geometry::Heading;
 use crate::map::{NodeIdx, StationId};
-use serde::Serialize;
 use std::fmt;
 use std::path::PathBuf;
 
 /// A robot's number, as in the mission file and the command packet's N field.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(transparent)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct RobotId(pub u32);
 
 impl fmt::Display for RobotId {
@@ -23,8 +21,7 @@ impl fmt::Display for RobotId {
 }
 
 /// How the Planning Supervision Sub-Module reacts to robots drifting out of sync (thesis 4.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum SupervisorMode {
     /// Replan only on the three critical conditions (Tests A, C, D, D').
     #[default]
@@ -35,7 +32,7 @@ pub enum SupervisorMode {
     Off,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SupervisorConfig {
     pub mode: SupervisorMode,
     /// Condition 1 of thesis 4.1: 10 cm in Tests A-C, 15 cm in D, 13 cm in D'.
@@ -54,7 +51,7 @@ impl Default for SupervisorConfig {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlannerConfig {
     /// COST of thesis eq. 4.2, in plan steps per unit of fault probability; 0 disables it.
     pub fault_cost: f64,
@@ -66,11 +63,13 @@ impl Default for PlannerConfig {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
     /// 800 steps/s of the thesis's stepper motors = 4.09 cm/s (thesis 3.4.3).
     pub linear_speed_mps: f64,
-    /// Nominal angular speed; the thesis's quarter turn takes about 4.3 s (Table 3.2).
+    /// Nominal angular speed of the velocity control (WNOM). The thesis's quarter turn takes
+    /// about 4.3 s (Table 3.2) once acceleration and the final-rotation slow-down are added; the
+    /// simulator's calibration against that figure belongs to the simulator.
     pub angular_speed_radps: f64,
 }
 
@@ -84,10 +83,9 @@ impl Default for Kinematics {
 }
 
 /// One robot's assignment, resolved against the map.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RobotTask {
     pub id: RobotId,
-    #[serde(skip)]
     pub start: NodeIdx,
     pub start_station: Option<StationId>,
     pub heading: Heading,

@@ -14,11 +14,12 @@
 //! - The horizon is `T_max = 2 x (longest goal-chain lower bound) + 4 x robots + 16 + window`
 //!   (window at most 16): room for detours and for every robot to wait a few steps for each other.
 //! - A robot that finds no path is raised to the front of the order and the fleet replanned
-//!   (thesis 2.1.2, adaptive priority), at most `2 x robots` times.
-//! - Beyond the thesis: if every order fails, the rounds repeat with robots not yet planned
-//!   blocking their node for 4, 8, then 16 layers, so that an earlier robot waits for a later one
-//!   to clear a corridor instead of walling it in. Only then is the error returned, naming the
-//!   robot and the cause.
+//!   (thesis 2.1.2, adaptive priority), at most `min(2 x robots, 4)` times per round.
+//! - Beyond the thesis: if a round fails, the next round has robots not yet planned block their
+//!   node for 8 layers, then for good, so that an earlier robot waits for a later one to clear a
+//!   corridor instead of walling it in. Only then is the error returned, naming the robot and
+//!   the cause of the last failure.
+//! - Every search and every replan has an expansion budget, so a replan ends in bounded time.
 //!
 //! Pure: no I/O, no clock, no randomness; the same request gives the same plan.
 
@@ -45,6 +46,9 @@ const DEADLOCK_WINDOWS: [u32; 3] = [2, 8, u32::MAX];
 const MAX_SEARCH_EXPANSIONS: u32 = 100_000;
 /// Bound on one whole replan, every order and window included (well under a second).
 const MAX_PLAN_EXPANSIONS: u64 = 4_000_000;
+/// The largest extra cost of one node, in thousandths of a step (1000 steps): far above any
+/// detour on a shop floor, and low enough that no path cost overflows.
+const MAX_FAULT_EXTRA: u32 = 1_000_000;
 /// Adaptive-priority raises per deadlock window, at most.
 const MAX_RAISES_PER_WINDOW: usize = 4;
 
@@ -141,6 +145,8 @@ pub enum PlanError {
     DuplicateRobot(RobotId),
     #[error("robot {robot}: node index {index} is not on the map")]
     UnknownNode { robot: RobotId, index: u32 },
+    #[error("locked node index {index} is not on the map")]
+    UnknownLockedNode { index: u32 },
     #[error("robots {0} and {1} are both on node {2}")]
     SharedNode(RobotId, RobotId, NodeId),
     #[error("robot {robot}: node {goal} cannot be reached from node {from}")]
@@ -159,6 +165,8 @@ pub enum PlanError {
     NoConflictFreePath { robot: RobotId, horizon: u32 },
     #[error("robot {robot}: a goal is held for good by a robot that rests there first, in every order tried")]
     GoalHeld { robot: RobotId },
+    #[error("robot {robot}: its goals are walled off by robots resting on the way, in every order tried")]
+    WalledOff { robot: RobotId },
     #[error("robot {robot}: no path found within the planner's search budget (a crowded or walled-in floor)")]
     SearchBudget { robot: RobotId },
     #[error("too many robots for one plan ({0}; at most 65534)")]
@@ -222,12 +230,6 @@ impl Planner {
         self.node_ids.len()
     }
 
-    /// The exact time-free steps from (node, heading) to `goal`, or `None` if unreachable.
-    pub fn steps_to(&mut self, node: NodeIdx, heading: Heading, goal: NodeIdx) -> Option<u32> {
-        let d = self.heuristics.table(goal)[node.index() * Heading::COUNT + heading.index()];
-        (d != UNREACHABLE).then_some(u32::from(d))
-    }
-
     /// Plans every robot of the request (thesis TEA*, with adaptive priority).
     pub fn plan(&mut self, request: &PlanRequest) -> Result<FleetPlan, PlanError> {
         self.validate(request)?;
@@ -239,7 +241,7 @@ impl Planner {
             let p = request.fault_probability.get(i).copied().unwrap_or(0.0);
             let cost = request.fault_cost * p * f64::from(STEP_COST);
             *extra = if cost.is_finite() && cost > 0.0 {
-                cost.round().min(1e9) as u32
+                cost.round().min(f64::from(MAX_FAULT_EXTRA)) as u32
             } else {
                 0
             };
@@ -462,10 +464,7 @@ impl Planner {
             }
         }
         if let Some(n) = request.locked.iter().find(|n| n.index() >= self.nodes()) {
-            return Err(PlanError::UnknownNode {
-                robot: RobotId(0),
-                index: n.0,
-            });
+            return Err(PlanError::UnknownLockedNode { index: n.0 });
         }
         Ok(())
     }
@@ -497,11 +496,21 @@ impl Planner {
         }
         match failure {
             Failure::GoalHeld => PlanError::GoalHeld { robot: robot.id },
-            Failure::Unreachable => PlanError::Unreachable {
-                robot: robot.id,
-                from,
-                goal: self.node_ids[robot.goals[0].index()],
-            },
+            Failure::Unreachable => {
+                let start = robot.node.index() * Heading::COUNT + robot.heading.index();
+                let goal = robot.goals.iter().find(|g| {
+                    self.heuristics
+                        .cached(**g)
+                        .get(start)
+                        .is_none_or(|&d| d == UNREACHABLE)
+                });
+                PlanError::Unreachable {
+                    robot: robot.id,
+                    from,
+                    goal: self.node_ids[goal.unwrap_or(&robot.goals[0]).index()],
+                }
+            }
+            Failure::WalledOff => PlanError::WalledOff { robot: robot.id },
             Failure::Expansions => PlanError::SearchBudget { robot: robot.id },
             Failure::Horizon => PlanError::NoConflictFreePath {
                 robot: robot.id,

@@ -116,6 +116,8 @@ pub struct Query<'a> {
 pub enum Failure {
     /// A goal is held for good by a robot planned earlier before this robot can get there.
     GoalHeld,
+    /// Robots resting for good (or locks) cut every way to a goal.
+    WalledOff,
     /// No sequence of moves reaches the goals at all.
     Unreachable,
     /// Every state up to the horizon was tried.
@@ -185,7 +187,7 @@ impl Scratch {
             }
         }
         if self.walled_off(nodes, move_target, q, obs) {
-            return Err(Failure::GoalHeld);
+            return Err(Failure::WalledOff);
         }
         let s0 = pack(0, gi0, q.start_node, q.start_heading.index());
         self.records.push(Record {
@@ -237,7 +239,7 @@ impl Scratch {
                     return; // cannot reach the rest station within the horizon from here
                 }
                 let state = pack(k1, gi, n, h);
-                let ng = g + cost;
+                let ng = g.saturating_add(cost);
                 let next = scratch.records.len() as u32;
                 let target = *scratch.index.entry(state).or_insert(next);
                 if target == next {

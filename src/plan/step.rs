@@ -4,12 +4,10 @@
 
 use crate::geometry::Heading;
 use crate::map::NodeIdx;
-use serde::Serialize;
 use std::fmt;
 
 /// A time layer k of the plan, counted from the replan that made it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Default)]
-#[serde(transparent)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Step(pub u32);
 
 impl fmt::Display for Step {
@@ -19,8 +17,7 @@ impl fmt::Display for Step {
 }
 
 /// What a robot does to reach a plan step from the one before it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Action {
     /// The robot's state when the plan was made (k = 0).
     Start,

@@ -154,7 +154,7 @@ fn locked_nodes_are_avoided_unless_the_robot_ignores_faults() {
 
 #[test]
 fn fault_cost_detours_only_when_it_outweighs_the_detour() {
-    // 1-2-3 straight, or round 4-5-6: 4 extra steps (2 moves, 2 turns... see below).
+    // 1-2-3 straight, or round 4-5-6 (counted below).
     let map = grid(3, 2, &full_grid_links(3, 2));
     let mut req = request(vec![robot(&map, 1, 1, EAST, &[3])]);
     let mut p = vec![0.0; map.node_count()];
@@ -221,10 +221,32 @@ fn unplanned_robots_block_their_node_only_at_k0_and_k1() {
         .find(|s| map.id(s.node) == NodeId(2))
         .unwrap()
         .k;
-    assert!(
-        at_2 >= Step(2),
-        "robot 1 may enter node 2 only from k = 2, entered at {at_2}"
-    );
+    // Robot 2 steps aside at k = 1 (it may not stay), robot 1 follows straight in at k = 2: the
+    // thesis rule blocks the node at k = 0 and 1 only, with no reordering needed.
+    assert_eq!(at_2, Step(2), "robot 1 enters node 2 at k = 2 exactly");
+    assert_eq!(plan.priority_raises, 0);
+}
+
+#[test]
+fn diagonal_links_take_a_45_degree_turn() {
+    // 1 -> 2 runs down-right at -45 degrees (D = 1); a robot facing +X turns 45 degrees once.
+    let mut b = MapBuilder::new("diagonal", 1.0, 1.0);
+    b.node(NodeId(1), Point::new(0.0, 0.0)).unwrap();
+    b.node(NodeId(2), Point::new(0.2, 0.2)).unwrap();
+    b.node(NodeId(3), Point::new(0.4, 0.2)).unwrap();
+    b.link(NodeId(1), NodeId(2)).unwrap();
+    b.link(NodeId(2), NodeId(3)).unwrap();
+    let map = b.build().unwrap();
+    let plan = Planner::new(&map)
+        .plan(&request(vec![robot(&map, 1, 1, EAST, &[3])]))
+        .unwrap();
+    assert_eq!(actions_of(&plan.robots[0]), "srmrm");
+    let headings: Vec<u8> = plan.robots[0]
+        .steps
+        .iter()
+        .map(|s| s.heading.compass())
+        .collect();
+    assert_eq!(headings, [2, 1, 1, 2, 2]);
 }
 
 #[test]

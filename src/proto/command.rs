@@ -4,7 +4,7 @@
 //! and the compass direction D (0-7). Trailer: T1 if the robot is at its final destination, else
 //! T0, then the terminator F. A finished robot gets `S0` and no body.
 
-use crate::geometry::Heading;
+use crate::geometry::{format_decimal, Heading};
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -32,23 +32,12 @@ impl fmt::Display for CommandPacket {
                 f,
                 "I{}X{}Y{}D{}",
                 s.index,
-                Metres(s.x_m),
-                Metres(s.y_m),
+                format_decimal(s.x_m, 3),
+                format_decimal(s.y_m, 3),
                 s.heading
             )?;
         }
         write!(f, "T{}F", u8::from(self.at_destination))
-    }
-}
-
-/// Metres with millimetre precision and no trailing zeros, as the thesis writes them (0.65).
-struct Metres(f64);
-
-impl fmt::Display for Metres {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let s = format!("{:.3}", self.0);
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        f.write_str(if s == "-0" { "0" } else { s })
     }
 }
 
