@@ -68,7 +68,7 @@ fn every_thesis_mission_plans_conflict_free() {
         let mut paths = Vec::new();
         assert_eq!(robots.len(), resolved.robots.len(), "{mission}");
         for (robot, task) in robots.iter().zip(&resolved.robots) {
-            assert_eq!(keys_of(&robot), ["id", "priority", "steps"], "{mission}");
+            assert_eq!(keys_of(robot), ["id", "priority", "steps"], "{mission}");
             assert_eq!(robot["id"].as_u64(), Some(u64::from(task.id.0)));
             let steps = robot["steps"].as_array().unwrap();
             // The last step is at the robot's rest station.
@@ -81,7 +81,7 @@ fn every_thesis_mission_plans_conflict_free() {
             );
             for (k, step) in steps.iter().enumerate() {
                 // serde_json's Value sorts keys; the set is what other tools rely on.
-                assert_eq!(keys_of(&step), ["action", "heading", "k", "node", "x", "y"]);
+                assert_eq!(keys_of(step), ["action", "heading", "k", "node", "x", "y"]);
                 assert_eq!(step["k"].as_u64(), Some(k as u64));
                 assert!(step["heading"].as_u64().unwrap() < 8);
                 let action = step["action"].as_str().unwrap();
