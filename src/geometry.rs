@@ -25,6 +25,40 @@ impl Point {
     }
 }
 
+/// A robot pose in the map frame: position in metres, orientation in radians in the thesis
+/// convention (counter-clockwise as seen on the map, 0 = +X; since Y points down, "up" is +pi/2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub theta_rad: f64,
+}
+
+impl Pose {
+    pub fn new(x_m: f64, y_m: f64, theta_rad: f64) -> Self {
+        Self {
+            x_m,
+            y_m,
+            theta_rad,
+        }
+    }
+
+    pub fn position(self) -> Point {
+        Point::new(self.x_m, self.y_m)
+    }
+}
+
+/// An angle wrapped into (-pi, pi].
+pub fn wrap_angle_rad(angle_rad: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let a = (angle_rad + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    if a <= -std::f64::consts::PI {
+        a + two_pi
+    } else {
+        a
+    }
+}
+
 /// One of the eight compass directions of thesis Fig. 3.11, as the integer D (0-7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Heading(u8);
@@ -149,6 +183,15 @@ mod tests {
         assert_eq!(Heading::from_degrees(f64::NAN), None);
         assert_eq!(Heading::from_degrees(1e300), None);
         assert_eq!(Heading::new(8), None);
+    }
+
+    #[test]
+    fn angles_wrap_into_minus_pi_to_pi() {
+        use std::f64::consts::PI;
+        assert!((wrap_angle_rad(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
+        assert!((wrap_angle_rad(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle_rad(PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle_rad(0.25) - 0.25).abs() < 1e-12);
     }
 
     #[test]
