@@ -11,3 +11,4 @@ pub mod map;
 pub mod mission;
 pub mod plan;
 pub mod proto;
+pub mod sim;
