@@ -1,10 +1,17 @@
 //! Architecture invariants that a grep can check (ARCHITECTURE.md, "Invariants"):
 //! the pure core reads no clock, draws no randomness, opens no socket and starts no thread, and
-//! only the format owners (`*/file.rs`) touch the file system.
+//! only the format owners (`*/file.rs`) touch the file system. The simulator is held to the
+//! same rules except that it draws seeded randomness (its seed is passed in).
 
 use std::path::{Path, PathBuf};
 
-const CORE: &[&str] = &["src/geometry.rs", "src/map", "src/mission", "src/plan"];
+const CORE: &[&str] = &[
+    "src/geometry.rs",
+    "src/map",
+    "src/mission",
+    "src/plan",
+    "src/sim",
+];
 const NEVER_IN_CORE: &[&str] = &[
     "Instant::now",
     "SystemTime",
@@ -12,6 +19,10 @@ const NEVER_IN_CORE: &[&str] = &[
     "std::thread",
     "tokio",
     "rand::",
+    "thread_rng",
+    "from_entropy",
+    "OsRng",
+    "rand::rng()",
     "ratatui",
     "crossterm",
     "println!",
@@ -40,9 +51,13 @@ fn the_core_does_no_io_and_reads_no_clock() {
     for file in &files {
         let text = std::fs::read_to_string(file).unwrap();
         let is_format_owner = file.file_name().is_some_and(|n| n == "file.rs");
+        let seeded_randomness_allowed = file.starts_with(root.join("src/sim"));
         for (i, line) in text.lines().enumerate() {
             let code = line.split("//").next().unwrap_or("");
             for word in NEVER_IN_CORE {
+                if *word == "rand::" && seeded_randomness_allowed {
+                    continue;
+                }
                 if code.contains(word) {
                     breaches.push(format!("{}:{}: {word}", file.display(), i + 1));
                 }
