@@ -12,3 +12,4 @@ pub mod mission;
 pub mod plan;
 pub mod proto;
 pub mod sim;
+pub mod supervise;
