@@ -2,10 +2,12 @@
 //! when the radio fails, after the FEUP 2021 thesis "Multi AGV Communication Failure Tolerant
 //! Industrial Supervisory System". See ARCHITECTURE.md for the map of modules.
 //!
-//! Pure core (no I/O, no clock, no randomness): [`geometry`], [`map`], [`mission`], [`plan`].
+//! Pure core (no I/O, no clock, no randomness): [`geometry`], [`map`], [`mission`], [`plan`],
+//! [`control`].
 //! Edges: [`proto`] (wire formats), [`cli`] (files, terminal, clock).
 
 pub mod cli;
+pub mod control;
 pub mod geometry;
 pub mod map;
 pub mod mission;

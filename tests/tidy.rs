@@ -4,7 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-const CORE: &[&str] = &["src/geometry.rs", "src/map", "src/mission", "src/plan"];
+const CORE: &[&str] = &[
+    "src/geometry.rs",
+    "src/map",
+    "src/mission",
+    "src/plan",
+    "src/control",
+];
 const NEVER_IN_CORE: &[&str] = &[
     "Instant::now",
     "SystemTime",

@@ -1,0 +1,248 @@
+//! The Velocity Control Function of thesis 3.4.1 (Fig. 3.9) as a pure state machine.
+//!
+//! Each control cycle the caller passes the measured pose; [`VelocityControl::update`] compares
+//! it with the current target through the three errors of eqs. 3.3-3.5, takes the transitions
+//! those errors call for, and returns the body velocities of the resulting state (eqs. 3.6-3.13).
+//! Rotate turns in place toward the target, GoForward drives at nominal speed while steering,
+//! Decelerate slows in proportion to the remaining distance, FinalRot turns in place to the
+//! target heading, and Stop holds until a different target arrives.
+
+use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+
+use super::params::VelocityParams;
+use super::wheels::{wheel_speeds, WheelSpeeds};
+use crate::geometry::{wrap_angle_rad, Pose};
+
+/// Targets closer than this (metres, and radians of heading) are the same target: the central
+/// resends the whole command list every 80 ms (thesis 3.4), and a resend must not restart the
+/// state machine.
+const SAME_TARGET_TOLERANCE: f64 = 1e-9;
+
+/// The states of Fig. 3.9.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MotionState {
+    Rotate,
+    GoForward,
+    Decelerate,
+    FinalRot,
+    #[default]
+    Stop,
+}
+
+impl MotionState {
+    /// Every state; a chain of transitions in one cycle visits each at most once.
+    pub const ALL: [MotionState; 5] = [
+        MotionState::Rotate,
+        MotionState::GoForward,
+        MotionState::Decelerate,
+        MotionState::FinalRot,
+        MotionState::Stop,
+    ];
+
+    /// The state's name as the thesis spells it (Fig. 3.9).
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionState::Rotate => "Rotate",
+            MotionState::GoForward => "Go_Forward",
+            MotionState::Decelerate => "Decelerate",
+            MotionState::FinalRot => "Final_Rot",
+            MotionState::Stop => "Stop",
+        }
+    }
+}
+
+impl fmt::Display for MotionState {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The three errors of thesis eqs. 3.3-3.5, angles wrapped into (-pi, pi].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetErrors {
+    /// erro_theta, eq. 3.3: robot heading minus the bearing to the target (positive: the robot
+    /// points counter-clockwise of the target, so it must turn clockwise).
+    pub heading_rad: f64,
+    /// erro_dist, eq. 3.4.
+    pub distance_m: f64,
+    /// erro_theta_f, eq. 3.5: target heading minus robot heading (note the opposite order to
+    /// eq. 3.3; positive: the robot must turn counter-clockwise).
+    pub final_heading_rad: f64,
+}
+
+impl TargetErrors {
+    pub fn between(robot: Pose, target: Pose) -> Self {
+        let dx_m = target.x_m - robot.x_m;
+        let dy_m = target.y_m - robot.y_m;
+        // Eq. 3.3 writes Atan2(ytarget - yrobot, ...), which holds in a Y-up frame. The map's Y
+        // points down (Fig. 3.5) while theta is counter-clockwise as seen on the map, so "up" is
+        // +pi/2 and the Y difference enters negated, as in `Heading::of_displacement`.
+        let bearing_rad = (-dy_m).atan2(dx_m);
+        Self {
+            heading_rad: wrap_angle_rad(robot.theta_rad - bearing_rad),
+            distance_m: dx_m.hypot(dy_m),
+            final_heading_rad: wrap_angle_rad(target.theta_rad - robot.theta_rad),
+        }
+    }
+}
+
+/// One cycle's output: body velocities and the state that produced them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VelocityCommand {
+    pub linear_mps: f64,
+    /// Counter-clockwise as seen on the map.
+    pub angular_radps: f64,
+    pub state: MotionState,
+}
+
+impl VelocityCommand {
+    /// The wheel speeds for this command (thesis eqs. 3.1-3.2).
+    pub fn wheel_speeds(self, params: &VelocityParams) -> WheelSpeeds {
+        wheel_speeds(self.linear_mps, self.angular_radps, params.wheel_base_m)
+    }
+}
+
+/// The Velocity Control Function for one robot: its target and its state in Fig. 3.9.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VelocityControl {
+    state: MotionState,
+    target: Option<Pose>,
+}
+
+impl VelocityControl {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn state(&self) -> MotionState {
+        self.state
+    }
+
+    pub fn target(&self) -> Option<Pose> {
+        self.target
+    }
+
+    /// Aims at `target`. A different target starts over in Rotate, as Fig. 3.9 does on a new
+    /// target; the first `update` then moves on at once to the state the errors call for. The
+    /// same target again (the 80 ms resend) leaves the state machine where it is.
+    pub fn set_target(&mut self, target: Pose) {
+        if self
+            .target
+            .is_some_and(|current| same_target(current, target))
+        {
+            return;
+        }
+        self.target = Some(target);
+        self.state = MotionState::Rotate;
+    }
+
+    /// Drops the target; the robot stops.
+    pub fn clear(&mut self) {
+        self.target = None;
+        self.state = MotionState::Stop;
+    }
+
+    /// One control cycle at the measured `pose`.
+    pub fn update(&mut self, pose: Pose, params: &VelocityParams) -> VelocityCommand {
+        let Some(target) = self.target else {
+            self.state = MotionState::Stop;
+            return command(MotionState::Stop, 0.0, 0.0);
+        };
+        let errors = TargetErrors::between(pose, target);
+        // Several transitions may hold at once (a new target already within DIST_DA goes
+        // Rotate -> GoForward -> Decelerate); follow them, at most one per state, so a bad
+        // parameter set cannot loop.
+        for _ in MotionState::ALL {
+            match next_state(self.state, &errors, params) {
+                Some(next) => self.state = next,
+                None => break,
+            }
+        }
+        let (linear_mps, angular_radps) = velocities(self.state, &errors, params);
+        command(self.state, linear_mps, angular_radps)
+    }
+}
+
+fn command(state: MotionState, linear_mps: f64, angular_radps: f64) -> VelocityCommand {
+    VelocityCommand {
+        linear_mps,
+        angular_radps,
+        state,
+    }
+}
+
+fn same_target(a: Pose, b: Pose) -> bool {
+    (a.x_m - b.x_m).abs() <= SAME_TARGET_TOLERANCE
+        && (a.y_m - b.y_m).abs() <= SAME_TARGET_TOLERANCE
+        && wrap_angle_rad(a.theta_rad - b.theta_rad).abs() <= SAME_TARGET_TOLERANCE
+}
+
+/// The transition out of `state` that the errors call for, if any (Fig. 3.9).
+fn next_state(
+    state: MotionState,
+    errors: &TargetErrors,
+    params: &VelocityParams,
+) -> Option<MotionState> {
+    let arrived = errors.distance_m < params.tol_findist_m;
+    let within_da = errors.distance_m < params.dist_da_m;
+    // Overshoot guard (ours, not in Fig. 3.9): a target behind a translating robot means it drove
+    // past; the forward laws would carry it further away while they turn, so rotate in place.
+    let target_behind = errors.heading_rad.abs() > FRAC_PI_2;
+    match state {
+        // Checked first: at the target the bearing is meaningless, so a rotate-only plan step
+        // (target at the robot's own position) goes straight to the final rotation.
+        MotionState::Rotate if arrived => Some(MotionState::FinalRot),
+        // Facing the target within MAX_ETF: drive, slowing at once if already within DIST_DA.
+        MotionState::Rotate if errors.heading_rad.abs() < params.max_etf_rad => {
+            Some(if within_da {
+                MotionState::Decelerate
+            } else {
+                MotionState::GoForward
+            })
+        }
+        MotionState::GoForward | MotionState::Decelerate if !arrived && target_behind => {
+            Some(MotionState::Rotate)
+        }
+        MotionState::GoForward if within_da => Some(MotionState::Decelerate),
+        MotionState::Decelerate if arrived => Some(MotionState::FinalRot),
+        MotionState::FinalRot if errors.final_heading_rad.abs() < params.theta_da_rad => {
+            Some(MotionState::Stop)
+        }
+        _ => None,
+    }
+}
+
+/// Linear and angular velocity of `state` (thesis eqs. 3.6-3.13).
+fn velocities(state: MotionState, errors: &TargetErrors, params: &VelocityParams) -> (f64, f64) {
+    let wnom = params.angular_speed_radps;
+    let bounded = |w: f64| w.clamp(-wnom, wnom);
+    match state {
+        // Eqs. 3.6-3.7: the sign that turns the short way; erro_theta > 0 means clockwise.
+        MotionState::Rotate => {
+            let sign = if errors.heading_rad > 0.0 { -1.0 } else { 1.0 };
+            (0.0, sign * wnom)
+        }
+        // Eqs. 3.8-3.9: erro_theta is robot minus bearing, so the minus steers toward the target.
+        MotionState::GoForward => (
+            params.linear_speed_mps,
+            bounded(-params.gain_fwd_per_s * errors.heading_rad),
+        ),
+        // Eqs. 3.10-3.11. The ratio is capped at 1 so a pose jump back past DIST_DA cannot ask
+        // for more than the nominal speed.
+        MotionState::Decelerate => (
+            params.linear_speed_mps * (errors.distance_m / params.dist_da_m).min(1.0),
+            bounded(-params.gain_da_per_s * errors.heading_rad),
+        ),
+        // Eqs. 3.12-3.13: erro_theta_f is target minus robot, so no minus here.
+        MotionState::FinalRot => (
+            0.0,
+            bounded(params.gain_da_per_s * errors.final_heading_rad),
+        ),
+        MotionState::Stop => (0.0, 0.0),
+    }
+}
+
+#[cfg(test)]
+#[path = "velocity_tests.rs"]
+mod tests;

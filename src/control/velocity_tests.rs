@@ -1,0 +1,271 @@
+//! Unit tests of the Velocity Control Function: errors, each state's law, each transition.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use super::*;
+
+const EPS: f64 = 1e-12;
+
+fn params() -> VelocityParams {
+    VelocityParams::default()
+}
+
+fn errors(heading_rad: f64, distance_m: f64, final_heading_rad: f64) -> TargetErrors {
+    TargetErrors {
+        heading_rad,
+        distance_m,
+        final_heading_rad,
+    }
+}
+
+fn next(state: MotionState, robot: Pose, target: Pose) -> Option<MotionState> {
+    next_state(state, &TargetErrors::between(robot, target), &params())
+}
+
+#[test]
+fn bearing_follows_the_map_frame_with_y_down() {
+    let robot = Pose::new(0.4, 0.4, 0.0);
+    // Up the map is -Y and +pi/2: a robot facing +X is pi/2 clockwise of it.
+    let up = TargetErrors::between(robot, Pose::new(0.4, 0.2, 0.0));
+    assert!((up.heading_rad + FRAC_PI_2).abs() < EPS);
+    assert!((up.distance_m - 0.2).abs() < EPS);
+    let down = TargetErrors::between(robot, Pose::new(0.4, 0.6, 0.0));
+    assert!((down.heading_rad - FRAC_PI_2).abs() < EPS);
+    let ahead = TargetErrors::between(robot, Pose::new(0.6, 0.4, 0.0));
+    assert!(ahead.heading_rad.abs() < EPS);
+    // The same sense as the planner's compass: up is D = 4, +pi/2.
+    let d4 = crate::geometry::Heading::of_displacement(0.0, -0.2).to_radians();
+    assert!((d4 - FRAC_PI_2).abs() < EPS);
+}
+
+#[test]
+fn errors_are_wrapped() {
+    // Facing 170 degrees, target at a bearing of -170 degrees: 20 degrees apart, not 340, and the
+    // robot is clockwise of the bearing (negative error).
+    let robot = Pose::new(0.0, 0.0, 170f64.to_radians());
+    let bearing = -170f64.to_radians();
+    let target = Pose::new(bearing.cos(), -bearing.sin(), -170f64.to_radians());
+    let e = TargetErrors::between(robot, target);
+    assert!((e.heading_rad + 20f64.to_radians()).abs() < 1e-9);
+    // Eq. 3.5 is target minus robot: the robot must turn counter-clockwise by 20 degrees.
+    assert!((e.final_heading_rad - 20f64.to_radians()).abs() < 1e-9);
+}
+
+#[test]
+fn rotate_turns_at_wnom_the_short_way() {
+    let p = params();
+    // Eqs. 3.6-3.7.
+    assert_eq!(
+        velocities(MotionState::Rotate, &errors(0.5, 0.2, 0.0), &p),
+        (0.0, -p.angular_speed_radps)
+    );
+    assert_eq!(
+        velocities(MotionState::Rotate, &errors(-2.5, 0.2, 0.0), &p),
+        (0.0, p.angular_speed_radps)
+    );
+}
+
+#[test]
+fn go_forward_steers_toward_the_target() {
+    let p = params();
+    // Eqs. 3.8-3.9.
+    let (v, w) = velocities(MotionState::GoForward, &errors(0.04, 0.2, 0.0), &p);
+    assert_eq!(v, p.linear_speed_mps);
+    assert!((w + p.gain_fwd_per_s * 0.04).abs() < EPS);
+    // Large errors are bounded by WNOM.
+    let (_, w) = velocities(MotionState::GoForward, &errors(-1.0, 0.2, 0.0), &p);
+    assert_eq!(w, p.angular_speed_radps);
+}
+
+#[test]
+fn decelerate_slows_with_the_distance() {
+    let p = params();
+    // Eqs. 3.10-3.11.
+    let (v, w) = velocities(MotionState::Decelerate, &errors(-0.1, 0.04, 0.0), &p);
+    assert!((v - p.linear_speed_mps * 0.04 / p.dist_da_m).abs() < EPS);
+    assert!((w - p.gain_da_per_s * 0.1).abs() < EPS);
+    let (v, _) = velocities(MotionState::Decelerate, &errors(0.0, 0.5, 0.0), &p);
+    assert_eq!(v, p.linear_speed_mps);
+}
+
+#[test]
+fn final_rotation_turns_to_the_target_heading() {
+    let p = params();
+    // Eqs. 3.12-3.13.
+    let (v, w) = velocities(MotionState::FinalRot, &errors(2.0, 0.01, 0.2), &p);
+    assert_eq!(v, 0.0);
+    assert!((w - p.gain_da_per_s * 0.2).abs() < EPS);
+    let (_, w) = velocities(MotionState::FinalRot, &errors(0.0, 0.01, -FRAC_PI_2), &p);
+    assert_eq!(w, -p.angular_speed_radps);
+    assert_eq!(
+        velocities(MotionState::Stop, &errors(1.0, 1.0, 1.0), &p),
+        (0.0, 0.0)
+    );
+}
+
+#[test]
+fn rotate_hands_over_once_facing_the_target() {
+    let target = Pose::new(0.6, 0.4, 0.0);
+    let facing = Pose::new(0.4, 0.4, 0.03);
+    let off = Pose::new(0.4, 0.4, 0.06);
+    assert_eq!(
+        next(MotionState::Rotate, facing, target),
+        Some(MotionState::GoForward)
+    );
+    assert_eq!(next(MotionState::Rotate, off, target), None);
+    // Already within DIST_DA: straight to Decelerate.
+    let near = Pose::new(0.55, 0.4, 0.0);
+    assert_eq!(
+        next(MotionState::Rotate, near, target),
+        Some(MotionState::Decelerate)
+    );
+}
+
+#[test]
+fn rotate_at_the_target_goes_to_final_rotation() {
+    let here = Pose::new(0.38, 0.28, PI);
+    let target = Pose::new(0.38, 0.28, -FRAC_PI_2);
+    assert_eq!(
+        next(MotionState::Rotate, here, target),
+        Some(MotionState::FinalRot)
+    );
+    let close = Pose::new(0.38, 0.305, PI);
+    assert_eq!(
+        next(MotionState::Rotate, close, target),
+        Some(MotionState::FinalRot)
+    );
+    let not_close = Pose::new(0.38, 0.315, PI);
+    assert_eq!(next(MotionState::Rotate, not_close, target), None);
+}
+
+#[test]
+fn go_forward_decelerates_within_dist_da() {
+    let target = Pose::new(0.6, 0.4, 0.0);
+    let inside = Pose::new(0.6 - 0.079, 0.4, 0.0);
+    let outside = Pose::new(0.6 - 0.081, 0.4, 0.0);
+    assert_eq!(
+        next(MotionState::GoForward, inside, target),
+        Some(MotionState::Decelerate)
+    );
+    assert_eq!(next(MotionState::GoForward, outside, target), None);
+}
+
+#[test]
+fn decelerate_ends_within_tol_findist() {
+    let target = Pose::new(0.6, 0.4, 0.0);
+    let inside = Pose::new(0.6 - 0.029, 0.4, 0.0);
+    let outside = Pose::new(0.6 - 0.031, 0.4, 0.0);
+    assert_eq!(
+        next(MotionState::Decelerate, inside, target),
+        Some(MotionState::FinalRot)
+    );
+    assert_eq!(next(MotionState::Decelerate, outside, target), None);
+}
+
+#[test]
+fn final_rotation_stops_within_theta_da() {
+    let target = Pose::new(0.6, 0.4, FRAC_PI_2);
+    let aligned = Pose::new(0.6, 0.4, FRAC_PI_2 - 0.08);
+    let not_yet = Pose::new(0.6, 0.4, FRAC_PI_2 - 0.09);
+    assert_eq!(
+        next(MotionState::FinalRot, aligned, target),
+        Some(MotionState::Stop)
+    );
+    assert_eq!(next(MotionState::FinalRot, not_yet, target), None);
+    // Stop holds whatever the errors say, until a new target.
+    let far = Pose::new(0.0, 0.0, 0.0);
+    assert_eq!(next(MotionState::Stop, far, target), None);
+}
+
+#[test]
+fn overshoot_turns_back() {
+    let target = Pose::new(0.6, 0.4, 0.0);
+    let past = Pose::new(0.65, 0.4, 0.0);
+    let beside = Pose::new(0.6, 0.45, 0.0); // the target is 90 degrees to the left: not behind
+    assert_eq!(
+        next(MotionState::GoForward, past, target),
+        Some(MotionState::Rotate)
+    );
+    assert_eq!(
+        next(MotionState::Decelerate, past, target),
+        Some(MotionState::Rotate)
+    );
+    assert_eq!(next(MotionState::Decelerate, beside, target), None);
+    // Past but within TOL_FINDIST: that is arrival, not overshoot.
+    let just_past = Pose::new(0.62, 0.4, 0.0);
+    assert_eq!(
+        next(MotionState::Decelerate, just_past, target),
+        Some(MotionState::FinalRot)
+    );
+}
+
+#[test]
+fn a_new_target_enters_the_state_its_errors_call_for() {
+    let p = params();
+    let robot = Pose::new(0.4, 0.28, 0.0);
+    let cases = [
+        (Pose::new(0.6, 0.28, 0.0), MotionState::GoForward),
+        (Pose::new(0.45, 0.28, 0.0), MotionState::Decelerate),
+        (Pose::new(0.4, 0.48, 0.0), MotionState::Rotate),
+        (Pose::new(0.4, 0.28, FRAC_PI_2), MotionState::FinalRot),
+        (Pose::new(0.4, 0.28, 0.01), MotionState::Stop),
+    ];
+    for (target, expected) in cases {
+        let mut control = VelocityControl::new();
+        control.set_target(target);
+        assert_eq!(control.state(), MotionState::Rotate);
+        let cmd = control.update(robot, &p);
+        assert_eq!(cmd.state, expected, "{target:?}");
+        assert_eq!(control.state(), expected);
+    }
+}
+
+#[test]
+fn resending_the_same_target_keeps_the_state() {
+    let p = params();
+    let mut control = VelocityControl::new();
+    let target = Pose::new(0.6, 0.28, 0.0);
+    control.set_target(target);
+    control.update(Pose::new(0.55, 0.28, 0.0), &p);
+    assert_eq!(control.state(), MotionState::Decelerate);
+    control.set_target(target);
+    // 0 and 2 pi are one heading.
+    control.set_target(Pose::new(0.6, 0.28, 2.0 * PI));
+    assert_eq!(control.state(), MotionState::Decelerate);
+    control.set_target(Pose::new(0.6, 0.30, 0.0));
+    assert_eq!(control.state(), MotionState::Rotate);
+}
+
+#[test]
+fn stop_holds_until_a_new_target() {
+    let p = params();
+    let mut control = VelocityControl::new();
+    let target = Pose::new(0.4, 0.28, 0.0);
+    control.set_target(target);
+    assert_eq!(
+        control.update(Pose::new(0.4, 0.28, 0.0), &p).state,
+        MotionState::Stop
+    );
+    // Pushed away: still Stop, still still.
+    let cmd = control.update(Pose::new(0.5, 0.2, 1.0), &p);
+    assert_eq!(
+        (cmd.state, cmd.linear_mps, cmd.angular_radps),
+        (MotionState::Stop, 0.0, 0.0)
+    );
+    control.set_target(target);
+    assert_eq!(control.state(), MotionState::Stop);
+    control.clear();
+    assert_eq!(control.target(), None);
+    let cmd = control.update(Pose::new(0.5, 0.2, 1.0), &p);
+    assert_eq!(cmd.state, MotionState::Stop);
+}
+
+#[test]
+fn thesis_state_names() {
+    let names: Vec<_> = MotionState::ALL.iter().map(|s| s.name()).collect();
+    assert_eq!(
+        names,
+        ["Rotate", "Go_Forward", "Decelerate", "Final_Rot", "Stop"]
+    );
+    assert_eq!(MotionState::GoForward.to_string(), "Go_Forward");
+}
