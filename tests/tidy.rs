@@ -10,7 +10,9 @@ const CORE: &[&str] = &[
     "src/map",
     "src/mission",
     "src/plan",
+    "src/control",
     "src/sim",
+    "src/supervise",
 ];
 const NEVER_IN_CORE: &[&str] = &[
     "Instant::now",
