@@ -7,7 +7,9 @@
 //! - [`params`]: the thresholds and gains of the Velocity Control Function, with thesis defaults.
 //! - [`velocity`]: the Velocity Control Function of thesis 3.4.1 / Fig. 3.9 as a state machine.
 //! - [`wheels`]: differential-drive kinematics (thesis eqs. 3.1-3.2) and stepper units.
+//! - [`executor`]: the per-robot command-list executor, online (3.4.2) and offline (3.4.3).
 
+pub mod executor;
 pub mod params;
 pub mod velocity;
 pub mod wheels;
@@ -15,6 +17,9 @@ pub mod wheels;
 #[cfg(test)]
 mod closed_loop_tests;
 
+pub use executor::{
+    CommandList, ControlOutput, ExecutorParams, LinkMode, RobotController, TargetStep,
+};
 pub use params::VelocityParams;
 pub use velocity::{MotionState, TargetErrors, VelocityCommand, VelocityControl};
 pub use wheels::{

@@ -1,0 +1,258 @@
+//! The command-list executor of the Robot Control Module (thesis 3.4.2, 3.4.3): what one robot
+//! does each 80 ms control cycle with the lists the Central Control Module sends it.
+//!
+//! Online, the central owns the plan's progress: the robot aims at the first step of the latest
+//! list and never moves on by itself; the central drops a step from the list once the robot has
+//! done it, and a wait step is simply a step at the pose already reached. When no list arrives for
+//! a few cycles in a row the executor goes Offline and runs the last list on its own, each step
+//! held to its time slot so the silent robot keeps the plan's timing, waits included. A fresh
+//! list brings it back Online.
+//!
+//! Pure: the caller passes the time `now_s` (seconds on any monotonic clock) and the pose
+//! estimate; nothing here reads a clock or does I/O.
+
+use super::params::VelocityParams;
+use super::velocity::{MotionState, VelocityCommand, VelocityControl};
+use crate::geometry::{Heading, Pose};
+
+/// One control cycle of the thesis's robots, in seconds (thesis 3.4.2, 3.4.3).
+pub const CYCLE_S: f64 = 0.080;
+
+/// Consecutive cycles without a list after which the robot runs on its own (thesis 3.4.3).
+pub const OFFLINE_AFTER_CYCLES: u32 = 4;
+
+/// The time slot of one plan step in the offline timer, in seconds: the measured step times of
+/// thesis 3.4.4 (about 5.0 s per link, 4.3 s per quarter turn) rounded up to 5000 ms.
+pub const STEP_TIME_S: f64 = 5.0;
+
+/// One step of a command list (one `I..X..Y..D..` group of the thesis Fig. 3.10 packet), as a
+/// domain value; `proto::command` owns the wire form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetStep {
+    /// The plan step number k.
+    pub index: u32,
+    pub x_m: f64,
+    pub y_m: f64,
+    pub heading: Heading,
+}
+
+impl TargetStep {
+    /// The target pose; D becomes radians here, as in the thesis's Velocity Control Function
+    /// (thesis 3.4.2).
+    pub fn pose(&self) -> Pose {
+        Pose::new(self.x_m, self.y_m, self.heading.to_radians())
+    }
+}
+
+/// What the central sends one robot every cycle (thesis 3.4.2, Fig. 3.10): the step the robot is
+/// on first, then the rest of its plan. An empty list means the mission is over: hold still.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CommandList {
+    pub steps: Vec<TargetStep>,
+    /// The packet's T flag: the central considers the robot at its final destination.
+    pub at_destination: bool,
+}
+
+/// The executor's timing. `step_time_s` must be finite and non-negative; an
+/// `offline_after_cycles` of 0 is taken as 1 (a robot cannot be silent for less than a cycle).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExecutorParams {
+    /// The control cycle, seconds.
+    pub cycle_s: f64,
+    /// Missed cycles in a row that switch the robot to Offline.
+    pub offline_after_cycles: u32,
+    /// The offline time slot of one plan step, seconds.
+    pub step_time_s: f64,
+}
+
+impl Default for ExecutorParams {
+    fn default() -> Self {
+        Self {
+            cycle_s: CYCLE_S,
+            offline_after_cycles: OFFLINE_AFTER_CYCLES,
+            step_time_s: STEP_TIME_S,
+        }
+    }
+}
+
+impl ExecutorParams {
+    /// How long the link is silent before the robot goes Offline: 4 x 80 ms = 320 ms with the
+    /// thesis values (thesis 3.4.3).
+    pub fn offline_after_s(&self) -> f64 {
+        self.cycle_s * f64::from(self.offline_after_cycles.max(1))
+    }
+}
+
+/// Whether the robot hears the central (thesis 3.4.2) or runs its last list alone (3.4.3).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum LinkMode {
+    #[default]
+    Online,
+    /// Silent since the cycle at `since_s`, where the offline schedule starts.
+    Offline { since_s: f64 },
+}
+
+/// One cycle's output: the body velocities, the Fig. 3.9 state, the link mode and the plan step
+/// being driven to (`None` with no list or an empty one).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput {
+    pub linear_mps: f64,
+    /// Counter-clockwise as seen on the map.
+    pub angular_radps: f64,
+    pub state: MotionState,
+    pub mode: LinkMode,
+    pub target_index: Option<u32>,
+}
+
+impl ControlOutput {
+    /// The velocity part, for `VelocityCommand::wheel_speeds`.
+    pub fn velocity_command(&self) -> VelocityCommand {
+        VelocityCommand {
+            linear_mps: self.linear_mps,
+            angular_radps: self.angular_radps,
+            state: self.state,
+        }
+    }
+}
+
+/// The per-robot executor: the last list, the link watch and the Velocity Control Function.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotController {
+    velocity: VelocityControl,
+    /// The latest list; `None` before the first one.
+    list: Option<CommandList>,
+    /// When the latest list arrived.
+    heard_at_s: Option<f64>,
+    /// A list arrived since the previous cycle.
+    heard_since_cycle: bool,
+    missed_cycles: u32,
+    mode: LinkMode,
+    /// Offline: the position in `list.steps` of the step being driven to (step j of the offline
+    /// schedule). Online it stays 0. Invariant: the previous cycle aimed the Velocity Control
+    /// Function at this step of this list, so its state says whether the step is done.
+    offline_step: usize,
+}
+
+impl RobotController {
+    /// A robot that has heard nothing yet: Online, holding still. Cycles before the first list
+    /// count as missed, so a robot that never hears the central ends up Offline with nothing to
+    /// run, which still holds it still.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn mode(&self) -> LinkMode {
+        self.mode
+    }
+
+    pub fn list(&self) -> Option<&CommandList> {
+        self.list.as_ref()
+    }
+
+    pub fn heard_at_s(&self) -> Option<f64> {
+        self.heard_at_s
+    }
+
+    /// Cycles in a row without a list, up to now.
+    pub fn missed_cycles(&self) -> u32 {
+        self.missed_cycles
+    }
+
+    /// A fresh list from the central. It is always Online: a list that reaches the robot was
+    /// planned from where the central sees the robot now, so any offline schedule is dropped.
+    pub fn receive(&mut self, list: CommandList, now_s: f64) {
+        self.list = Some(list);
+        self.heard_at_s = Some(now_s);
+        self.heard_since_cycle = true;
+        self.missed_cycles = 0;
+        self.mode = LinkMode::Online;
+        self.offline_step = 0;
+    }
+
+    /// One control cycle at the best pose estimate `pose`, at time `now_s`.
+    pub fn cycle(
+        &mut self,
+        pose: Pose,
+        now_s: f64,
+        velocity: &VelocityParams,
+        params: &ExecutorParams,
+    ) -> ControlOutput {
+        self.watch_link(now_s, params);
+        let target = match self.mode {
+            // Thesis 3.4.2: the central decides when a step is done, so the head of the list is
+            // the target until a list without it arrives.
+            LinkMode::Online => self.steps().first().copied(),
+            LinkMode::Offline { since_s } => self.offline_target(now_s, since_s, params),
+        };
+        let Some(step) = target else {
+            // Nothing to do: drop the target so the state reads Stop and the speeds are zero.
+            self.velocity.clear();
+            let command = self.velocity.update(pose, velocity);
+            return self.output(command, None);
+        };
+        // Idempotent for the same target, so the 80 ms resend does not restart Fig. 3.9.
+        self.velocity.set_target(step.pose());
+        let command = self.velocity.update(pose, velocity);
+        self.output(command, Some(step.index))
+    }
+
+    fn steps(&self) -> &[TargetStep] {
+        self.list.as_ref().map_or(&[], |list| list.steps.as_slice())
+    }
+
+    /// Missed-cycle count of thesis 3.4.3: a cycle with no list since the previous one is
+    /// missed; the `offline_after_cycles`-th in a row switches to Offline at this cycle's time.
+    fn watch_link(&mut self, now_s: f64, params: &ExecutorParams) {
+        if std::mem::take(&mut self.heard_since_cycle) {
+            self.missed_cycles = 0;
+            return;
+        }
+        self.missed_cycles = self.missed_cycles.saturating_add(1);
+        if self.mode == LinkMode::Online && self.missed_cycles >= params.offline_after_cycles.max(1)
+        {
+            self.mode = LinkMode::Offline { since_s: now_s };
+            // The head of the last list, which the robot was already driving to, is step 0 of
+            // the offline schedule.
+            self.offline_step = 0;
+        }
+    }
+
+    /// The offline timer of thesis 3.4.3. Step j of the last list opens at
+    /// `since_s + j * step_time_s` and is taken only once step j-1 is done (Stop), so an early
+    /// step waits for its slot and a wait step lasts its whole slot.
+    ///
+    /// Slots are anchored at `since_s`, not at the end of the previous step (our choice): a late
+    /// step delays the steps after it only until one of them falls back into its own slot, so
+    /// the robot returns to the plan's timeline, which is what the other robots were planned
+    /// against, instead of carrying the delay to the end of the list. A wait step reached late is
+    /// shortened accordingly. After the last step the robot holds it.
+    fn offline_target(
+        &mut self,
+        now_s: f64,
+        since_s: f64,
+        params: &ExecutorParams,
+    ) -> Option<TargetStep> {
+        let next = self.offline_step + 1;
+        let done = self.velocity.state() == MotionState::Stop;
+        let slot_open = || now_s >= since_s + next as f64 * params.step_time_s;
+        // One step per cycle at most: bounded, and a late robot loses at most 80 ms per step.
+        if next < self.steps().len() && done && slot_open() {
+            self.offline_step = next;
+        }
+        self.steps().get(self.offline_step).copied()
+    }
+
+    fn output(&self, command: VelocityCommand, target_index: Option<u32>) -> ControlOutput {
+        ControlOutput {
+            linear_mps: command.linear_mps,
+            angular_radps: command.angular_radps,
+            state: command.state,
+            mode: self.mode,
+            target_index,
+        }
+    }
+}
+
+#[cfg(test)]
+#[path = "executor_tests.rs"]
+mod tests;
