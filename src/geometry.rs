@@ -113,6 +113,17 @@ impl Heading {
         self.to_degrees().to_radians()
     }
 
+    /// The compass point nearest to an orientation in radians (thesis convention).
+    pub fn nearest(theta_rad: f64) -> Self {
+        let degrees = if theta_rad.is_finite() {
+            theta_rad.to_degrees()
+        } else {
+            0.0
+        };
+        let eighths = ((degrees + 90.0) / 45.0).round() as i64;
+        Self(eighths.rem_euclid(8) as u8)
+    }
+
     /// The direction from `from` to `to` on the map, rounded to the nearest 45 degrees.
     pub fn between(from: Point, to: Point) -> Self {
         Self::of_displacement(to.x_m - from.x_m, to.y_m - from.y_m)
@@ -221,6 +232,16 @@ mod tests {
         assert_eq!(Heading::of_displacement(-1.0, 0.0).compass(), 6); // left, -X
         assert_eq!(Heading::of_displacement(1.0, -1.0).compass(), 3);
         assert_eq!(Heading::of_displacement(1.0, -0.1).compass(), 2);
+    }
+
+    #[test]
+    fn nearest_compass_point_of_an_orientation() {
+        use std::f64::consts::PI;
+        assert_eq!(Heading::nearest(0.0).compass(), 2);
+        assert_eq!(Heading::nearest(PI / 2.0 - 0.1).compass(), 4);
+        assert_eq!(Heading::nearest(-PI).compass(), 6);
+        assert_eq!(Heading::nearest(-PI / 2.0).compass(), 0);
+        assert_eq!(Heading::nearest(f64::NAN).compass(), 2);
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //! [`control`].
 //! Edges: [`proto`] (wire formats), [`cli`] (files, terminal, clock).
 
+pub mod central;
 pub mod cli;
 pub mod control;
 pub mod geometry;

@@ -3,6 +3,7 @@
 
 mod map;
 mod plan;
+mod run;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -32,6 +33,28 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Run a mission on the simulated fleet, headless, for one or more seeds.
+    Run {
+        /// The mission file (TOML).
+        #[arg(long)]
+        mission: PathBuf,
+        /// Use this map instead of the one the mission names.
+        #[arg(long)]
+        map: Option<PathBuf>,
+        /// Number of seeded runs (seeds S, S+1, ...).
+        #[arg(long, default_value_t = 1)]
+        runs: u32,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Override the mission's supervisor mode.
+        #[arg(long, value_enum)]
+        supervisor: Option<SupervisorArg>,
+        #[arg(long, value_enum, default_value_t = RunFormat::Table)]
+        format: RunFormat,
+        /// Write every central event as JSON lines.
+        #[arg(long)]
+        record: Option<PathBuf>,
+    },
     /// Work with map files.
     Map {
         #[command(subcommand)]
@@ -60,6 +83,29 @@ enum MapCommand {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum RunFormat {
+    Table,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SupervisorArg {
+    Critical,
+    Strict,
+    Off,
+}
+
+impl From<SupervisorArg> for crate::mission::SupervisorMode {
+    fn from(arg: SupervisorArg) -> Self {
+        match arg {
+            SupervisorArg::Critical => Self::Critical,
+            SupervisorArg::Strict => Self::Strict,
+            SupervisorArg::Off => Self::Off,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum Format {
     Text,
     Json,
@@ -83,6 +129,23 @@ pub fn run() -> ExitCode {
             map,
             format,
         } => plan::run(&mission, map.as_deref(), format),
+        Command::Run {
+            mission,
+            map,
+            runs,
+            seed,
+            supervisor,
+            format,
+            record,
+        } => run::run(run::RunArgs {
+            mission: &mission,
+            map: map.as_deref(),
+            runs,
+            seed,
+            supervisor: supervisor.map(Into::into),
+            format,
+            record: record.as_deref(),
+        }),
         Command::Map {
             command:
                 MapCommand::Decompose {

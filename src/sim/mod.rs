@@ -8,6 +8,7 @@ pub mod clock;
 pub mod footprint;
 pub mod kinematics;
 pub mod noise;
+pub mod world;
 
 pub use clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_MS, TICK_S};
 pub use footprint::{footprint, footprints_intersect, overlapping_pairs, ContactCounter};
@@ -15,3 +16,4 @@ pub use kinematics::{
     integrate_arc, Body, BodyParams, WheelCommand, WheelDisturbance, NOMINAL_WHEEL_SPEED_MPS,
 };
 pub use noise::{Noise, NoiseParams};
+pub use world::{RunSummary, TickOutcome, World, WorldConfig};

@@ -1,0 +1,136 @@
+//! One robot as the Central Control Module sees it: its last pose and node, its remaining
+//! goals, its plan and the step it is executing.
+
+use super::{command_list, CentralConfig};
+use crate::control::CommandList;
+use crate::geometry::{wrap_angle_rad, Pose};
+use crate::map::{Map, NodeIdx};
+use crate::mission::RobotId;
+use crate::plan::{Action, PlanStep, RobotPlan, Step};
+use crate::supervise::planning::RobotProgress;
+
+/// A step the robot completed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepDone {
+    pub k: Step,
+    /// The goal (workstation or rest station node) this step reached, if any.
+    pub goal: Option<NodeIdx>,
+    /// The step was the last of the mission.
+    pub mission_done: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct RobotTrack {
+    pub id: RobotId,
+    /// The last localisation (the start pose until the first one).
+    pub pose: Pose,
+    pub node: NodeIdx,
+    pub seen_s: f64,
+    /// Workstations still to visit, in order, then the rest station.
+    pub goals: Vec<NodeIdx>,
+    pub steps: Vec<PlanStep>,
+    /// Index into `steps` of the step being executed.
+    pub current: usize,
+    pub step_started_s: f64,
+    pub done: bool,
+    /// Goals reached so far (for the report's tasks completed).
+    pub goals_reached: u32,
+}
+
+impl RobotTrack {
+    pub fn new(id: RobotId, pose: Pose, node: NodeIdx, goals: Vec<NodeIdx>) -> Self {
+        let done = goals.is_empty();
+        Self {
+            id,
+            pose,
+            node,
+            seen_s: 0.0,
+            goals,
+            steps: Vec::new(),
+            current: 0,
+            step_started_s: 0.0,
+            done,
+            goals_reached: 0,
+        }
+    }
+
+    /// Takes a new plan; its start step (k = 0, where the robot stands) is done at once.
+    pub fn install(&mut self, plan: &RobotPlan, now_s: f64) {
+        self.steps = plan.steps.clone();
+        self.current = 0;
+        self.step_started_s = now_s;
+        if self
+            .steps
+            .first()
+            .is_some_and(|s| s.action == Action::Start)
+        {
+            self.complete_current(now_s);
+        }
+    }
+
+    /// Completes every step whose end condition holds now, in order.
+    pub fn advance(&mut self, map: &Map, config: &CentralConfig, now_s: f64) -> Vec<StepDone> {
+        let mut done = Vec::new();
+        while !self.done && self.current < self.steps.len() {
+            let step = self.steps[self.current];
+            let at_node =
+                map.position(step.node).distance_m(self.pose.position()) <= config.arrived_within_m;
+            let complete = match step.action {
+                Action::Start => true,
+                Action::Move => at_node,
+                Action::Rotate => {
+                    wrap_angle_rad(self.pose.theta_rad - step.heading.to_radians()).abs()
+                        <= config.heading_within_rad
+                }
+                Action::Wait => now_s - self.step_started_s >= config.step_time_s,
+            };
+            if !complete {
+                break;
+            }
+            done.push(self.complete_current(now_s));
+        }
+        done
+    }
+
+    fn complete_current(&mut self, now_s: f64) -> StepDone {
+        let step = self.steps[self.current];
+        let goal = (self.goals.first() == Some(&step.node)).then(|| self.goals.remove(0));
+        if goal.is_some() {
+            self.goals_reached += 1;
+        }
+        self.current += 1;
+        self.step_started_s = now_s;
+        let mission_done = self.current >= self.steps.len() && self.goals.is_empty();
+        if mission_done {
+            self.done = true;
+        }
+        StepDone {
+            k: step.k,
+            goal,
+            mission_done,
+        }
+    }
+
+    pub fn progress(&self) -> RobotProgress<'_> {
+        RobotProgress {
+            id: self.id,
+            steps: &self.steps,
+            current: self.current.min(self.steps.len().saturating_sub(1)),
+            position: self.pose.position(),
+            node: self.node,
+            done: self.done,
+        }
+    }
+
+    /// The remaining steps, current first; an empty list once the mission is over.
+    pub fn command_list(&self, map: &Map) -> CommandList {
+        if self.done {
+            return command_list(map, &[], true);
+        }
+        command_list(
+            map,
+            &self.steps[self.current.min(self.steps.len())..],
+            false,
+        )
+    }
+}

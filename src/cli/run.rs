@@ -1,0 +1,235 @@
+//! `agv run`: headless seeded runs of a mission on the simulated fleet, reported as the thesis's
+//! tables or as JSON. The format owner of the run report and of the `--record` JSON lines.
+
+use super::RunFormat;
+use crate::central::{CentralEvent, ReplanCause};
+use crate::mission::{load_mission, SupervisorMode};
+use crate::sim::{World, WorldConfig};
+use anyhow::{Context, Result};
+use serde::Serialize;
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+use std::time::Instant;
+
+/// One run's figures (the JSON layout other tools read).
+#[derive(Serialize, Clone, Default)]
+struct RunReport {
+    seed: u64,
+    interventions: f64,
+    interventions_planning: f64,
+    interventions_communication: f64,
+    exec_time_s: f64,
+    collisions: f64,
+    deadlocks: f64,
+    tasks_completed: f64,
+    fault_crossings: f64,
+    recovery_activations: f64,
+    replan_us_max: f64,
+}
+
+#[derive(Serialize)]
+struct Report {
+    runs: Vec<RunReport>,
+    summary: Summary,
+}
+
+/// The run figures averaged over the runs (no seed).
+#[derive(Serialize)]
+struct Summary {
+    runs: usize,
+    interventions: f64,
+    interventions_planning: f64,
+    interventions_communication: f64,
+    exec_time_s: f64,
+    collisions: f64,
+    deadlocks: f64,
+    tasks_completed: f64,
+    fault_crossings: f64,
+    recovery_activations: f64,
+    replan_us_max: f64,
+}
+
+pub struct RunArgs<'a> {
+    pub mission: &'a Path,
+    pub map: Option<&'a Path>,
+    pub runs: u32,
+    pub seed: u64,
+    pub supervisor: Option<SupervisorMode>,
+    pub format: RunFormat,
+    pub record: Option<&'a Path>,
+}
+
+pub fn run(args: RunArgs) -> Result<()> {
+    let (mut mission, map) = load_mission(args.mission, args.map)?;
+    if let Some(mode) = args.supervisor {
+        mission.supervisor.mode = mode;
+    }
+    let mut record = match args.record {
+        Some(path) => Some(std::io::BufWriter::new(
+            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
+        )),
+        None => None,
+    };
+    let started = Instant::now();
+    let show_progress = std::io::stderr().is_terminal();
+    let mut runs = Vec::new();
+    for i in 0..args.runs {
+        let seed = args.seed.wrapping_add(u64::from(i));
+        let mut world = World::new(map.clone(), &mission, WorldConfig::new(&mission, seed))
+            .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
+        let mut replan_us_max = 0u128;
+        while !world.is_over() {
+            let tick_started = Instant::now();
+            let outcome = world.tick();
+            let replanned = outcome
+                .events
+                .iter()
+                .any(|e| matches!(e, CentralEvent::Replanned { .. }));
+            if replanned {
+                replan_us_max = replan_us_max.max(tick_started.elapsed().as_micros());
+            }
+            if let Some(out) = record.as_mut() {
+                for event in &outcome.events {
+                    writeln!(out, "{}", event_json(seed, event))?;
+                }
+            }
+        }
+        let s = world.summary();
+        let planning = f64::from(s.interventions_planning);
+        runs.push(RunReport {
+            seed,
+            interventions: planning,
+            interventions_planning: planning,
+            interventions_communication: 0.0,
+            exec_time_s: s.exec_time_s,
+            collisions: s.collisions as f64,
+            deadlocks: f64::from(s.deadlocks),
+            tasks_completed: s.tasks_completed,
+            fault_crossings: 0.0,
+            recovery_activations: 0.0,
+            replan_us_max: replan_us_max as f64,
+        });
+        if show_progress && started.elapsed().as_secs_f64() > 1.0 {
+            eprint!("\rrun {}/{}", i + 1, args.runs);
+        }
+    }
+    if show_progress && started.elapsed().as_secs_f64() > 1.0 {
+        eprintln!();
+    }
+    if let Some(mut out) = record {
+        out.flush()?;
+    }
+    let text = match args.format {
+        RunFormat::Json => format!(
+            "{}\n",
+            serde_json::to_string_pretty(&Report {
+                summary: summarise(&runs),
+                runs
+            })?
+        ),
+        RunFormat::Table => table(&mission.name, &runs),
+    };
+    super::emit(&text)
+}
+
+fn summarise(runs: &[RunReport]) -> Summary {
+    let n = runs.len().max(1) as f64;
+    let mean = |f: fn(&RunReport) -> f64| runs.iter().map(f).sum::<f64>() / n;
+    Summary {
+        runs: runs.len(),
+        interventions: mean(|r| r.interventions),
+        interventions_planning: mean(|r| r.interventions_planning),
+        interventions_communication: mean(|r| r.interventions_communication),
+        exec_time_s: mean(|r| r.exec_time_s),
+        collisions: mean(|r| r.collisions),
+        deadlocks: mean(|r| r.deadlocks),
+        tasks_completed: mean(|r| r.tasks_completed),
+        fault_crossings: mean(|r| r.fault_crossings),
+        recovery_activations: mean(|r| r.recovery_activations),
+        replan_us_max: runs.iter().map(|r| r.replan_us_max).fold(0.0, f64::max),
+    }
+}
+
+/// Minutes and seconds as the thesis tables write them (1:50).
+fn minutes(seconds: f64) -> String {
+    let total = seconds.round() as u64;
+    format!("{}:{:02}", total / 60, total % 60)
+}
+
+/// The thesis's table layout (Tables 4.2-4.11): one row per run and an average row.
+fn table(name: &str, runs: &[RunReport]) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(out, "{name}");
+    let _ = writeln!(
+        out,
+        "{:>4}  {:>23}  {:>16}  {:>22}  {:>15}",
+        "#",
+        "Supervisor Intervention",
+        "Exec. Time (min.)",
+        "Deadlocks & Collisions",
+        "Tasks Completed"
+    );
+    for (i, r) in runs.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{:>4}  {:>23}  {:>16}  {:>22}  {:>14.0}%",
+            i + 1,
+            r.interventions,
+            minutes(r.exec_time_s),
+            r.deadlocks + r.collisions,
+            r.tasks_completed * 100.0
+        );
+    }
+    let s = summarise(runs);
+    let _ = writeln!(
+        out,
+        "{:>4}  {:>23.1}  {:>16}  {:>22.1}  {:>14.0}%",
+        "avg",
+        s.interventions,
+        minutes(s.exec_time_s),
+        s.deadlocks + s.collisions,
+        s.tasks_completed * 100.0
+    );
+    out
+}
+
+/// One `--record` line per central event.
+fn event_json(seed: u64, event: &CentralEvent) -> String {
+    let cause = |c: &ReplanCause| match c {
+        ReplanCause::Initial => serde_json::json!({"kind": "initial"}),
+        ReplanCause::Planning(triggers) => serde_json::json!({
+            "kind": "planning",
+            "conditions": triggers.iter().map(|t| format!("{t:?}")).collect::<Vec<_>>(),
+        }),
+    };
+    let value = match event {
+        CentralEvent::Replanned {
+            t_s,
+            cause: c,
+            makespan,
+            priority_raises,
+            expansions,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "replanned", "cause": cause(c),
+            "makespan": makespan, "priority_raises": priority_raises, "expansions": expansions,
+        }),
+        CentralEvent::ReplanFailed {
+            t_s,
+            cause: c,
+            error,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "replan_failed", "cause": cause(c), "error": error.to_string(),
+        }),
+        CentralEvent::StepDone { t_s, robot, done } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "step_done", "robot": robot.0, "k": done.k.0,
+        }),
+        CentralEvent::GoalReached { t_s, robot, node } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "goal_reached", "robot": robot.0, "node_index": node.0,
+        }),
+        CentralEvent::MissionDone { t_s, robot } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "mission_done", "robot": robot.0,
+        }),
+    };
+    value.to_string()
+}

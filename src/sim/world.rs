@@ -1,0 +1,259 @@
+//! The simulated shop floor: robot bodies, a simulated overhead camera (thesis 3.3) and the
+//! Robot Control Module of each robot (thesis 3.4), wired to the Central Control Module exactly
+//! as the thesis's UDP packets wire them (Fig. 3.1), on one virtual clock:
+//!
+//! - every 10 ms tick: each body moves under its wheel command, with seeded slip and ripple;
+//! - every 170 ms: the camera measures each robot (seeded jitter) and the central and the robot
+//!   control receive that pose (the Fig. 3.8 packet's content);
+//! - every 80 ms: the central runs its cycle and sends each robot its command list; each robot
+//!   control runs its cycle on its latest pose estimate (the last camera pose advanced by the
+//!   wheels' odometry) and sets new wheel speeds.
+//!
+//! A run is a function of the mission, the map and the seed: nothing here reads a clock.
+
+use super::clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_S};
+use super::footprint::{footprint, overlapping_pairs, ContactCounter};
+use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
+use super::noise::{Noise, NoiseParams};
+use crate::central::{Central, CentralEvent};
+use crate::control::wheels::wheel_speeds;
+use crate::control::{ExecutorParams, RobotController, VelocityParams};
+use crate::geometry::{wrap_angle_rad, Pose};
+use crate::map::Map;
+use crate::mission::{Mission, RobotId};
+use crate::plan::PlanError;
+
+/// Everything about a simulated run besides the mission and the map.
+#[derive(Clone, Debug)]
+pub struct WorldConfig {
+    pub seed: u64,
+    pub noise: NoiseParams,
+    pub body: BodyParams,
+    pub velocity: VelocityParams,
+    pub executor: ExecutorParams,
+    /// No robot completing a step for this long, with a mission unfinished, is a deadlock.
+    pub deadlock_after_s: f64,
+    /// A run stops here whatever happens.
+    pub max_time_s: f64,
+}
+
+impl WorldConfig {
+    pub fn new(mission: &Mission, seed: u64) -> Self {
+        Self {
+            seed,
+            noise: NoiseParams::default(),
+            body: BodyParams::default(),
+            velocity: VelocityParams::from_kinematics(&mission.kinematics),
+            executor: ExecutorParams::default(),
+            deadlock_after_s: 60.0,
+            max_time_s: 1800.0,
+        }
+    }
+}
+
+struct SimRobot {
+    id: RobotId,
+    body: Body,
+    noise: Noise,
+    controller: RobotController,
+    /// The robot control's pose estimate: the last camera pose plus odometry since.
+    estimate: Pose,
+    wheels: WheelCommand,
+}
+
+/// What one tick did, for the shell (timing replans, recording, drawing).
+#[derive(Debug, Default)]
+pub struct TickOutcome {
+    pub events: Vec<CentralEvent>,
+    /// Robot index pairs that came into contact this tick.
+    pub new_contacts: Vec<(usize, usize)>,
+    /// The central ran its cycle this tick.
+    pub central_cycle: bool,
+}
+
+/// The outcome of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSummary {
+    pub interventions_planning: u32,
+    /// Simulated time until every robot finished (or the run stopped).
+    pub exec_time_s: f64,
+    pub collisions: u64,
+    pub deadlocks: u32,
+    /// Goals (workstations and rest stations) reached over goals assigned.
+    pub tasks_completed: f64,
+    pub finished: bool,
+}
+
+pub struct World {
+    central: Central,
+    robots: Vec<SimRobot>,
+    config: WorldConfig,
+    tick: Tick,
+    contacts: ContactCounter,
+    goals_total: u32,
+    /// When a robot last completed a plan step.
+    progress_s: f64,
+    deadlocked: bool,
+}
+
+impl World {
+    pub fn new(map: Map, mission: &Mission, config: WorldConfig) -> Result<Self, PlanError> {
+        let robots = mission
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, task)| {
+                let p = map.position(task.start);
+                let pose = Pose::new(p.x_m, p.y_m, task.heading.to_radians());
+                SimRobot {
+                    id: task.id,
+                    body: Body::at_rest(pose),
+                    noise: Noise::new(config.seed, i as u32, config.noise),
+                    controller: RobotController::new(),
+                    estimate: pose,
+                    wheels: WheelCommand::STOP,
+                }
+            })
+            .collect::<Vec<_>>();
+        let goals_total = mission
+            .robots
+            .iter()
+            .map(|t| t.workstations.len() as u32 + 1)
+            .sum();
+        let central = Central::new(map, mission, 0.0)?;
+        Ok(Self {
+            central,
+            robots,
+            config,
+            tick: Tick::ZERO,
+            contacts: ContactCounter::new(),
+            goals_total,
+            progress_s: 0.0,
+            deadlocked: false,
+        })
+    }
+
+    pub fn central(&self) -> &Central {
+        &self.central
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.tick.seconds()
+    }
+
+    /// Robot poses as the bodies really are (not as measured).
+    pub fn poses(&self) -> impl Iterator<Item = (RobotId, Pose)> + '_ {
+        self.robots.iter().map(|r| (r.id, r.body.pose))
+    }
+
+    pub fn is_over(&self) -> bool {
+        self.central.all_done() || self.deadlocked || self.time_s() >= self.config.max_time_s
+    }
+
+    /// Advances the world by one 10 ms tick.
+    pub fn tick(&mut self) -> TickOutcome {
+        let mut outcome = TickOutcome::default();
+        let now_s = self.tick.seconds();
+        if self.tick.is_every(LOCALISATION_PERIOD_MS) {
+            for robot in &mut self.robots {
+                // The simulated camera: the true pose plus seeded jitter (thesis 3.3). The later
+                // fault issue cuts these packets inside fault zones here.
+                let (dx, dy, dtheta) = robot.noise.jitter();
+                let p = robot.body.pose;
+                let measured =
+                    Pose::new(p.x_m + dx, p.y_m + dy, wrap_angle_rad(p.theta_rad + dtheta));
+                self.central.localise(robot.id, measured, now_s);
+                robot.estimate = measured;
+            }
+        }
+        if self.tick.is_every(CONTROL_PERIOD_MS) {
+            outcome.central_cycle = true;
+            for (id, list) in self.central.cycle(now_s) {
+                if let Some(robot) = self.robots.iter_mut().find(|r| r.id == id) {
+                    robot.controller.receive(list, now_s);
+                }
+            }
+            for robot in &mut self.robots {
+                let out = robot.controller.cycle(
+                    robot.estimate,
+                    now_s,
+                    &self.config.velocity,
+                    &self.config.executor,
+                );
+                let w = wheel_speeds(
+                    out.linear_mps,
+                    out.angular_radps,
+                    self.config.body.wheel_base_m,
+                );
+                robot.wheels = WheelCommand {
+                    left_mps: w.left_mps,
+                    right_mps: w.right_mps,
+                };
+            }
+            outcome.events = self.central.drain_events();
+        }
+        for robot in &mut self.robots {
+            let disturbance = robot.noise.wheel_disturbance(now_s);
+            robot
+                .body
+                .step(robot.wheels, TICK_S, &self.config.body, &disturbance);
+            // Odometry counts commanded wheel travel, not the slip (the steppers do not know).
+            let v = (robot.wheels.left_mps + robot.wheels.right_mps) / 2.0;
+            let w =
+                (robot.wheels.right_mps - robot.wheels.left_mps) / self.config.body.wheel_base_m;
+            robot.estimate = integrate_arc(robot.estimate, v * TICK_S, w * TICK_S);
+        }
+        let shapes: Vec<_> = self
+            .robots
+            .iter()
+            .map(|r| {
+                footprint(
+                    r.body.pose,
+                    self.config.body.length_m,
+                    self.config.body.width_m,
+                )
+            })
+            .collect();
+        outcome.new_contacts = self.contacts.update(overlapping_pairs(&shapes));
+
+        // Deadlock rule: no robot completes a plan step for `deadlock_after_s` while some mission
+        // is unfinished. Replans restart every plan at k = 0, so step indices alone cannot tell
+        // progress; completed steps can.
+        if outcome
+            .events
+            .iter()
+            .any(|e| matches!(e, CentralEvent::StepDone { .. }))
+        {
+            self.progress_s = now_s;
+        } else if !self.central.all_done() && now_s - self.progress_s > self.config.deadlock_after_s
+        {
+            self.deadlocked = true;
+        }
+        self.tick = self.tick.next();
+        outcome
+    }
+
+    /// Runs to the end (every robot done, a deadlock, or the time limit).
+    pub fn run(&mut self) -> RunSummary {
+        while !self.is_over() {
+            self.tick();
+        }
+        self.summary()
+    }
+
+    pub fn summary(&self) -> RunSummary {
+        let reached: u32 = self.central.robots().iter().map(|r| r.goals_reached).sum();
+        RunSummary {
+            interventions_planning: self.central.planning_interventions(),
+            exec_time_s: self.time_s(),
+            collisions: self.contacts.total(),
+            deadlocks: u32::from(self.deadlocked),
+            tasks_completed: if self.goals_total == 0 {
+                1.0
+            } else {
+                f64::from(reached) / f64::from(self.goals_total)
+            },
+            finished: self.central.all_done(),
+        }
+    }
+}
