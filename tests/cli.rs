@@ -115,9 +115,10 @@ fn every_thesis_mission_plans_conflict_free() {
                         "{mission}: two robots on one node at k = {k}"
                     );
                     if k > 0 {
+                        // 1-robust: no node taken one layer after another robot held it.
                         assert!(
-                            !(at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1)),
-                            "{mission}: swap at k = {k}"
+                            at(a, k) != at(b, k - 1) && at(b, k) != at(a, k - 1),
+                            "{mission}: two robots one step apart on one node at k = {k}"
                         );
                     }
                 }

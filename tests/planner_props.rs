@@ -1,5 +1,6 @@
 //! Property tests of the TEA* planner over random connected floors and random missions
-//! (1-8 robots): conflict-free, legal, goals in order, and optimal for a single robot.
+//! (1-8 robots): conflict-free with a step to spare (1-robust), legal, goals in order, and
+//! optimal for a single robot.
 
 use agv_supervisor::geometry::{Heading, Point};
 use agv_supervisor::map::{Map, MapBuilder, NodeId, NodeIdx};
@@ -211,8 +212,12 @@ fn check(map: &Map, req: &PlanRequest, plan: &FleetPlan) -> Result<(), String> {
                         at(a, k).0
                     ));
                 }
-                if k > 0 && at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1) {
-                    return Err(format!("robots {a} and {b} swap at k = {k}"));
+                // 1-robust: a node is never taken one layer after another robot held it
+                // (which also rules out swaps along a link).
+                if k > 0 && (at(a, k) == at(b, k - 1) || at(b, k) == at(a, k - 1)) {
+                    return Err(format!(
+                        "robots {a} and {b} one step apart on one node at k = {k}"
+                    ));
                 }
             }
         }
@@ -299,7 +304,8 @@ proptest! {
     }
 }
 
-/// The planner solves most random missions of up to four robots (adaptive priority included);
+/// The planner solves most random missions of up to four robots (adaptive priority included;
+/// 1-robust plans need more room, so 85%, not more, on these corridor-heavy floors);
 /// a regression in completeness shows here before it shows on the floor.
 #[test]
 fn most_random_missions_have_a_plan() {
@@ -317,7 +323,7 @@ fn most_random_missions_have_a_plan() {
     }
     println!("{solved} of {total} planned");
     assert!(
-        solved * 100 >= total * 90,
+        solved * 100 >= total * 85,
         "only {solved} of {total} random missions planned"
     );
 }

@@ -40,15 +40,30 @@ pub struct CentralConfig {
 }
 
 impl CentralConfig {
-    pub fn from_mission(mission: &Mission) -> Self {
+    pub fn from_mission(mission: &Mission, map: &Map) -> Self {
         Self {
             supervisor: mission.supervisor.clone(),
             fault_cost: mission.planner.fault_cost,
-            step_time_s: 5.0,
+            step_time_s: step_time_s(map, mission.kinematics.linear_speed_mps),
             arrived_within_m: 0.03,
             heading_within_rad: 5f64.to_radians(),
             association_jump_m: 0.3,
         }
+    }
+}
+
+/// The nominal duration of one plan step: the thesis's 5000 ms (3.4.4), chosen for its
+/// 15.6-25 cm links, or longer on a floor whose median link takes longer to cross, so a wait
+/// step lasts about as long as a move on any map.
+pub fn step_time_s(map: &Map, linear_speed_mps: f64) -> f64 {
+    const THESIS_STEP_TIME_S: f64 = 5.0;
+    let mut lengths: Vec<f64> = map.links().iter().map(|l| l.length_m).collect();
+    lengths.sort_by(f64::total_cmp);
+    match lengths.get(lengths.len() / 2) {
+        Some(median) if linear_speed_mps > 0.0 => {
+            THESIS_STEP_TIME_S.max(1.05 * median / linear_speed_mps)
+        }
+        _ => THESIS_STEP_TIME_S,
     }
 }
 
@@ -126,10 +141,11 @@ impl Central {
                 )
             })
             .collect();
+        let config = CentralConfig::from_mission(mission, &map);
         let mut central = Self {
             map,
             planner,
-            config: CentralConfig::from_mission(mission),
+            config,
             robots,
             planning_interventions: 0,
             events: Vec::new(),

@@ -75,8 +75,12 @@ pub fn run(args: RunArgs) -> Result<()> {
     let mut runs = Vec::new();
     for i in 0..args.runs {
         let seed = args.seed.wrapping_add(u64::from(i));
-        let mut world = World::new(map.clone(), &mission, WorldConfig::new(&mission, seed))
-            .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
+        let mut world = World::new(
+            map.clone(),
+            &mission,
+            WorldConfig::new(&mission, &map, seed),
+        )
+        .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
         let mut replan_us_max = 0u128;
         while !world.is_over() {
             let tick_started = Instant::now();

@@ -154,7 +154,11 @@ impl Scratch {
         // larger of the time-free distance and the wait for that node. Both are consistent, so
         // their maximum is; without the second term a robot that must wait for its rest node
         // would make A* expand every detour that fits in the wait.
-        let rest_free_from = obs.reservations.free_from(q.goals[last] as usize);
+        // Resting there from layer t needs the node free from t - 1 on (1-robust, see `free`).
+        let rest_free_from = match obs.reservations.free_from(q.goals[last] as usize) {
+            0 => 0,
+            t => t + 1,
+        };
         let heuristic = |gi: usize, n: u32, h: usize, k: u32| {
             let d = q.tables[gi][n as usize * Heading::COUNT + h];
             (d != UNREACHABLE).then(|| {
@@ -199,8 +203,17 @@ impl Scratch {
         self.index.insert(s0, 0);
         self.open.push(Open::new(h0, 0, seq, 0));
 
+        // 1-robust occupancy: a robot may be on node n at layer k only if no other robot is on
+        // it at k - 1, k or k + 1. Robots execute their steps at their own pace and the
+        // Planning Supervision tolerates a one-step difference (thesis 4.1, condition 2), so a
+        // plan must stay collision-free when any robot runs one step early or late; this also
+        // rules out swaps and a robot following another into the node it is leaving.
+        let horizon = q.horizon;
         let free = |n: u32, k: u32| {
-            obs.reservations.is_free(n as usize, k)
+            let r = obs.reservations;
+            r.is_free(n as usize, k)
+                && (k == 0 || r.is_free(n as usize, k - 1))
+                && (k >= horizon || r.is_free(n as usize, k + 1))
                 && (k >= obs.pending_window || obs.pending_starts[n as usize] == 0)
         };
         let mut expansions = 0u32;

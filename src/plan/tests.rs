@@ -42,6 +42,7 @@ fn full_grid_links(w: u32, h: u32) -> Vec<(u32, u32)> {
     links
 }
 
+const SOUTH: u8 = 0;
 const EAST: u8 = 2;
 const NORTH: u8 = 4;
 const WEST: u8 = 6;
@@ -120,23 +121,31 @@ fn workstations_are_visited_in_order_in_one_continuous_path() {
 }
 
 #[test]
-fn head_on_robots_never_swap_and_one_gives_way() {
-    // A corridor 1-2-3-4-5 with a siding (node 9) under node 4, next to robot 2's start. The
-    // first-planned robot sees robot 2 only at k = 0 and 1, so robot 2 must duck into the siding.
-    let map = grid(5, 2, &[(1, 2), (2, 3), (3, 4), (4, 5), (4, 9)]);
+fn a_robot_in_a_siding_gives_way_with_a_step_to_spare() {
+    // A corridor 1-2-3-4-5; robot 2 waits in the siding 8 under node 3 until robot 1 has passed,
+    // then heads for node 1. 1-robust plans keep a clear step between them at node 3.
+    let map = grid(5, 2, &[(1, 2), (2, 3), (3, 4), (4, 5), (3, 8)]);
     let req = request(vec![
         robot(&map, 1, 1, EAST, &[5]),
-        robot(&map, 2, 5, WEST, &[1]),
+        robot(&map, 2, 8, NORTH, &[1]),
     ]);
     let plan = Planner::new(&map).plan(&req).unwrap();
     assert_conflict_free(&plan);
-    let second = nodes_of(&map, &plan.robots[1]);
+    assert_eq!(nodes_of(&map, &plan.robots[0]), [1, 2, 3, 4, 5]);
+    let at_3 = |r: &RobotPlan| {
+        r.steps
+            .iter()
+            .filter(|s| map.id(s.node) == NodeId(3))
+            .map(|s| s.k.0)
+            .collect::<Vec<_>>()
+    };
+    let (one, two) = (at_3(&plan.robots[0]), at_3(&plan.robots[1]));
     assert!(
-        second.contains(&9),
-        "robot 2 must use the siding: {second:?}"
+        two.iter()
+            .all(|k2| one.iter().all(|k1| k2.abs_diff(*k1) >= 2)),
+        "{one:?} {two:?}"
     );
-    assert_eq!(*nodes_of(&map, &plan.robots[0]).last().unwrap(), 5);
-    assert_eq!(*second.last().unwrap(), 1);
+    assert_eq!(*nodes_of(&map, &plan.robots[1]).last().unwrap(), 1);
 }
 
 #[test]
@@ -206,11 +215,11 @@ fn a_robot_may_not_end_where_an_earlier_path_passes_later() {
 
 #[test]
 fn unplanned_robots_block_their_node_only_at_k0_and_k1() {
-    // Robot 1 (planned first) must pass node 2, where robot 2 stands; robot 2 can step aside to 6.
+    // Robot 1 (planned first) must pass node 2, where robot 2 stands facing its way out to 6.
     let map = grid(4, 2, &[(1, 2), (2, 3), (3, 4), (2, 6)]);
     let req = request(vec![
         robot(&map, 1, 1, EAST, &[4]),
-        robot(&map, 2, 2, EAST, &[6]),
+        robot(&map, 2, 2, SOUTH, &[6]),
     ]);
     let plan = Planner::new(&map).plan(&req).unwrap();
     assert_conflict_free(&plan);
@@ -325,7 +334,8 @@ fn same_request_same_plan() {
     assert_conflict_free(&first);
 }
 
-/// No two robots on one node at one layer, no swaps, and robots hold their final nodes.
+/// 1-robust: no robot on a node at layer k that another robot holds at k - 1, k or k + 1
+/// (which also rules out swaps), and robots hold their final nodes.
 pub(super) fn assert_conflict_free(plan: &FleetPlan) {
     let at = |r: &RobotPlan, k: u32| {
         r.steps
@@ -333,24 +343,16 @@ pub(super) fn assert_conflict_free(plan: &FleetPlan) {
             .unwrap_or_else(|| r.steps.last().unwrap())
             .node
     };
-    for k in 0..=plan.makespan.0 + 1 {
+    for k in 0..=plan.makespan.0 + 2 {
         for (i, a) in plan.robots.iter().enumerate() {
             for b in &plan.robots[i + 1..] {
-                assert_ne!(
-                    at(a, k),
-                    at(b, k),
-                    "robots {} and {} meet at k = {k}",
-                    a.id,
-                    b.id
-                );
-                if k > 0 {
-                    let swap = at(a, k) == at(b, k - 1) && at(b, k) == at(a, k - 1);
-                    assert!(
-                        !swap,
-                        "robots {} and {} swap between k = {} and {k}",
+                for (ka, kb) in [(k, k), (k, k + 1), (k + 1, k)] {
+                    assert_ne!(
+                        at(a, ka),
+                        at(b, kb),
+                        "robots {} (k = {ka}) and {} (k = {kb}) on one node",
                         a.id,
-                        b.id,
-                        k - 1
+                        b.id
                     );
                 }
             }

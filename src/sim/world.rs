@@ -38,15 +38,19 @@ pub struct WorldConfig {
 }
 
 impl WorldConfig {
-    pub fn new(mission: &Mission, seed: u64) -> Self {
+    pub fn new(mission: &Mission, map: &Map, seed: u64) -> Self {
         Self {
             seed,
             noise: NoiseParams::default(),
             body: BodyParams::default(),
             velocity: VelocityParams::from_kinematics(&mission.kinematics),
-            executor: ExecutorParams::default(),
+            // The offline timer keeps the central's step time (thesis 3.4.3-3.4.4).
+            executor: ExecutorParams {
+                step_time_s: crate::central::step_time_s(map, mission.kinematics.linear_speed_mps),
+                ..ExecutorParams::default()
+            },
             deadlock_after_s: 60.0,
-            max_time_s: 1800.0,
+            max_time_s: 3600.0,
         }
     }
 }
