@@ -135,19 +135,13 @@ pub fn check(map: &Map, config: &SupervisorConfig, fleet: &[RobotProgress]) -> V
     }
 
     // Condition 3 (Fig. 4.2): a small delay that puts a robot's next node under another robot.
-    // A robot still on the node but at the same step or further is leaving it as planned (TEA*
-    // lets a robot follow another into the node it vacates); it is late, and so dangerous, only
-    // when it is behind in its plan, or resting there for good.
+    // Plans are 1-robust, so no plan hands a node over from one step to the next: any robot
+    // still on the node a robot is heading for is out of its plan.
     for r in &active {
         let Some(step) = r.current_step() else {
             continue;
         };
-        let late = |o: &&RobotProgress| o.done || o.current < r.current;
-        if let Some(other) = fleet
-            .iter()
-            .filter(late)
-            .find(|o| o.id != r.id && o.node == step.node)
-        {
+        if let Some(other) = fleet.iter().find(|o| o.id != r.id && o.node == step.node) {
             triggers.push(Trigger::NodeOccupied {
                 robot: r.id,
                 other: other.id,
@@ -320,29 +314,6 @@ mod tests {
             progress(&map, 2, &two, 1, 0.55),
         ];
         assert!(check(&map, &critical(), &fleet).is_empty());
-    }
-
-    #[test]
-    fn condition_3_allows_planned_following() {
-        let map = row();
-        // Robot 2 leaves node 3 at step 1 while robot 1 enters it at step 1 (planned following).
-        let one = plan(&map, &[2, 3, 4]);
-        let two = plan(&map, &[3, 4, 5]);
-        let fleet = [
-            progress(&map, 1, &one, 1, 0.21),
-            progress(&map, 2, &two, 1, 0.42),
-        ];
-        assert!(check(&map, &critical(), &fleet).is_empty());
-        // The same positions with robot 2 still at step 0 (it has not started to leave): late.
-        let fleet = [
-            progress(&map, 1, &one, 1, 0.21),
-            progress(&map, 2, &two, 0, 0.42),
-        ];
-        let triggers = check(&map, &critical(), &fleet);
-        assert!(
-            triggers.iter().any(|t| t.condition() == "condition 3"),
-            "{triggers:?}"
-        );
     }
 
     #[test]
