@@ -103,8 +103,6 @@ fn run_cases(map_name: &str, cases: u64, max_robots: usize) -> (u64, u64) {
 }
 
 #[test]
-#[ignore = "known failure, open: 3 of 80 shop-floor missions touch (a robot replanned from the \
-            node it belongs to, its rest station, counts as resting up to 8 cm short of it)"]
 fn random_missions_on_the_shop_floor_are_safe() {
     let (ran, infeasible) = run_cases("shopfloor.xml", 80, 6);
     assert!(

@@ -31,9 +31,12 @@ pub struct CentralConfig {
     pub fault_cost: f64,
     /// Nominal duration of one plan step (thesis 3.4.4: 5000 ms).
     pub step_time_s: f64,
-    /// A robot this close to a step's node has arrived (the thesis's TOL_FINDIST, 3 cm).
+    /// A robot this close to a step's node has arrived. The robot control stops once within its
+    /// TOL_FINDIST (3 cm, thesis 3.4.4) by its own estimate and then holds still, so the central,
+    /// which sees the camera's pose, must accept a little more or wait for ever: 4 cm.
     pub arrived_within_m: f64,
-    /// A rotate step is done within this heading error (the thesis's THETA_DA, 5 degrees).
+    /// A rotate step is done within this heading error: the robot control's THETA_DA (5 degrees,
+    /// thesis 3.4.4) plus room for camera jitter and turning slip, for the same reason: 10.
     pub heading_within_rad: f64,
     /// Farther than this from its node and the node's neighbours, a robot is placed afresh.
     pub association_jump_m: f64,
@@ -45,8 +48,8 @@ impl CentralConfig {
             supervisor: mission.supervisor.clone(),
             fault_cost: mission.planner.fault_cost,
             step_time_s: step_time_s(map, mission.kinematics.linear_speed_mps),
-            arrived_within_m: 0.03,
-            heading_within_rad: 5f64.to_radians(),
+            arrived_within_m: 0.04,
+            heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
         }
     }

@@ -59,11 +59,11 @@ impl RobotTrack {
         self.steps = plan.steps.clone();
         self.current = 0;
         self.step_started_s = now_s;
-        if self
-            .steps
-            .first()
-            .is_some_and(|s| s.action == Action::Start)
-        {
+        // The start step is where the robot belongs, done at once, unless that node is its
+        // next goal: a robot only past the middle of the link to its rest station has not
+        // reached it, so the start step stays current (the robot drives there) until it has.
+        let start_is_goal = self.steps.first().is_some_and(|s| self.goals.first() == Some(&s.node));
+        if self.steps.first().is_some_and(|s| s.action == Action::Start) && !start_is_goal {
             self.complete_current(now_s);
         }
     }
@@ -76,8 +76,7 @@ impl RobotTrack {
             let at_node =
                 map.position(step.node).distance_m(self.pose.position()) <= config.arrived_within_m;
             let complete = match step.action {
-                Action::Start => true,
-                Action::Move => at_node,
+                Action::Start | Action::Move => at_node,
                 Action::Rotate => {
                     wrap_angle_rad(self.pose.theta_rad - step.heading.to_radians()).abs()
                         <= config.heading_within_rad
