@@ -285,7 +285,7 @@ impl Central {
 }
 
 /// The command list of one step sequence: the current step first (thesis Fig. 3.10 content).
-pub(crate) fn command_list(map: &Map, steps: &[crate::plan::PlanStep], done: bool) -> CommandList {
+pub fn command_list(map: &Map, steps: &[crate::plan::PlanStep], done: bool) -> CommandList {
     let steps = steps
         .iter()
         .map(|s| {

@@ -62,8 +62,16 @@ impl RobotTrack {
         // The start step is where the robot belongs, done at once, unless that node is its
         // next goal: a robot only past the middle of the link to its rest station has not
         // reached it, so the start step stays current (the robot drives there) until it has.
-        let start_is_goal = self.steps.first().is_some_and(|s| self.goals.first() == Some(&s.node));
-        if self.steps.first().is_some_and(|s| s.action == Action::Start) && !start_is_goal {
+        let start_is_goal = self
+            .steps
+            .first()
+            .is_some_and(|s| self.goals.first() == Some(&s.node));
+        if self
+            .steps
+            .first()
+            .is_some_and(|s| s.action == Action::Start)
+            && !start_is_goal
+        {
             self.complete_current(now_s);
         }
     }

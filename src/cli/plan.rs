@@ -1,10 +1,11 @@
 //! `agv plan`: one TEA* plan of a mission, as a step table or as JSON.
 
 use super::Format;
+use crate::central::command_list;
 use crate::map::Map;
 use crate::mission::load_mission;
 use crate::plan::{FleetPlan, PlanRequest, Planner, RobotPlan};
-use crate::proto::command::{CommandPacket, CommandStep};
+use crate::proto::command::CommandPacket;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::path::Path;
@@ -83,27 +84,9 @@ fn robot_report(map: &Map, robot: &RobotPlan) -> RobotReport {
 
 /// The command list of a fresh plan: every step after k = 0 (thesis Fig. 3.10).
 pub fn command_packet(map: &Map, robot: &RobotPlan) -> CommandPacket {
-    let steps: Vec<CommandStep> = robot
-        .steps
-        .iter()
-        .skip(1)
-        .map(|s| {
-            let p = map.position(s.node);
-            CommandStep {
-                index: s.k.0,
-                x_m: p.x_m,
-                y_m: p.y_m,
-                heading: s.heading,
-            }
-        })
-        .collect();
-    let at_destination = steps.is_empty();
-    CommandPacket {
-        robot: robot.id.0,
-        priority: robot.priority,
-        steps,
-        at_destination,
-    }
+    let after_start = robot.steps.get(1..).unwrap_or(&[]);
+    let list = command_list(map, after_start, after_start.is_empty());
+    CommandPacket::from_list(robot.id.0, robot.priority, &list)
 }
 
 fn text_report(name: &str, map: &Map, plan: &FleetPlan, planning_us: u64) -> String {

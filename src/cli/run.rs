@@ -11,10 +11,9 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::time::Instant;
 
-/// One run's figures (the JSON layout other tools read).
+/// The figures of a run, or their means over runs (the JSON layout other tools read).
 #[derive(Serialize, Clone, Default)]
-struct RunReport {
-    seed: u64,
+struct Figures {
     interventions: f64,
     interventions_planning: f64,
     interventions_communication: f64,
@@ -25,6 +24,13 @@ struct RunReport {
     fault_crossings: f64,
     recovery_activations: f64,
     replan_us_max: f64,
+}
+
+#[derive(Serialize, Clone)]
+struct RunReport {
+    seed: u64,
+    #[serde(flatten)]
+    figures: Figures,
 }
 
 #[derive(Serialize)]
@@ -33,20 +39,11 @@ struct Report {
     summary: Summary,
 }
 
-/// The run figures averaged over the runs (no seed).
 #[derive(Serialize)]
 struct Summary {
     runs: usize,
-    interventions: f64,
-    interventions_planning: f64,
-    interventions_communication: f64,
-    exec_time_s: f64,
-    collisions: f64,
-    deadlocks: f64,
-    tasks_completed: f64,
-    fault_crossings: f64,
-    recovery_activations: f64,
-    replan_us_max: f64,
+    #[serde(flatten)]
+    figures: Figures,
 }
 
 pub struct RunArgs<'a> {
@@ -102,16 +99,18 @@ pub fn run(args: RunArgs) -> Result<()> {
         let planning = f64::from(s.interventions_planning);
         runs.push(RunReport {
             seed,
-            interventions: planning,
-            interventions_planning: planning,
-            interventions_communication: 0.0,
-            exec_time_s: s.exec_time_s,
-            collisions: s.collisions as f64,
-            deadlocks: f64::from(s.deadlocks),
-            tasks_completed: s.tasks_completed,
-            fault_crossings: 0.0,
-            recovery_activations: 0.0,
-            replan_us_max: replan_us_max as f64,
+            figures: Figures {
+                interventions: planning,
+                interventions_planning: planning,
+                interventions_communication: 0.0,
+                exec_time_s: s.exec_time_s,
+                collisions: s.collisions as f64,
+                deadlocks: f64::from(s.deadlocks),
+                tasks_completed: s.tasks_completed,
+                fault_crossings: 0.0,
+                recovery_activations: 0.0,
+                replan_us_max: replan_us_max as f64,
+            },
         });
         if show_progress && started.elapsed().as_secs_f64() > 1.0 {
             eprint!("\rrun {}/{}", i + 1, args.runs);
@@ -138,19 +137,25 @@ pub fn run(args: RunArgs) -> Result<()> {
 
 fn summarise(runs: &[RunReport]) -> Summary {
     let n = runs.len().max(1) as f64;
-    let mean = |f: fn(&RunReport) -> f64| runs.iter().map(f).sum::<f64>() / n;
+    let mean = |f: fn(&Figures) -> f64| runs.iter().map(|r| f(&r.figures)).sum::<f64>() / n;
     Summary {
         runs: runs.len(),
-        interventions: mean(|r| r.interventions),
-        interventions_planning: mean(|r| r.interventions_planning),
-        interventions_communication: mean(|r| r.interventions_communication),
-        exec_time_s: mean(|r| r.exec_time_s),
-        collisions: mean(|r| r.collisions),
-        deadlocks: mean(|r| r.deadlocks),
-        tasks_completed: mean(|r| r.tasks_completed),
-        fault_crossings: mean(|r| r.fault_crossings),
-        recovery_activations: mean(|r| r.recovery_activations),
-        replan_us_max: runs.iter().map(|r| r.replan_us_max).fold(0.0, f64::max),
+        figures: Figures {
+            interventions: mean(|f| f.interventions),
+            interventions_planning: mean(|f| f.interventions_planning),
+            interventions_communication: mean(|f| f.interventions_communication),
+            exec_time_s: mean(|f| f.exec_time_s),
+            collisions: mean(|f| f.collisions),
+            deadlocks: mean(|f| f.deadlocks),
+            tasks_completed: mean(|f| f.tasks_completed),
+            fault_crossings: mean(|f| f.fault_crossings),
+            recovery_activations: mean(|f| f.recovery_activations),
+            // The worst replan of all runs, not a mean.
+            replan_us_max: runs
+                .iter()
+                .map(|r| r.figures.replan_us_max)
+                .fold(0.0, f64::max),
+        },
     }
 }
 
@@ -174,7 +179,8 @@ fn table(name: &str, runs: &[RunReport]) -> String {
         "Deadlocks & Collisions",
         "Tasks Completed"
     );
-    for (i, r) in runs.iter().enumerate() {
+    for (i, run) in runs.iter().enumerate() {
+        let r = &run.figures;
         let _ = writeln!(
             out,
             "{:>4}  {:>23}  {:>16}  {:>22}  {:>14.0}%",
@@ -185,7 +191,7 @@ fn table(name: &str, runs: &[RunReport]) -> String {
             r.tasks_completed * 100.0
         );
     }
-    let s = summarise(runs);
+    let s = summarise(runs).figures;
     let _ = writeln!(
         out,
         "{:>4}  {:>23.1}  {:>16}  {:>22.1}  {:>14.0}%",

@@ -4,6 +4,7 @@
 //! and the compass direction D (0-7). Trailer: T1 if the robot is at its final destination, else
 //! T0, then the terminator F. A finished robot gets `S0` and no body.
 
+use crate::control::CommandList;
 use crate::geometry::{format_decimal, Heading};
 use std::fmt;
 
@@ -22,6 +23,28 @@ pub struct CommandPacket {
     pub priority: u32,
     pub steps: Vec<CommandStep>,
     pub at_destination: bool,
+}
+
+impl CommandPacket {
+    /// The packet that carries a command list to robot `robot` (the domain-to-wire edge).
+    pub fn from_list(robot: u32, priority: u32, list: &CommandList) -> Self {
+        let steps = list
+            .steps
+            .iter()
+            .map(|s| CommandStep {
+                index: s.index,
+                x_m: s.x_m,
+                y_m: s.y_m,
+                heading: s.heading,
+            })
+            .collect();
+        Self {
+            robot,
+            priority,
+            steps,
+            at_destination: list.at_destination,
+        }
+    }
 }
 
 impl fmt::Display for CommandPacket {
