@@ -89,3 +89,42 @@ fn the_same_seed_gives_the_same_run() {
     ];
     assert_eq!(strip(agv_run(&args)), strip(agv_run(&args)));
 }
+
+#[test]
+fn record_writes_localisations_commands_and_plans_as_json_lines() {
+    let path = std::env::temp_dir().join(format!("agv-record-{}.jsonl", std::process::id()));
+    let report = agv_run(&[
+        "--mission",
+        "missions/test-a.toml",
+        "--format",
+        "json",
+        "--record",
+        path.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let mut counts = std::collections::BTreeMap::new();
+    let mut last_t = 0.0;
+    for line in text.lines() {
+        let event: Value = serde_json::from_str(line).expect("each line is JSON");
+        let t = event["t_s"].as_f64().expect("every event has a time");
+        assert!(t >= last_t, "events in time order");
+        last_t = t;
+        *counts
+            .entry(event["event"].as_str().unwrap().to_owned())
+            .or_insert(0u32) += 1;
+    }
+    // One localisation per robot every 170 ms, one command list per robot every 80 ms.
+    let exec_s = report["runs"][0]["exec_time_s"].as_f64().unwrap();
+    assert!(f64::from(counts["localisation"]) >= 3.0 * (exec_s / 0.17).floor());
+    assert!(f64::from(counts["command"]) >= 3.0 * (exec_s / 0.08).floor());
+    let interventions = report["runs"][0]["interventions_planning"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(
+        f64::from(counts["replanned"]),
+        interventions + 1.0,
+        "the initial plan and each intervention"
+    );
+    assert_eq!(counts["mission_done"], 3);
+}

@@ -78,6 +78,7 @@ pub fn run(args: RunArgs) -> Result<()> {
             WorldConfig::new(&mission, &map, seed),
         )
         .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
+        world.set_recording(record.is_some());
         let mut replan_us_max = 0u128;
         while !world.is_over() {
             let tick_started = Instant::now();
@@ -90,6 +91,26 @@ pub fn run(args: RunArgs) -> Result<()> {
                 replan_us_max = replan_us_max.max(tick_started.elapsed().as_micros());
             }
             if let Some(out) = record.as_mut() {
+                let t_s = outcome.t_s;
+                for (robot, pose) in &outcome.localisations {
+                    let line = serde_json::json!({
+                        "seed": seed, "t_s": t_s, "event": "localisation", "robot": robot.0,
+                        "x_m": pose.x_m, "y_m": pose.y_m, "theta_deg": pose.theta_rad.to_degrees(),
+                    });
+                    writeln!(out, "{line}")?;
+                }
+                for (robot, list) in &outcome.commands {
+                    let steps: Vec<_> = list
+                        .steps
+                        .iter()
+                        .map(|s| serde_json::json!([s.index, s.x_m, s.y_m, s.heading.compass()]))
+                        .collect();
+                    let line = serde_json::json!({
+                        "seed": seed, "t_s": t_s, "event": "command", "robot": robot.0,
+                        "steps": steps, "at_destination": list.at_destination,
+                    });
+                    writeln!(out, "{line}")?;
+                }
                 for event in &outcome.events {
                     writeln!(out, "{}", event_json(seed, event))?;
                 }

@@ -17,7 +17,7 @@ use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
 use crate::central::{Central, CentralEvent};
 use crate::control::wheels::wheel_speeds;
-use crate::control::{ExecutorParams, RobotController, VelocityParams};
+use crate::control::{CommandList, ExecutorParams, RobotController, VelocityParams};
 use crate::geometry::{wrap_angle_rad, Pose};
 use crate::map::Map;
 use crate::mission::{Mission, RobotId};
@@ -68,11 +68,17 @@ struct SimRobot {
 /// What one tick did, for the shell (timing replans, recording, drawing).
 #[derive(Debug, Default)]
 pub struct TickOutcome {
+    /// The simulated time of this tick.
+    pub t_s: f64,
     pub events: Vec<CentralEvent>,
     /// Robot index pairs that came into contact this tick.
     pub new_contacts: Vec<(usize, usize)>,
     /// The central ran its cycle this tick.
     pub central_cycle: bool,
+    /// With recording on: the camera's measurements this tick.
+    pub localisations: Vec<(RobotId, Pose)>,
+    /// With recording on: the command lists the central sent this tick.
+    pub commands: Vec<(RobotId, CommandList)>,
 }
 
 /// The outcome of a run.
@@ -98,6 +104,8 @@ pub struct World {
     /// When a robot last completed a plan step.
     progress_s: f64,
     deadlocked: bool,
+    /// Whether ticks report localisations and command lists (for `--record` and replay).
+    recording: bool,
 }
 
 impl World {
@@ -134,7 +142,13 @@ impl World {
             goals_total,
             progress_s: 0.0,
             deadlocked: false,
+            recording: false,
         })
+    }
+
+    /// Makes each tick report the localisations and command lists it carried.
+    pub fn set_recording(&mut self, on: bool) {
+        self.recording = on;
     }
 
     pub fn central(&self) -> &Central {
@@ -156,8 +170,11 @@ impl World {
 
     /// Advances the world by one 10 ms tick.
     pub fn tick(&mut self) -> TickOutcome {
-        let mut outcome = TickOutcome::default();
         let now_s = self.tick.seconds();
+        let mut outcome = TickOutcome {
+            t_s: now_s,
+            ..TickOutcome::default()
+        };
         if self.tick.is_every(LOCALISATION_PERIOD_MS) {
             for robot in &mut self.robots {
                 // The simulated camera: the true pose plus seeded jitter (thesis 3.3). The later
@@ -167,12 +184,18 @@ impl World {
                 let measured =
                     Pose::new(p.x_m + dx, p.y_m + dy, wrap_angle_rad(p.theta_rad + dtheta));
                 self.central.localise(robot.id, measured, now_s);
+                if self.recording {
+                    outcome.localisations.push((robot.id, measured));
+                }
                 robot.estimate = measured;
             }
         }
         if self.tick.is_every(CONTROL_PERIOD_MS) {
             outcome.central_cycle = true;
             for (id, list) in self.central.cycle(now_s) {
+                if self.recording {
+                    outcome.commands.push((id, list.clone()));
+                }
                 if let Some(robot) = self.robots.iter_mut().find(|r| r.id == id) {
                     robot.controller.receive(list, now_s);
                 }
