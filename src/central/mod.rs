@@ -129,12 +129,7 @@ impl Central {
             .robots
             .iter()
             .map(|task| {
-                let mut goals: Vec<NodeIdx> = task
-                    .workstations
-                    .iter()
-                    .filter_map(|w| map.station_node(*w))
-                    .collect();
-                goals.extend(map.station_node(task.rest));
+                let goals = task.goal_nodes(&map);
                 let p = map.position(task.start);
                 RobotTrack::new(
                     task.id,

@@ -96,6 +96,17 @@ pub struct RobotTask {
     pub rest_is_nearest: bool,
 }
 
+impl RobotTask {
+    /// The nodes the robot must reach, in order: its workstations, then its rest station.
+    pub fn goal_nodes(&self, map: &crate::map::Map) -> Vec<NodeIdx> {
+        self.workstations
+            .iter()
+            .chain(std::iter::once(&self.rest))
+            .filter_map(|s| map.station_node(*s))
+            .collect()
+    }
+}
+
 /// A mission resolved against its map.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mission {

@@ -92,12 +92,7 @@ impl PlanRequest {
             .iter()
             .enumerate()
             .map(|(i, r)| {
-                let mut goals: Vec<NodeIdx> = r
-                    .workstations
-                    .iter()
-                    .filter_map(|w| map.station_node(*w))
-                    .collect();
-                goals.extend(map.station_node(r.rest));
+                let goals = r.goal_nodes(map);
                 RobotRequest {
                     id: r.id,
                     node: r.start,
