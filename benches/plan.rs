@@ -77,6 +77,7 @@ fn random_fleet(map: &Map, robots: usize, seed: u64) -> PlanRequest {
         fault_cost: 10.0,
         locked: Vec::new(),
         heuristic_weight: 1.5,
+        one_step_robust: true,
     }
 }
 

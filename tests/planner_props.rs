@@ -152,6 +152,7 @@ fn request(tasks: &[Task]) -> PlanRequest {
         fault_cost: 0.0,
         locked: vec![],
         heuristic_weight: 1.0,
+        one_step_robust: true,
     }
 }
 

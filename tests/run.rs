@@ -128,3 +128,37 @@ fn record_writes_localisations_commands_and_plans_as_json_lines() {
     );
     assert_eq!(counts["mission_done"], 3);
 }
+
+/// With the thesis's own TEA* (no step of slack between robots), Test H collides when nothing
+/// supervises it and does not when the Planning Supervision does: the supervisor earns its place.
+#[test]
+fn the_planning_supervision_prevents_the_collisions_of_plain_tea_star() {
+    let runs = |supervisor: &str| {
+        let report = agv_run(&[
+            "--mission",
+            "missions/test-h.toml",
+            "--runs",
+            "3",
+            "--robustness",
+            "0",
+            "--supervisor",
+            supervisor,
+            "--format",
+            "json",
+        ]);
+        report["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["collisions"].as_f64().unwrap())
+            .collect::<Vec<_>>()
+    };
+    assert!(
+        runs("off").iter().any(|&c| c > 0.0),
+        "unsupervised plain TEA* should collide on Test H"
+    );
+    assert!(
+        runs("critical").iter().all(|&c| c == 0.0),
+        "supervised runs must not collide"
+    );
+}

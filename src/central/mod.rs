@@ -40,6 +40,8 @@ pub struct CentralConfig {
     pub heading_within_rad: f64,
     /// Farther than this from its node and the node's neighbours, a robot is placed afresh.
     pub association_jump_m: f64,
+    /// Plan 1-robust (the default; `PlanRequest::one_step_robust`).
+    pub one_step_robust: bool,
 }
 
 impl CentralConfig {
@@ -51,6 +53,7 @@ impl CentralConfig {
             arrived_within_m: 0.04,
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
+            one_step_robust: true,
         }
     }
 }
@@ -124,6 +127,17 @@ pub struct Central {
 impl Central {
     /// Plans the mission from the robots' start states at time `now_s`.
     pub fn new(map: Map, mission: &Mission, now_s: f64) -> Result<Self, PlanError> {
+        let config = CentralConfig::from_mission(mission, &map);
+        Self::with_config(map, mission, config, now_s)
+    }
+
+    /// As `new`, with the cycle's parameters given.
+    pub fn with_config(
+        map: Map,
+        mission: &Mission,
+        config: CentralConfig,
+        now_s: f64,
+    ) -> Result<Self, PlanError> {
         let planner = Planner::new(&map);
         let robots = mission
             .robots
@@ -139,7 +153,6 @@ impl Central {
                 )
             })
             .collect();
-        let config = CentralConfig::from_mission(mission, &map);
         let mut central = Self {
             map,
             planner,
@@ -248,6 +261,7 @@ impl Central {
             fault_cost: self.config.fault_cost,
             locked: Vec::new(),
             heuristic_weight: 1.0,
+            one_step_robust: self.config.one_step_robust,
         };
         match self.planner.plan(&request) {
             Ok(plan) => {

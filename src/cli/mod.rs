@@ -54,6 +54,10 @@ enum Command {
         /// Write every central event as JSON lines.
         #[arg(long)]
         record: Option<PathBuf>,
+        /// Steps of slack the plans keep between robots: 1 (default, 1-robust) or 0 (the
+        /// thesis's TEA*, for comparison).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=1))]
+        robustness: u8,
     },
     /// Work with map files.
     Map {
@@ -137,6 +141,7 @@ pub fn run() -> ExitCode {
             supervisor,
             format,
             record,
+            robustness,
         } => run::run(run::RunArgs {
             mission: &mission,
             map: map.as_deref(),
@@ -145,6 +150,7 @@ pub fn run() -> ExitCode {
             supervisor: supervisor.map(Into::into),
             format,
             record: record.as_deref(),
+            one_step_robust: robustness == 1,
         }),
         Command::Map {
             command:

@@ -54,6 +54,8 @@ pub struct RunArgs<'a> {
     pub supervisor: Option<SupervisorMode>,
     pub format: RunFormat,
     pub record: Option<&'a Path>,
+    /// Plan 1-robust (default) or as the thesis's TEA*.
+    pub one_step_robust: bool,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
@@ -72,12 +74,12 @@ pub fn run(args: RunArgs) -> Result<()> {
     let mut runs = Vec::new();
     for i in 0..args.runs {
         let seed = args.seed.wrapping_add(u64::from(i));
-        let mut world = World::new(
-            map.clone(),
-            &mission,
-            WorldConfig::new(&mission, &map, seed),
-        )
-        .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
+        let config = WorldConfig {
+            one_step_robust: args.one_step_robust,
+            ..WorldConfig::new(&mission, &map, seed)
+        };
+        let mut world = World::new(map.clone(), &mission, config)
+            .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
         world.set_recording(record.is_some());
         let mut replan_us_max = 0u128;
         while !world.is_over() {

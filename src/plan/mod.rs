@@ -81,6 +81,10 @@ pub struct PlanRequest {
     /// costlier than its optimum: for large fleets, where waits make plain A* expand every
     /// detour that fits in a wait.
     pub heuristic_weight: f64,
+    /// 1-robust plans (the default, see `search.rs`): no robot takes a node one layer before or
+    /// after another holds it. `false` gives the thesis's TEA*, which forbids only same-layer
+    /// conflicts and swaps; kept for experiments that measure what robustness buys.
+    pub one_step_robust: bool,
 }
 
 impl PlanRequest {
@@ -109,6 +113,7 @@ impl PlanRequest {
             fault_cost: mission.planner.fault_cost,
             locked: Vec::new(),
             heuristic_weight: 1.0,
+            one_step_robust: true,
         }
     }
 }
@@ -405,6 +410,7 @@ impl Planner {
                 ignore_faults: robot.ignore_faults,
                 horizon: ctx.horizon,
                 weight_milli: ctx.weight_milli,
+                one_step_robust: ctx.request.one_step_robust,
                 diagonal_links: self.diagonal_links,
                 max_expansions: MAX_SEARCH_EXPANSIONS
                     .min(MAX_PLAN_EXPANSIONS.saturating_sub(*expansions) as u32),

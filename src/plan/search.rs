@@ -106,6 +106,8 @@ pub struct Query<'a> {
     pub max_expansions: u32,
     /// f = g + weight x h, in thousandths; 1000 is plain (optimal) A*.
     pub weight_milli: u32,
+    /// Occupancy must be free one layer either side too (see `free` in `search`).
+    pub one_step_robust: bool,
     /// Whether any link of the map is diagonal. If none is, a 45-degree turn from an axis
     /// heading only leads to headings that cannot move, and two of them cost what one 90-degree
     /// turn does, so the search skips them: half the rotation branching, the same plans.
@@ -157,7 +159,8 @@ impl Scratch {
         // Resting there from layer t needs the node free from t - 1 on (1-robust, see `free`).
         let rest_free_from = match obs.reservations.free_from(q.goals[last] as usize) {
             0 => 0,
-            t => t + 1,
+            t if q.one_step_robust => t + 1,
+            t => t,
         };
         let heuristic = |gi: usize, n: u32, h: usize, k: u32| {
             let d = q.tables[gi][n as usize * Heading::COUNT + h];
@@ -212,8 +215,8 @@ impl Scratch {
         let free = |n: u32, k: u32| {
             let r = obs.reservations;
             r.is_free(n as usize, k)
-                && (k == 0 || r.is_free(n as usize, k - 1))
-                && (k >= horizon || r.is_free(n as usize, k + 1))
+                && (!q.one_step_robust || k == 0 || r.is_free(n as usize, k - 1))
+                && (!q.one_step_robust || k >= horizon || r.is_free(n as usize, k + 1))
                 && (k >= obs.pending_window || obs.pending_starts[n as usize] == 0)
         };
         let mut expansions = 0u32;

@@ -68,6 +68,7 @@ fn request(robots: Vec<RobotRequest>) -> PlanRequest {
         fault_cost: 10.0,
         locked: Vec::new(),
         heuristic_weight: 1.0,
+        one_step_robust: true,
     }
 }
 

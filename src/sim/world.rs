@@ -15,7 +15,7 @@ use super::clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_S};
 use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
-use crate::central::{Central, CentralEvent};
+use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::control::wheels::wheel_speeds;
 use crate::control::{CommandList, ExecutorParams, RobotController, VelocityParams};
 use crate::geometry::{wrap_angle_rad, Pose};
@@ -35,6 +35,8 @@ pub struct WorldConfig {
     pub deadlock_after_s: f64,
     /// A run stops here whatever happens.
     pub max_time_s: f64,
+    /// The central plans 1-robust (default) or as the thesis's TEA* (for experiments).
+    pub one_step_robust: bool,
 }
 
 impl WorldConfig {
@@ -51,6 +53,7 @@ impl WorldConfig {
             },
             deadlock_after_s: 60.0,
             max_time_s: 3600.0,
+            one_step_robust: true,
         }
     }
 }
@@ -132,7 +135,11 @@ impl World {
             .iter()
             .map(|t| t.workstations.len() as u32 + 1)
             .sum();
-        let central = Central::new(map, mission, 0.0)?;
+        let central_config = CentralConfig {
+            one_step_robust: config.one_step_robust,
+            ..CentralConfig::from_mission(mission, &map)
+        };
+        let central = Central::with_config(map, mission, central_config, 0.0)?;
         Ok(Self {
             central,
             robots,
