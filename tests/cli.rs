@@ -164,21 +164,27 @@ fn expectation(path: &Path) -> String {
         .to_owned()
 }
 
-#[test]
-fn broken_maps_exit_2_naming_file_and_line() {
-    let maps = files("maps/invalid", "xml");
-    assert!(maps.len() >= 10);
-    for map in maps {
-        let rel = map
+/// Runs `agv` on every fixture of `dir` (as `args(path)`) and checks exit code 2 and the error
+/// the fixture's first line expects, after the fixture's own path.
+fn assert_fixtures_fail(dir: &str, ext: &str, at_least: usize, args: impl Fn(&str) -> Vec<String>) {
+    let fixtures = files(dir, ext);
+    assert!(
+        fixtures.len() >= at_least,
+        "{dir}: {} fixtures",
+        fixtures.len()
+    );
+    for fixture in fixtures {
+        let rel = fixture
             .strip_prefix(root())
             .unwrap()
             .to_str()
             .unwrap()
             .to_owned();
-        let out = agv(&["plan", "--mission", "missions/test-a.toml", "--map", &rel]);
+        let argv = args(&rel);
+        let out = agv(&argv.iter().map(String::as_str).collect::<Vec<_>>());
         assert_eq!(out.status.code(), Some(2), "{rel}");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        let want = format!("{rel}{}", expectation(&map));
+        let want = format!("{rel}{}", expectation(&fixture));
         assert!(
             stderr.contains(&want),
             "{rel}: expected {want:?} in {stderr:?}"
@@ -187,25 +193,19 @@ fn broken_maps_exit_2_naming_file_and_line() {
 }
 
 #[test]
+fn broken_maps_exit_2_naming_file_and_line() {
+    assert_fixtures_fail("maps/invalid", "xml", 17, |map| {
+        ["plan", "--mission", "missions/test-a.toml", "--map", map]
+            .map(String::from)
+            .to_vec()
+    });
+}
+
+#[test]
 fn broken_missions_exit_2_naming_file_and_field() {
-    let missions = files("missions/invalid", "toml");
-    assert!(missions.len() >= 6);
-    for mission in missions {
-        let rel = mission
-            .strip_prefix(root())
-            .unwrap()
-            .to_str()
-            .unwrap()
-            .to_owned();
-        let out = agv(&["plan", "--mission", &rel]);
-        assert_eq!(out.status.code(), Some(2), "{rel}");
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        let want = format!("{rel}{}", expectation(&mission));
-        assert!(
-            stderr.contains(&want),
-            "{rel}: expected {want:?} in {stderr:?}"
-        );
-    }
+    assert_fixtures_fail("missions/invalid", "toml", 12, |mission| {
+        ["plan", "--mission", mission].map(String::from).to_vec()
+    });
 }
 
 #[test]

@@ -165,10 +165,6 @@ impl Central {
         Ok(central)
     }
 
-    pub fn map(&self) -> &Map {
-        &self.map
-    }
-
     pub fn robots(&self) -> &[RobotTrack] {
         &self.robots
     }

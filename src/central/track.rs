@@ -54,26 +54,26 @@ impl RobotTrack {
         }
     }
 
-    /// Takes a new plan; its start step (k = 0, where the robot stands) is done at once.
+    /// Takes a new plan. Its start step (k = 0, the node the robot belongs to) is done at once,
+    /// unless that node is the robot's next goal (see `start_waits_for_arrival`).
     pub fn install(&mut self, plan: &RobotPlan, now_s: f64) {
         self.steps = plan.steps.clone();
         self.current = 0;
         self.step_started_s = now_s;
-        // The start step is where the robot belongs, done at once, unless that node is its
-        // next goal: a robot only past the middle of the link to its rest station has not
-        // reached it, so the start step stays current (the robot drives there) until it has.
-        let start_is_goal = self
-            .steps
-            .first()
-            .is_some_and(|s| self.goals.first() == Some(&s.node));
         if self
             .steps
             .first()
-            .is_some_and(|s| s.action == Action::Start)
-            && !start_is_goal
+            .is_some_and(|s| s.action == Action::Start && !self.start_waits_for_arrival(s))
         {
             self.complete_current(now_s);
         }
+    }
+
+    /// A robot only past the middle of the link to its next goal belongs to the goal's node but
+    /// has not reached it: a start step on its next goal stays current (the robot drives there)
+    /// until the robot has arrived.
+    fn start_waits_for_arrival(&self, step: &PlanStep) -> bool {
+        self.goals.first() == Some(&step.node)
     }
 
     /// Completes every step whose end condition holds now, in order.
@@ -84,7 +84,8 @@ impl RobotTrack {
             let at_node =
                 map.position(step.node).distance_m(self.pose.position()) <= config.arrived_within_m;
             let complete = match step.action {
-                Action::Start | Action::Move => at_node,
+                Action::Start => at_node || !self.start_waits_for_arrival(&step),
+                Action::Move => at_node,
                 Action::Rotate => {
                     wrap_angle_rad(self.pose.theta_rad - step.heading.to_radians()).abs()
                         <= config.heading_within_rad

@@ -104,17 +104,6 @@ pub struct ControlOutput {
     pub target_index: Option<u32>,
 }
 
-impl ControlOutput {
-    /// The velocity part, for `VelocityCommand::wheel_speeds`.
-    pub fn velocity_command(&self) -> VelocityCommand {
-        VelocityCommand {
-            linear_mps: self.linear_mps,
-            angular_radps: self.angular_radps,
-            state: self.state,
-        }
-    }
-}
-
 /// The per-robot executor: the last list, the link watch and the Velocity Control Function.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RobotController {

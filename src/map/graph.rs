@@ -283,11 +283,6 @@ impl Map {
         self.move_target[from.index() * Heading::COUNT + heading.index()]
     }
 
-    /// The heading a robot needs to move from `from` to its neighbour `to`.
-    pub fn link_heading(&self, from: NodeIdx, to: NodeIdx) -> Heading {
-        Heading::between(self.position(from), self.position(to))
-    }
-
     pub fn stations(&self) -> &BTreeMap<StationId, NodeIdx> {
         &self.stations
     }

@@ -108,10 +108,6 @@ impl Noise {
         }
     }
 
-    pub fn params(&self) -> &NoiseParams {
-        &self.params
-    }
-
     /// The wheel gains at time `t_s` (see the module doc). The result depends on `t_s` only,
     /// not on how often or in which order this is called; negative or non-finite times count
     /// as 0.
