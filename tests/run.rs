@@ -20,6 +20,19 @@ fn agv_run(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("JSON report")
 }
 
+/// The report without its wall-clock planning time, the one figure that is not a function of
+/// the seed.
+fn strip(mut v: Value) -> Value {
+    for run in v["runs"].as_array_mut().unwrap() {
+        run.as_object_mut().unwrap().remove("replan_us_max");
+    }
+    v["summary"]
+        .as_object_mut()
+        .unwrap()
+        .remove("replan_us_max");
+    v
+}
+
 const KEYS: [&str; 11] = [
     "collisions",
     "deadlocks",
@@ -68,17 +81,6 @@ fn test_a_runs_safely_and_reports_every_key() {
 
 #[test]
 fn the_same_seed_gives_the_same_run() {
-    let strip = |mut v: Value| {
-        // Wall-clock planning time is the one figure that is not a function of the seed.
-        for run in v["runs"].as_array_mut().unwrap() {
-            run.as_object_mut().unwrap().remove("replan_us_max");
-        }
-        v["summary"]
-            .as_object_mut()
-            .unwrap()
-            .remove("replan_us_max");
-        v
-    };
     let args = [
         "--mission",
         "missions/test-b.toml",
@@ -113,6 +115,19 @@ fn record_writes_localisations_commands_and_plans_as_json_lines() {
         *counts
             .entry(event["event"].as_str().unwrap().to_owned())
             .or_insert(0u32) += 1;
+        if event["event"] == "replanned" && event["cause"]["kind"] == "planning" {
+            let conditions = event["cause"]["conditions"].as_array().unwrap();
+            assert!(!conditions.is_empty(), "{event}");
+            for c in conditions {
+                // Conditions 1 and 2 of thesis 4.1 name their robots as numbers.
+                match c["condition"].as_u64() {
+                    Some(1) => assert!(c["robot"].is_u64() && c["distance_m"].is_f64(), "{c}"),
+                    Some(2) => assert!(c["ahead"].is_u64() && c["behind"].is_u64(), "{c}"),
+                    Some(3) => assert!(c["node"].is_u64() && c["other"].is_u64(), "{c}"),
+                    _ => panic!("critical mode fires conditions 1-3 only: {c}"),
+                }
+            }
+        }
     }
     // One localisation per robot every 170 ms, one command list per robot every 80 ms.
     let exec_s = report["runs"][0]["exec_time_s"].as_f64().unwrap();
@@ -161,4 +176,21 @@ fn the_planning_supervision_prevents_the_collisions_of_plain_tea_star() {
         runs("critical").iter().all(|&c| c == 0.0),
         "supervised runs must not collide"
     );
+}
+
+/// `--speed` paces the run to wall time and changes nothing else: Test A (about 98 s of floor
+/// time) at 400 times real time spends at least 0.24 s and reports the same figures.
+#[test]
+fn speed_paces_to_wall_time_without_changing_the_run() {
+    let args = ["--mission", "missions/test-a.toml", "--format", "json"];
+    let fast = agv_run(&args);
+    let started = std::time::Instant::now();
+    let paced = agv_run(&[&args[..], &["--speed", "400"]].concat());
+    let wall_s = started.elapsed().as_secs_f64();
+    let floor_s = fast["runs"][0]["exec_time_s"].as_f64().unwrap();
+    assert!(
+        wall_s >= floor_s / 400.0,
+        "{wall_s} s for {floor_s} s at 400x"
+    );
+    assert_eq!(strip(fast), strip(paced));
 }

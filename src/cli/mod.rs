@@ -58,6 +58,10 @@ enum Command {
         /// thesis's TEA*, for comparison).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=1))]
         robustness: u8,
+        /// Pace the run to wall time: simulated seconds per wall second (1 = real time). Without
+        /// it the run goes as fast as the CPU allows.
+        #[arg(long, value_parser = parse_speed)]
+        speed: Option<f64>,
     },
     /// Work with map files.
     Map {
@@ -142,6 +146,7 @@ pub fn run() -> ExitCode {
             format,
             record,
             robustness,
+            speed,
         } => run::run(run::RunArgs {
             mission: &mission,
             map: map.as_deref(),
@@ -151,6 +156,7 @@ pub fn run() -> ExitCode {
             format,
             record: record.as_deref(),
             one_step_robust: robustness == 1,
+            speed,
         }),
         Command::Map {
             command:
@@ -177,5 +183,17 @@ pub fn run() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// A speed factor for `--speed`: a finite number from 0.01 to 1000.
+fn parse_speed(text: &str) -> Result<f64, String> {
+    let speed: f64 = text
+        .parse()
+        .map_err(|_| format!("expected a number, got {text:?}"))?;
+    if speed.is_finite() && (0.01..=1000.0).contains(&speed) {
+        Ok(speed)
+    } else {
+        Err(format!("expected a factor from 0.01 to 1000, got {text}"))
     }
 }

@@ -3,13 +3,15 @@
 
 use super::RunFormat;
 use crate::central::{CentralEvent, ReplanCause};
+use crate::map::Map;
 use crate::mission::{load_mission, SupervisorMode};
 use crate::sim::{World, WorldConfig};
+use crate::supervise::planning::Trigger;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// The figures of a run, or their means over runs (the JSON layout other tools read).
 #[derive(Serialize, Clone, Default)]
@@ -56,6 +58,8 @@ pub struct RunArgs<'a> {
     pub record: Option<&'a Path>,
     /// Plan 1-robust (default) or as the thesis's TEA*.
     pub one_step_robust: bool,
+    /// Simulated seconds per wall second, or `None` to run as fast as the CPU allows.
+    pub speed: Option<f64>,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
@@ -82,9 +86,18 @@ pub fn run(args: RunArgs) -> Result<()> {
             .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
         world.set_recording(record.is_some());
         let mut replan_us_max = 0u128;
+        let run_started = Instant::now();
         while !world.is_over() {
             let tick_started = Instant::now();
             let outcome = world.tick();
+            if let (Some(speed), true) = (args.speed, outcome.central_cycle) {
+                // Paced once per 80 ms control cycle: the simulation stays the same, only
+                // wall time is spent waiting for it.
+                let due = Duration::from_secs_f64(outcome.t_s / speed);
+                if let Some(ahead) = due.checked_sub(run_started.elapsed()) {
+                    std::thread::sleep(ahead);
+                }
+            }
             let replanned = outcome
                 .events
                 .iter()
@@ -114,7 +127,7 @@ pub fn run(args: RunArgs) -> Result<()> {
                     writeln!(out, "{line}")?;
                 }
                 for event in &outcome.events {
-                    writeln!(out, "{}", event_json(seed, event))?;
+                    writeln!(out, "{}", event_json(seed, &map, event))?;
                 }
             }
         }
@@ -227,13 +240,40 @@ fn table(name: &str, runs: &[RunReport]) -> String {
     out
 }
 
+/// One supervisor condition as a `--record` object: `condition` is 1, 2, 3 (thesis 4.1) or
+/// "strict", with the robots and figures that made it fire.
+fn trigger_json(map: &Map, trigger: &Trigger) -> serde_json::Value {
+    match *trigger {
+        Trigger::AheadOfFleet {
+            robot,
+            distance_m,
+            lowest_step,
+        } => serde_json::json!({
+            "condition": 1, "robot": robot.0, "distance_m": distance_m, "lowest_step": lowest_step.0,
+        }),
+        Trigger::StepDifference {
+            ahead,
+            behind,
+            difference,
+        } => serde_json::json!({
+            "condition": 2, "ahead": ahead.0, "behind": behind.0, "difference": difference,
+        }),
+        Trigger::NodeOccupied { robot, other, node } => serde_json::json!({
+            "condition": 3, "robot": robot.0, "other": other.0, "node": map.id(node).0,
+        }),
+        Trigger::OutOfSync { ahead, behind } => serde_json::json!({
+            "condition": "strict", "ahead": ahead.0, "behind": behind.0,
+        }),
+    }
+}
+
 /// One `--record` line per central event.
-fn event_json(seed: u64, event: &CentralEvent) -> String {
+fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
     let cause = |c: &ReplanCause| match c {
         ReplanCause::Initial => serde_json::json!({"kind": "initial"}),
         ReplanCause::Planning(triggers) => serde_json::json!({
             "kind": "planning",
-            "conditions": triggers.iter().map(|t| format!("{t:?}")).collect::<Vec<_>>(),
+            "conditions": triggers.iter().map(|t| trigger_json(map, t)).collect::<Vec<_>>(),
         }),
     };
     let value = match event {
