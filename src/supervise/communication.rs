@@ -1,0 +1,515 @@
+//! The Communication Supervision Sub-Module (thesis 4.2): it learns, while the fleet works,
+//! where on the floor the central loses robots, and maps those fault areas on the graph's
+//! nodes.
+//!
+//! Pure: the Central Control Module tells it when a robot went silent (with the robot's last
+//! known node and the nodes its plan still had to visit), when a silent robot is seen again and
+//! where connected robots are; it answers with events and with the node states, the locked
+//! nodes and the per-node fault probabilities the planner needs.
+//!
+//! Node states (thesis Figs. 4.5-4.10):
+//! - `Unfaulted`: a connected robot was seen on it, so the central can talk to robots there.
+//! - `Faulted`: part of a mapped fault: a silent robot was (predicted to be) on it.
+//! - `EntryExit`: where a robot was last seen before a fault, or first seen after one.
+//! - `Frontier`: a node that is not mapped yet and is a neighbour of a faulted node: the fault
+//!   may reach into it, nobody has checked.
+//! - `NotMapped`: everything else.
+//!
+//! A node in several roles shows the first of Faulted, EntryExit, Unfaulted, Frontier.
+
+use crate::map::{Map, NodeIdx};
+use crate::mission::RobotId;
+use std::collections::BTreeSet;
+
+/// The share of a silent robot's path that must lie in one mapped fault for the two to be
+/// merged (thesis 4.2.1: 60 %).
+pub const MERGE_SHARE: f64 = 0.6;
+
+/// Half a node's area lies on the far side of its links' middles (thesis Fig. 4.11), so a
+/// robot lost on an entry/exit node counts as half a loss there.
+const ENTRY_EXIT_LOSS_WEIGHT: f64 = 0.5;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum NodeState {
+    NotMapped,
+    Unfaulted,
+    Faulted,
+    EntryExit,
+    Frontier,
+}
+
+impl NodeState {
+    /// The name used in reports (`"node_states"` in `agv run --format json`).
+    pub fn name(self) -> &'static str {
+        match self {
+            NodeState::NotMapped => "not_mapped",
+            NodeState::Unfaulted => "unfaulted",
+            NodeState::Faulted => "faulted",
+            NodeState::EntryExit => "entry_exit",
+            NodeState::Frontier => "frontier",
+        }
+    }
+}
+
+/// One mapped communication fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fault {
+    pub id: u32,
+    /// Faulted nodes.
+    pub nodes: BTreeSet<NodeIdx>,
+    pub entry_exit: BTreeSet<NodeIdx>,
+    /// Silent robots inside it now.
+    pub inside: BTreeSet<RobotId>,
+}
+
+/// A robot the central cannot hear.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LostRobot {
+    pub robot: RobotId,
+    pub fault: u32,
+    /// The node it was last seen on.
+    pub entry: NodeIdx,
+    /// The nodes it was predicted to cross while silent, in order (its estimate).
+    pub path: Vec<NodeIdx>,
+}
+
+/// What the sub-module did, for the central's replans, reports and the console.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CommEvent {
+    /// A robot went silent: a new fault estimated from its path (thesis Fig. 4.5b-c).
+    Detected {
+        robot: RobotId,
+        fault: u32,
+        nodes: Vec<NodeIdx>,
+        entry_exit: Vec<NodeIdx>,
+    },
+    /// A robot went silent at an entry of a mapped fault: the fault grows by its path.
+    Extended {
+        robot: RobotId,
+        fault: u32,
+        added: Vec<NodeIdx>,
+    },
+    /// A robot went silent with most of its path in a mapped fault, or a fault grew into
+    /// another (thesis Fig. 4.6): `from` (if any) is gone, its nodes are in `into`.
+    Merged {
+        robot: RobotId,
+        into: u32,
+        from: Option<u32>,
+        added: Vec<NodeIdx>,
+    },
+    /// A silent robot was seen again at `exit`; the nodes of its estimate after the exit go
+    /// back to not mapped (thesis Fig. 4.5d).
+    Corrected {
+        robot: RobotId,
+        fault: u32,
+        exit: NodeIdx,
+        removed: Vec<NodeIdx>,
+    },
+    /// A connected robot was seen on a faulted node: the fault is gone (thesis 4.2.2).
+    Removed {
+        fault: u32,
+        by: RobotId,
+        node: NodeIdx,
+    },
+    /// A connected robot was seen on a faulted node of a fault a silent robot is still in: only
+    /// that node leaves the fault.
+    Cleared {
+        fault: u32,
+        by: RobotId,
+        node: NodeIdx,
+    },
+    /// Recovery Mode's path of a silent robot became part of its fault (thesis 5.1).
+    RecoveryPathAdded {
+        robot: RobotId,
+        fault: u32,
+        added: Vec<NodeIdx>,
+    },
+}
+
+/// The fault map and the robots that are silent in it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommunicationSupervisor {
+    unfaulted: Vec<bool>,
+    faults: Vec<Fault>,
+    next_id: u32,
+    lost: Vec<LostRobot>,
+    /// Losses per node (a robot silent while on it, entry/exit counted half).
+    losses: Vec<f64>,
+    /// Times a connected robot arrived on the node.
+    visits: Vec<f64>,
+}
+
+impl CommunicationSupervisor {
+    pub fn new(map: &Map) -> Self {
+        let n = map.node_count();
+        Self {
+            unfaulted: vec![false; n],
+            faults: Vec::new(),
+            next_id: 1,
+            lost: Vec::new(),
+            losses: vec![0.0; n],
+            visits: vec![0.0; n],
+        }
+    }
+
+    pub fn faults(&self) -> &[Fault] {
+        &self.faults
+    }
+
+    pub fn lost(&self) -> &[LostRobot] {
+        &self.lost
+    }
+
+    pub fn is_lost(&self, robot: RobotId) -> bool {
+        self.lost.iter().any(|l| l.robot == robot)
+    }
+
+    pub fn any_lost(&self) -> bool {
+        !self.lost.is_empty()
+    }
+
+    pub fn fault(&self, id: u32) -> Option<&Fault> {
+        self.faults.iter().find(|f| f.id == id)
+    }
+
+    /// The state of every node (see the module doc for the order of precedence).
+    pub fn node_states(&self, map: &Map) -> Vec<NodeState> {
+        let mut states: Vec<NodeState> = self
+            .unfaulted
+            .iter()
+            .map(|&u| {
+                if u {
+                    NodeState::Unfaulted
+                } else {
+                    NodeState::NotMapped
+                }
+            })
+            .collect();
+        for fault in &self.faults {
+            for n in &fault.nodes {
+                for (m, _) in map.neighbours(*n) {
+                    if states[m.index()] == NodeState::NotMapped {
+                        states[m.index()] = NodeState::Frontier;
+                    }
+                }
+            }
+        }
+        for fault in &self.faults {
+            for n in &fault.entry_exit {
+                states[n.index()] = NodeState::EntryExit;
+            }
+        }
+        for fault in &self.faults {
+            for n in &fault.nodes {
+                states[n.index()] = NodeState::Faulted;
+            }
+        }
+        states
+    }
+
+    /// Nodes other robots may not enter: every faulted node of a fault a silent robot is in
+    /// (thesis 4.2.1: "the estimated location of the fault is locked"), sorted.
+    pub fn locked_nodes(&self) -> Vec<NodeIdx> {
+        let mut locked = BTreeSet::new();
+        for fault in self.faults.iter().filter(|f| !f.inside.is_empty()) {
+            locked.extend(fault.nodes.iter().copied());
+        }
+        locked.into_iter().collect()
+    }
+
+    /// The entry/exit nodes of the faults a silent robot is in, sorted.
+    pub fn locked_entries(&self) -> Vec<NodeIdx> {
+        let mut entries = BTreeSet::new();
+        for fault in self.faults.iter().filter(|f| !f.inside.is_empty()) {
+            entries.extend(fault.entry_exit.iter().copied());
+        }
+        entries.into_iter().collect()
+    }
+
+    /// Per node, the estimated probability of losing a robot there: losses over losses plus
+    /// connected arrivals. It keeps a node's history after its fault is removed (thesis 4.2.3).
+    pub fn fault_probability(&self) -> Vec<f64> {
+        self.losses
+            .iter()
+            .zip(&self.visits)
+            .map(|(&l, &v)| if l > 0.0 { l / (l + v) } else { 0.0 })
+            .collect()
+    }
+
+    /// A connected robot is on `node` (a fresh localisation). The node has communication:
+    /// it is unfaulted, and a fault that had it as faulted is wrong or gone (thesis 4.2.2).
+    /// `arrived` says the robot just came to this node (for the fault probability).
+    pub fn observe_connected(
+        &mut self,
+        robot: RobotId,
+        node: NodeIdx,
+        arrived: bool,
+    ) -> Vec<CommEvent> {
+        if node.index() >= self.unfaulted.len() {
+            return Vec::new();
+        }
+        self.unfaulted[node.index()] = true;
+        if arrived {
+            self.visits[node.index()] += 1.0;
+        }
+        let mut events = Vec::new();
+        let Some(i) = self.faults.iter().position(|f| f.nodes.contains(&node)) else {
+            return events;
+        };
+        let fault = &mut self.faults[i];
+        if fault.inside.is_empty() {
+            // Thesis 4.2.2: the whole fault goes; its faulted nodes are not mapped again, this
+            // node is unfaulted and the entry/exit nodes stay unfaulted.
+            for n in &fault.entry_exit {
+                self.unfaulted[n.index()] = true;
+            }
+            events.push(CommEvent::Removed {
+                fault: fault.id,
+                by: robot,
+                node,
+            });
+            self.faults.remove(i);
+        } else {
+            // A silent robot is still inside: keep the rest of the fault locked around it.
+            fault.nodes.remove(&node);
+            events.push(CommEvent::Cleared {
+                fault: fault.id,
+                by: robot,
+                node,
+            });
+        }
+        events
+    }
+
+    /// `robot` went silent; it was last seen on `entry` and its plan still had to visit `path`
+    /// (in order, the entry itself excluded). Estimates the fault and associates it with the
+    /// mapped ones (thesis 4.2.1).
+    pub fn robot_lost(
+        &mut self,
+        robot: RobotId,
+        entry: NodeIdx,
+        path: &[NodeIdx],
+    ) -> Vec<CommEvent> {
+        if self.is_lost(robot) {
+            return Vec::new();
+        }
+        // The estimate: the path up to the first node known to have communication.
+        let mut estimate = Vec::new();
+        let mut exit = None;
+        for &n in path {
+            if n == entry || estimate.contains(&n) {
+                continue;
+            }
+            if self.unfaulted[n.index()] {
+                exit = Some(n);
+                break;
+            }
+            estimate.push(n);
+        }
+        if estimate.is_empty() && !self.unfaulted[entry.index()] {
+            // Silent where it stands (it never moved, or it rests here): the fault is its node.
+            estimate.push(entry);
+        }
+        let in_fault = |f: &Fault| estimate.iter().filter(|n| f.nodes.contains(n)).count();
+        let mut events = Vec::new();
+        let fault_id = if let Some(f) = self
+            .faults
+            .iter_mut()
+            .find(|f| f.entry_exit.contains(&entry) || f.nodes.contains(&entry))
+        {
+            // Thesis 4.2.1: entered through an entry of a mapped fault: extend it.
+            let added: Vec<NodeIdx> = estimate
+                .iter()
+                .copied()
+                .filter(|n| f.nodes.insert(*n))
+                .collect();
+            f.entry_exit.extend(exit);
+            if !f.nodes.contains(&entry) {
+                f.entry_exit.insert(entry);
+            }
+            f.inside.insert(robot);
+            events.push(CommEvent::Extended {
+                robot,
+                fault: f.id,
+                added,
+            });
+            f.id
+        } else if let Some(f) = self.faults.iter_mut().find(|f| {
+            !estimate.is_empty() && in_fault(f) as f64 >= MERGE_SHARE * estimate.len() as f64
+        }) {
+            // Thesis 4.2.1: most of the path lies in a mapped fault: merge the path into it.
+            let added: Vec<NodeIdx> = estimate
+                .iter()
+                .copied()
+                .filter(|n| f.nodes.insert(*n))
+                .collect();
+            f.entry_exit.insert(entry);
+            f.entry_exit.extend(exit);
+            f.inside.insert(robot);
+            events.push(CommEvent::Merged {
+                robot,
+                into: f.id,
+                from: None,
+                added,
+            });
+            f.id
+        } else {
+            let id = self.next_id;
+            self.next_id += 1;
+            let mut entry_exit: BTreeSet<NodeIdx> = exit.into_iter().collect();
+            if !estimate.contains(&entry) {
+                entry_exit.insert(entry);
+            }
+            events.push(CommEvent::Detected {
+                robot,
+                fault: id,
+                nodes: estimate.clone(),
+                entry_exit: entry_exit.iter().copied().collect(),
+            });
+            self.faults.push(Fault {
+                id,
+                nodes: estimate.iter().copied().collect(),
+                entry_exit,
+                inside: BTreeSet::from([robot]),
+            });
+            id
+        };
+        self.lost.push(LostRobot {
+            robot,
+            fault: fault_id,
+            entry,
+            path: estimate,
+        });
+        events.extend(self.merge_overlapping(robot, fault_id));
+        events
+    }
+
+    /// Recovery Mode gave the silent `robot` a new path (thesis 5.1): its nodes that are not
+    /// known to have communication join the robot's fault.
+    pub fn add_recovery_path(&mut self, robot: RobotId, path: &[NodeIdx]) -> Vec<CommEvent> {
+        let Some(lost) = self.lost.iter_mut().find(|l| l.robot == robot) else {
+            return Vec::new();
+        };
+        let Some(f) = self.faults.iter_mut().find(|f| f.id == lost.fault) else {
+            return Vec::new();
+        };
+        let mut added = Vec::new();
+        for &n in path {
+            if !self.unfaulted[n.index()] && f.nodes.insert(n) {
+                added.push(n);
+            }
+            if !lost.path.contains(&n) {
+                lost.path.push(n);
+            }
+        }
+        let fault = f.id;
+        let mut events = vec![CommEvent::RecoveryPathAdded {
+            robot,
+            fault,
+            added,
+        }];
+        events.extend(self.merge_overlapping(robot, fault));
+        events
+    }
+
+    /// The silent `robot` is seen again, on `exit`. Corrects its fault (thesis 4.2.1, Fig.
+    /// 4.5d): the nodes of its estimate after the exit go back to not mapped, the exit becomes
+    /// an entry/exit node; the nodes it crossed while silent count as losses.
+    pub fn robot_found(&mut self, robot: RobotId, exit: NodeIdx) -> Vec<CommEvent> {
+        let Some(i) = self.lost.iter().position(|l| l.robot == robot) else {
+            return Vec::new();
+        };
+        let lost = self.lost.remove(i);
+        let Some(fi) = self.faults.iter().position(|f| f.id == lost.fault) else {
+            return Vec::new();
+        };
+        let exit_at = lost.path.iter().position(|n| *n == exit);
+        let (crossed, beyond): (&[NodeIdx], &[NodeIdx]) = match exit_at {
+            Some(at) => (&lost.path[..at], &lost.path[at + 1..]),
+            // Seen off its predicted path: it was where it was predicted until now.
+            None => (&lost.path[..], &[]),
+        };
+        let fault = &mut self.faults[fi];
+        let mut removed = Vec::new();
+        for n in beyond.iter().chain(std::iter::once(&exit)) {
+            // Nodes another silent robot of this fault still has to cross stay faulted.
+            let still_needed = self
+                .lost
+                .iter()
+                .any(|l| l.fault == fault.id && l.path.contains(n));
+            if fault.nodes.contains(n) && (!still_needed || *n == exit) && fault.nodes.remove(n) {
+                removed.push(*n);
+            }
+        }
+        fault.entry_exit.insert(exit);
+        fault.entry_exit.insert(lost.entry);
+        for n in &fault.entry_exit {
+            fault.nodes.remove(n);
+        }
+        fault.inside.remove(&robot);
+        let fault_id = fault.id;
+        self.unfaulted[exit.index()] = true;
+        for n in crossed {
+            if fault.nodes.contains(n) {
+                self.losses[n.index()] += 1.0;
+            }
+        }
+        for n in [lost.entry, exit] {
+            self.losses[n.index()] += ENTRY_EXIT_LOSS_WEIGHT;
+        }
+        // The exit node itself was estimated faulted but has communication: not a removal of
+        // a mapped node, so it is not reported among `removed`.
+        removed.retain(|n| *n != exit);
+        let events = vec![CommEvent::Corrected {
+            robot,
+            fault: fault_id,
+            exit,
+            removed,
+        }];
+        if self.faults[fi].nodes.is_empty() && self.faults[fi].inside.is_empty() {
+            self.faults.remove(fi);
+        }
+        events
+    }
+
+    /// Faults that came to share a faulted node are one fault (thesis Fig. 4.6).
+    fn merge_overlapping(&mut self, robot: RobotId, into: u32) -> Vec<CommEvent> {
+        let mut events = Vec::new();
+        loop {
+            let Some(target) = self.faults.iter().position(|f| f.id == into) else {
+                return events;
+            };
+            let other = self.faults.iter().position(|f| {
+                f.id != into && f.nodes.intersection(&self.faults[target].nodes).next().is_some()
+            });
+            let Some(other) = other else {
+                return events;
+            };
+            let absorbed = self.faults.remove(other);
+            let target = self.faults.iter_mut().find(|f| f.id == into).expect("present");
+            let added: Vec<NodeIdx> = absorbed
+                .nodes
+                .iter()
+                .copied()
+                .filter(|n| target.nodes.insert(*n))
+                .collect();
+            target.entry_exit.extend(absorbed.entry_exit.iter().copied());
+            let faulted = target.nodes.clone();
+            target.entry_exit.retain(|n| !faulted.contains(n));
+            target.inside.extend(absorbed.inside.iter().copied());
+            for l in self.lost.iter_mut().filter(|l| l.fault == absorbed.id) {
+                l.fault = into;
+            }
+            events.push(CommEvent::Merged {
+                robot,
+                into,
+                from: Some(absorbed.id),
+                added,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+#[path = "communication_tests.rs"]
+mod tests;
