@@ -33,7 +33,8 @@ fn strip(mut v: Value) -> Value {
     v
 }
 
-const KEYS: [&str; 11] = [
+/// The figures of a run and of the summary (sorted, as serde_json writes them).
+const KEYS: [&str; 12] = [
     "collisions",
     "deadlocks",
     "exec_time_s",
@@ -41,11 +42,15 @@ const KEYS: [&str; 11] = [
     "interventions",
     "interventions_communication",
     "interventions_planning",
+    "recovered_robots",
     "recovery_activations",
     "replan_us_max",
     "seed",
     "tasks_completed",
 ];
+
+/// A run's keys beyond the figures: the final fault map and node states.
+const RUN_ONLY_KEYS: [&str; 2] = ["faults", "node_states"];
 
 #[test]
 fn test_a_runs_safely_and_reports_every_key() {
@@ -67,8 +72,13 @@ fn test_a_runs_safely_and_reports_every_key() {
             .unwrap()
             .keys()
             .map(String::as_str)
+            .filter(|k| !RUN_ONLY_KEYS.contains(k))
             .collect();
         assert_eq!(keys, KEYS);
+        // Test A has no faults: nothing is faulted, the floor it crossed is unfaulted.
+        assert_eq!(run["faults"].as_array().map(Vec::len), Some(0), "{run}");
+        let states = run["node_states"].as_object().unwrap();
+        assert!(states.len() >= 10 && states.values().all(|s| s == "unfaulted"), "{run}");
         assert_eq!(run["collisions"].as_f64(), Some(0.0), "{run}");
         assert_eq!(run["deadlocks"].as_f64(), Some(0.0), "{run}");
         assert_eq!(run["tasks_completed"].as_f64(), Some(1.0), "{run}");

@@ -11,6 +11,13 @@
 //! rotate step when its heading is within `heading_within_rad`, a wait step after the nominal
 //! step time. So delays and desynchronisation arise as they did on the thesis's floor, and the
 //! supervisor must catch them.
+//!
+//! Communication (thesis 4.2, 5.1): a robot not localised for `lost_after_s` is silent. The
+//! Communication Supervision Sub-Module maps the fault; the central stops tracking the silent
+//! robot's steps, reserves every node of its last command list (and the node it was last seen
+//! on) until a fresh pose shows it elsewhere, locks the fault, replans the others around it and
+//! overrules the Planning Supervision until every robot is heard again. A silent robot whose
+//! timer (its remaining steps x the step time) runs out gets Recovery Mode.
 
 mod track;
 
@@ -19,10 +26,14 @@ pub use track::{RobotTrack, StepDone};
 use crate::control::{CommandList, TargetStep};
 use crate::geometry::{Heading, Pose};
 use crate::map::{Map, NodeIdx};
+pub use crate::mission::LockMode;
 use crate::mission::{Mission, RobotId, SupervisorConfig};
-use crate::plan::{FleetPlan, PlanError, PlanRequest, Planner, RobotRequest};
+use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
 use crate::supervise::association::associate;
+use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
 use crate::supervise::planning::{self, RobotProgress, Trigger};
+use crate::supervise::recovery::{recovery_plan, RecoveryRules};
+use std::collections::BTreeSet;
 
 /// Parameters of the control cycle.
 #[derive(Clone, Debug, PartialEq)]
@@ -42,6 +53,10 @@ pub struct CentralConfig {
     pub association_jump_m: f64,
     /// Plan 1-robust (the default; `PlanRequest::one_step_robust`).
     pub one_step_robust: bool,
+    /// A robot not localised for this long is inside a communication fault (thesis 4.2: three
+    /// localisation cycles, 3 x 170 ms).
+    pub lost_after_s: f64,
+    pub lock_mode: LockMode,
 }
 
 impl CentralConfig {
@@ -54,9 +69,18 @@ impl CentralConfig {
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
             one_step_robust: true,
+            lost_after_s: LOST_AFTER_S,
+            lock_mode: mission.supervisor.lock_mode,
         }
     }
 }
+
+/// Thesis 4.2: no localisation for 3 cycles of 170 ms.
+pub const LOST_AFTER_S: f64 = 3.0 * 0.170;
+
+/// A robot unheard for longer than this (one camera period and a little) is not replanned: a
+/// new plan could not reach it, so its old plan, the one it executes, stays in force.
+const STALE_AFTER_S: f64 = 0.2;
 
 /// The nominal duration of one plan step: the thesis's 5000 ms (3.4.4), chosen for its
 /// 15.6-25 cm links, or longer on a floor whose median link takes longer to cross, so a wait
@@ -80,6 +104,22 @@ pub enum ReplanCause {
     Initial,
     /// The Planning Supervision Sub-Module (thesis 4.1) found these conditions.
     Planning(Vec<Trigger>),
+    /// The Communication Supervision Sub-Module (thesis 4.2.1): robots went silent.
+    RobotsLost(Vec<RobotId>),
+    /// Silent robots were heard again.
+    RobotsFound(Vec<RobotId>),
+    /// Recovery Mode planned a robot's shift of rest station (thesis 5.1).
+    Recovery(RobotId),
+    /// The time-window lock freed or took entry/exit nodes.
+    LockWindow,
+}
+
+impl ReplanCause {
+    /// Whether the Communication Supervision asked for the replan (a "communication
+    /// intervention").
+    pub fn is_communication(&self) -> bool {
+        !matches!(self, ReplanCause::Initial | ReplanCause::Planning(_))
+    }
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -111,6 +151,41 @@ pub enum CentralEvent {
         t_s: f64,
         robot: RobotId,
     },
+    /// The Communication Supervision Sub-Module changed the fault map.
+    Communication { t_s: f64, event: CommEvent },
+    /// Recovery Mode sent a silent robot from `from` to the station at `station` along
+    /// `steps` (thesis 5.1).
+    RecoveryActivated {
+        t_s: f64,
+        robot: RobotId,
+        from: NodeIdx,
+        station: NodeIdx,
+        steps: Vec<PlanStep>,
+    },
+    /// The nodes locked for the plans changed (thesis 4.2.1 locking; empty = all unlocked).
+    Locks { t_s: f64, nodes: Vec<NodeIdx> },
+    /// Recovery Mode found no station to send a silent robot to.
+    RecoveryImpossible { t_s: f64, robot: RobotId },
+    /// A rest station inside a mapped fault was moved to the closest one with communication
+    /// (thesis 5.1, after a robot exits a fault).
+    RestReassigned {
+        t_s: f64,
+        robot: RobotId,
+        from: NodeIdx,
+        to: NodeIdx,
+    },
+}
+
+/// Recovery Mode's state for one robot.
+#[derive(Clone, Debug)]
+struct Recovery {
+    rules: RecoveryRules,
+    /// When the timer runs out, while the robot is silent.
+    deadline_s: Option<f64>,
+    /// Stations it was sent to (so a second activation does not send it back).
+    tried: Vec<NodeIdx>,
+    /// The robot is on a recovery path or rests at its end.
+    active: bool,
 }
 
 /// The Central Control Module of one mission.
@@ -121,6 +196,20 @@ pub struct Central {
     robots: Vec<RobotTrack>,
     /// Replans the Planning Supervision asked for (the thesis's "supervisor interventions").
     planning_interventions: u32,
+    /// Replans the Communication Supervision asked for.
+    communication_interventions: u32,
+    comm: CommunicationSupervisor,
+    recovery: Vec<Recovery>,
+    recovery_activations: u32,
+    recovered_robots: BTreeSet<RobotId>,
+    /// Robots seen again since the last cycle (their exit replan is due).
+    found: Vec<RobotId>,
+    /// Entry/exit nodes the window lock holds now (to replan when they change).
+    window_locks: Vec<NodeIdx>,
+    /// Stations no robot works at (for moving a rest station out of a fault).
+    free_stations: Vec<NodeIdx>,
+    /// The nodes locked in the last plan.
+    locked: Vec<NodeIdx>,
     events: Vec<CentralEvent>,
 }
 
@@ -153,12 +242,43 @@ impl Central {
                 )
             })
             .collect();
+        let recovery = mission
+            .robots
+            .iter()
+            .map(|task| Recovery {
+                rules: RecoveryRules::for_robot(mission, &map, task.id),
+                deadline_s: None,
+                tried: Vec::new(),
+                active: false,
+            })
+            .collect();
+        let workstations: Vec<NodeIdx> = mission
+            .robots
+            .iter()
+            .flat_map(|t| t.workstations.iter().filter_map(|s| map.station_node(*s)))
+            .collect();
+        let free_stations = map
+            .stations()
+            .values()
+            .copied()
+            .filter(|n| !workstations.contains(n))
+            .collect();
+        let comm = CommunicationSupervisor::new(&map);
         let mut central = Self {
             map,
             planner,
             config,
             robots,
             planning_interventions: 0,
+            communication_interventions: 0,
+            comm,
+            recovery,
+            recovery_activations: 0,
+            recovered_robots: BTreeSet::new(),
+            found: Vec::new(),
+            window_locks: Vec::new(),
+            free_stations,
+            locked: Vec::new(),
             events: Vec::new(),
         };
         central.replan(ReplanCause::Initial, now_s)?;
@@ -173,6 +293,28 @@ impl Central {
         self.planning_interventions
     }
 
+    pub fn communication_interventions(&self) -> u32 {
+        self.communication_interventions
+    }
+
+    pub fn recovery_activations(&self) -> u32 {
+        self.recovery_activations
+    }
+
+    /// Robots Recovery Mode moved that were heard again afterwards.
+    pub fn recovered_robots(&self) -> usize {
+        self.recovered_robots.len()
+    }
+
+    /// The Communication Supervision Sub-Module: fault map and silent robots.
+    pub fn communication(&self) -> &CommunicationSupervisor {
+        &self.comm
+    }
+
+    pub fn map(&self) -> &Map {
+        &self.map
+    }
+
     /// Takes the events recorded since the last call.
     pub fn drain_events(&mut self) -> Vec<CentralEvent> {
         std::mem::take(&mut self.events)
@@ -185,22 +327,80 @@ impl Central {
     /// A localisation for `robot` (thesis 3.3, every 170 ms). Unknown robots are ignored.
     pub fn localise(&mut self, robot: RobotId, pose: Pose, now_s: f64) {
         let (map, config) = (&self.map, &self.config);
-        if let Some(track) = self.robots.iter_mut().find(|r| r.id == robot) {
-            track.node = associate(
-                map,
-                pose.position(),
-                Some(track.node),
-                config.association_jump_m,
-            );
-            track.pose = pose;
-            track.seen_s = now_s;
+        let Some(i) = self.robots.iter().position(|r| r.id == robot) else {
+            return;
+        };
+        let track = &mut self.robots[i];
+        let previous = track.node;
+        track.node = associate(
+            map,
+            pose.position(),
+            Some(track.node),
+            config.association_jump_m,
+        );
+        track.pose = pose;
+        track.seen_s = now_s;
+        let node = track.node;
+        let events = if track.silent {
+            // Heard again: positive evidence of where it is (thesis 4.2.1 correction).
+            track.silent = false;
+            track.reserved.clear();
+            let caught_up = track.catch_up(node, now_s);
+            for done in caught_up {
+                self.events.push(CentralEvent::StepDone {
+                    t_s: now_s,
+                    robot,
+                    done,
+                });
+                if let Some(goal) = done.goal {
+                    self.events.push(CentralEvent::GoalReached {
+                        t_s: now_s,
+                        robot,
+                        node: goal,
+                    });
+                }
+                if done.mission_done {
+                    self.events.push(CentralEvent::MissionDone { t_s: now_s, robot });
+                }
+            }
+            let recovery = &mut self.recovery[i];
+            recovery.deadline_s = None;
+            if recovery.active {
+                self.recovered_robots.insert(robot);
+            }
+            self.found.push(robot);
+            self.comm.robot_found(robot, node)
+        } else {
+            self.comm.observe_connected(robot, node, node != previous)
+        };
+        for event in events {
+            self.events.push(CentralEvent::Communication { t_s: now_s, event });
         }
     }
 
     /// One control cycle (thesis 3.4.2: every 80 ms): advance steps, supervise, maybe replan, and
     /// return every robot's command list.
     pub fn cycle(&mut self, now_s: f64) -> Vec<(RobotId, CommandList)> {
-        for track in &mut self.robots {
+        let mut communication_cause = None;
+        let lost = self.detect_losses(now_s);
+        if !lost.is_empty() {
+            communication_cause = Some(ReplanCause::RobotsLost(lost));
+        }
+        if !self.found.is_empty() {
+            let found = std::mem::take(&mut self.found);
+            self.reassign_rests_in_faults(now_s);
+            communication_cause = Some(ReplanCause::RobotsFound(found));
+        }
+        if let Some(robot) = self.recover_due(now_s) {
+            communication_cause = Some(ReplanCause::Recovery(robot));
+        }
+        if communication_cause.is_none() && self.config.lock_mode == LockMode::Window {
+            let window = self.window_entries(now_s);
+            if window != self.window_locks {
+                communication_cause = Some(ReplanCause::LockWindow);
+            }
+        }
+        for track in self.robots.iter_mut().filter(|t| !t.silent) {
             for done in track.advance(&self.map, &self.config, now_s) {
                 self.events.push(CentralEvent::StepDone {
                     t_s: now_s,
@@ -222,14 +422,22 @@ impl Central {
                 }
             }
         }
-        let triggers = {
-            let fleet: Vec<RobotProgress> = self.robots.iter().map(RobotTrack::progress).collect();
-            planning::check(&self.map, &self.config.supervisor, &fleet)
-        };
-        if !triggers.is_empty() {
-            self.planning_interventions += 1;
-            // A failed replan keeps the old plans; the next cycle asks again.
-            let _ = self.replan(ReplanCause::Planning(triggers), now_s);
+        if let Some(cause) = communication_cause {
+            self.communication_interventions += 1;
+            // A failed replan keeps the old plans; robots the planner cannot route hold still.
+            let _ = self.replan(cause, now_s);
+        } else if !self.comm.any_lost() {
+            // Thesis 4.2: the Planning Supervision is overruled while a robot is silent.
+            let triggers = {
+                let fleet: Vec<RobotProgress> =
+                    self.robots.iter().map(RobotTrack::progress).collect();
+                planning::check(&self.map, &self.config.supervisor, &fleet)
+            };
+            if !triggers.is_empty() {
+                self.planning_interventions += 1;
+                // A failed replan keeps the old plans; the next cycle asks again.
+                let _ = self.replan(ReplanCause::Planning(triggers), now_s);
+            }
         }
         self.robots
             .iter()
@@ -238,12 +446,48 @@ impl Central {
     }
 
     /// Plans every robot from where it stands now (thesis 4.1: all plans restart at k = 0).
+    /// Silent robots (and robots not heard for a moment) keep their plans: the others are
+    /// planned around their reserved nodes and the locked faults. A robot the planner cannot
+    /// route (its goal locked or cut off) is planned to hold still until the next replan.
     fn replan(&mut self, cause: ReplanCause, now_s: f64) -> Result<(), PlanError> {
-        let request = PlanRequest {
+        let stale: Vec<bool> = self
+            .robots
+            .iter()
+            .map(|r| r.silent || (cause != ReplanCause::Initial && now_s - r.seen_s > STALE_AFTER_S))
+            .collect();
+        let mut locked: BTreeSet<NodeIdx> = self.comm.locked_nodes().into_iter().collect();
+        for (track, &stale) in self.robots.iter().zip(&stale) {
+            if stale {
+                locked.insert(track.node);
+                locked.extend(track.reserved_nodes());
+            }
+        }
+        match self.config.lock_mode {
+            LockMode::Area => locked.extend(self.comm.locked_entries()),
+            LockMode::Window => {
+                self.window_locks = self.window_entries(now_s);
+                locked.extend(self.window_locks.iter().copied());
+            }
+        }
+        let locked_now: Vec<NodeIdx> = locked.iter().copied().collect();
+        if locked_now != self.locked {
+            self.events.push(CentralEvent::Locks {
+                t_s: now_s,
+                nodes: locked_now.clone(),
+            });
+            self.locked = locked_now;
+        }
+        let fault_probability = if self.config.fault_cost > 0.0 {
+            self.comm.fault_probability()
+        } else {
+            Vec::new()
+        };
+        let mut request = PlanRequest {
             robots: self
                 .robots
                 .iter()
                 .enumerate()
+                .filter(|(i, _)| !stale[*i])
                 .map(|(i, r)| RobotRequest {
                     id: r.id,
                     node: r.node,
@@ -253,13 +497,31 @@ impl Central {
                     ignore_faults: false,
                 })
                 .collect(),
-            fault_probability: Vec::new(),
+            fault_probability,
             fault_cost: self.config.fault_cost,
-            locked: Vec::new(),
+            locked: locked.into_iter().collect(),
             heuristic_weight: 1.0,
             one_step_robust: self.config.one_step_robust,
         };
-        match self.planner.plan(&request) {
+        let mut result = self.planner.plan(&request);
+        // A robot whose goal the locks cut off waits where it is (thesis 4.2.1: "forcing robot
+        // 3 to wait until the first robot reestablished communication"); one retry per robot.
+        for _ in 0..request.robots.len() {
+            let Err(error) = &result else { break };
+            if request.locked.is_empty() {
+                break;
+            }
+            let Some(blocked) = error.robot() else { break };
+            let Some(r) = request.robots.iter_mut().find(|r| r.id == blocked) else {
+                break;
+            };
+            if r.goals.is_empty() {
+                break;
+            }
+            r.goals.clear();
+            result = self.planner.plan(&request);
+        }
+        match result {
             Ok(plan) => {
                 self.install(&plan, now_s);
                 self.events.push(CentralEvent::Replanned {
@@ -283,9 +545,147 @@ impl Central {
     }
 
     fn install(&mut self, plan: &FleetPlan, now_s: f64) {
-        for (track, robot_plan) in self.robots.iter_mut().zip(&plan.robots) {
-            track.install(robot_plan, now_s);
+        for robot_plan in &plan.robots {
+            if let Some(track) = self.robots.iter_mut().find(|t| t.id == robot_plan.id) {
+                track.install(robot_plan, now_s);
+            }
         }
+    }
+
+    /// Robots unheard for `lost_after_s` go silent: the sub-module estimates their fault and
+    /// their Recovery Mode timer starts (thesis 4.2.1, 5.1).
+    fn detect_losses(&mut self, now_s: f64) -> Vec<RobotId> {
+        let mut lost = Vec::new();
+        for (i, track) in self.robots.iter_mut().enumerate() {
+            if track.silent || now_s - track.seen_s <= self.config.lost_after_s {
+                continue;
+            }
+            track.silent = true;
+            track.reserve_remaining(now_s);
+            let path = track.remaining_nodes();
+            let remaining_steps = track.remaining_steps();
+            let events = self.comm.robot_lost(track.id, track.node, &path);
+            for event in events {
+                self.events.push(CentralEvent::Communication { t_s: now_s, event });
+            }
+            // Thesis 5.1: the timer is the robot's remaining steps times the step time.
+            self.recovery[i].deadline_s =
+                Some(now_s + remaining_steps as f64 * self.config.step_time_s);
+            lost.push(track.id);
+        }
+        lost
+    }
+
+    /// Recovery Mode (thesis 5.1) for the first silent robot whose timer ran out.
+    fn recover_due(&mut self, now_s: f64) -> Option<RobotId> {
+        let i = (0..self.robots.len()).find(|&i| {
+            self.robots[i].silent && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
+        })?;
+        let robot = self.robots[i].id;
+        let (from, heading) = self.robots[i].final_pose_of_plan();
+        let recovery = &mut self.recovery[i];
+        let Some(station) = recovery.rules.choose_station(&self.map, from, &recovery.tried)
+        else {
+            recovery.deadline_s = None;
+            self.events
+                .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
+            return None;
+        };
+        let plan = match recovery_plan(&mut self.planner, robot, from, heading, station) {
+            Ok(plan) => plan,
+            Err(_) => {
+                recovery.deadline_s = None;
+                self.events
+                    .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
+                return None;
+            }
+        };
+        recovery.tried.push(station);
+        recovery.active = true;
+        recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
+        self.recovery_activations += 1;
+        let track = &mut self.robots[i];
+        // Its sub-missions count as done; the shift of rest station is its new one.
+        track.goals_reached += track.goals.len() as u32;
+        track.goals = vec![station];
+        track.done = false;
+        track.install(&plan, now_s);
+        track.reserve_remaining(now_s);
+        let path = track.remaining_nodes();
+        self.events.push(CentralEvent::RecoveryActivated {
+            t_s: now_s,
+            robot,
+            from,
+            station,
+            steps: plan.steps.clone(),
+        });
+        for event in self.comm.add_recovery_path(robot, &path) {
+            self.events.push(CentralEvent::Communication { t_s: now_s, event });
+        }
+        Some(robot)
+    }
+
+    /// Thesis 5.1: after a robot exits a fault, every rest station inside a mapped fault moves
+    /// to the closest station with communication that no other robot works or rests at.
+    fn reassign_rests_in_faults(&mut self, now_s: f64) {
+        let faulted: BTreeSet<NodeIdx> = self
+            .comm
+            .faults()
+            .iter()
+            .flat_map(|f| f.nodes.iter().copied())
+            .collect();
+        for i in 0..self.robots.len() {
+            let Some(&rest) = self.robots[i].goals.last() else {
+                continue;
+            };
+            if self.robots[i].silent || !faulted.contains(&rest) {
+                continue;
+            }
+            let taken: BTreeSet<NodeIdx> = self
+                .robots
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .filter_map(|(_, r)| r.goals.last().copied().or(Some(r.node)))
+                .collect();
+            let distances = self.map.distances_m(rest);
+            let to = self
+                .free_stations
+                .iter()
+                .copied()
+                .filter(|n| !faulted.contains(n) && !taken.contains(n) && *n != rest)
+                .filter(|n| distances[n.index()].is_finite())
+                .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]));
+            if let Some(to) = to {
+                let track = &mut self.robots[i];
+                if let Some(last) = track.goals.last_mut() {
+                    *last = to;
+                }
+                self.events.push(CentralEvent::RestReassigned {
+                    t_s: now_s,
+                    robot: track.id,
+                    from: rest,
+                    to,
+                });
+            }
+        }
+    }
+
+    /// The entry/exit nodes the window lock holds now: those within one link of where a
+    /// silent robot is predicted to be (its reserved step at the elapsed step count).
+    fn window_entries(&self, now_s: f64) -> Vec<NodeIdx> {
+        let entries = self.comm.locked_entries();
+        let mut held = BTreeSet::new();
+        for track in self.robots.iter().filter(|t| t.silent) {
+            let predicted = track.predicted_node(now_s, self.config.step_time_s);
+            for &e in &entries {
+                let near = e == predicted || self.map.neighbours(predicted).any(|(n, _)| n == e);
+                if near {
+                    held.insert(e);
+                }
+            }
+        }
+        held.into_iter().collect()
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::{command_list, CentralConfig};
 use crate::control::CommandList;
-use crate::geometry::{wrap_angle_rad, Pose};
+use crate::geometry::{wrap_angle_rad, Heading, Pose};
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::plan::{Action, PlanStep, RobotPlan, Step};
@@ -35,6 +35,13 @@ pub struct RobotTrack {
     pub done: bool,
     /// Goals reached so far (for the report's tasks completed).
     pub goals_reached: u32,
+    /// Not localised for a while: inside a communication fault (thesis 4.2).
+    pub silent: bool,
+    /// Since when the silent robot's schedule runs: its loss, or its recovery path.
+    pub schedule_start_s: f64,
+    /// Nodes held for a silent robot until a fresh pose shows it has left them: every node of
+    /// its last command list and the node it was last seen on.
+    pub reserved: Vec<NodeIdx>,
 }
 
 impl RobotTrack {
@@ -51,6 +58,9 @@ impl RobotTrack {
             step_started_s: 0.0,
             done,
             goals_reached: 0,
+            silent: false,
+            schedule_start_s: 0.0,
+            reserved: Vec::new(),
         }
     }
 
@@ -117,6 +127,87 @@ impl RobotTrack {
             goal,
             mission_done,
         }
+    }
+
+    /// The steps not yet done, current first.
+    fn remaining(&self) -> &[PlanStep] {
+        &self.steps[self.current.min(self.steps.len())..]
+    }
+
+    /// How many steps are left (the Recovery Mode timer counts them, thesis 5.1).
+    pub fn remaining_steps(&self) -> usize {
+        if self.done {
+            0
+        } else {
+            self.remaining().len()
+        }
+    }
+
+    /// The distinct nodes the robot still has to visit, in order, without the node it is on.
+    pub fn remaining_nodes(&self) -> Vec<NodeIdx> {
+        let mut nodes = Vec::new();
+        for step in self.remaining() {
+            if step.node != self.node && !nodes.contains(&step.node) {
+                nodes.push(step.node);
+            }
+        }
+        nodes
+    }
+
+    /// Holds the node the robot was last seen on and every node of its remaining steps, on top
+    /// of what is held already (nothing is freed without a fresh pose).
+    pub fn reserve_remaining(&mut self, now_s: f64) {
+        self.schedule_start_s = now_s;
+        let mut add = vec![self.node];
+        add.extend(self.remaining().iter().map(|s| s.node));
+        for n in add {
+            if !self.reserved.contains(&n) {
+                self.reserved.push(n);
+            }
+        }
+    }
+
+    pub fn reserved_nodes(&self) -> impl Iterator<Item = NodeIdx> + '_ {
+        self.reserved.iter().copied()
+    }
+
+    /// Where the plan ends (node and heading): a silent robot's predicted resting place.
+    pub fn final_pose_of_plan(&self) -> (NodeIdx, Heading) {
+        match self.steps.last() {
+            Some(step) => (step.node, step.heading),
+            None => (self.node, Heading::nearest(self.pose.theta_rad)),
+        }
+    }
+
+    /// Where a silent robot should be now if it keeps to its offline time slots (thesis 3.4.3):
+    /// one step per `step_time_s` since its schedule started.
+    pub fn predicted_node(&self, now_s: f64, step_time_s: f64) -> NodeIdx {
+        let remaining = self.remaining();
+        if remaining.is_empty() {
+            return self.node;
+        }
+        let elapsed = if step_time_s > 0.0 {
+            ((now_s - self.schedule_start_s) / step_time_s).max(0.0) as usize
+        } else {
+            0
+        };
+        remaining[elapsed.min(remaining.len() - 1)].node
+    }
+
+    /// A silent robot is seen again on `node`: the steps of its plan up to the first one on
+    /// that node were done while it was silent.
+    pub fn catch_up(&mut self, node: NodeIdx, now_s: f64) -> Vec<StepDone> {
+        let Some(offset) = self.remaining().iter().position(|s| s.node == node) else {
+            return Vec::new();
+        };
+        let mut done = Vec::new();
+        for _ in 0..=offset {
+            if self.done || self.current >= self.steps.len() {
+                break;
+            }
+            done.push(self.complete_current(now_s));
+        }
+        done
     }
 
     pub fn progress(&self) -> RobotProgress<'_> {

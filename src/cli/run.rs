@@ -3,7 +3,10 @@
 
 use super::RunFormat;
 use crate::central::{CentralEvent, ReplanCause};
-use crate::map::Map;
+use crate::map::{Map, NodeIdx};
+use crate::mission::RobotId;
+use crate::supervise::communication::{CommEvent, NodeState};
+use std::collections::BTreeMap;
 use crate::mission::{load_mission, SupervisorMode};
 use crate::sim::{World, WorldConfig};
 use crate::supervise::planning::Trigger;
@@ -25,6 +28,7 @@ struct Figures {
     tasks_completed: f64,
     fault_crossings: f64,
     recovery_activations: f64,
+    recovered_robots: f64,
     replan_us_max: f64,
 }
 
@@ -33,6 +37,17 @@ struct RunReport {
     seed: u64,
     #[serde(flatten)]
     figures: Figures,
+    /// The final fault map: `[{"id": 1, "nodes": [...], "entry_exit": [...]}]`, node ids.
+    faults: Vec<FaultReport>,
+    /// Every mapped node's state, by node id; not-mapped nodes are left out.
+    node_states: BTreeMap<u32, &'static str>,
+}
+
+#[derive(Serialize, Clone)]
+struct FaultReport {
+    id: u32,
+    nodes: Vec<u32>,
+    entry_exit: Vec<u32>,
 }
 
 #[derive(Serialize)]
@@ -133,18 +148,42 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
         let s = world.summary();
         let planning = f64::from(s.interventions_planning);
+        let communication = f64::from(s.interventions_communication);
+        let comm = world.central().communication();
+        let faults = comm
+            .faults()
+            .iter()
+            .map(|f| FaultReport {
+                id: f.id,
+                nodes: f.nodes.iter().map(|n| map.id(*n).0).collect(),
+                entry_exit: f.entry_exit.iter().map(|n| map.id(*n).0).collect(),
+            })
+            .collect();
+        let node_states = comm
+            .node_states(&map)
+            .iter()
+            .enumerate()
+            .filter(|(_, state)| **state != NodeState::NotMapped)
+            .map(|(i, state)| {
+                let id = map.id(NodeIdx(i as u32)).0;
+                (id, state.name())
+            })
+            .collect();
         runs.push(RunReport {
             seed,
+            faults,
+            node_states,
             figures: Figures {
-                interventions: planning,
+                interventions: planning + communication,
                 interventions_planning: planning,
-                interventions_communication: 0.0,
+                interventions_communication: communication,
                 exec_time_s: s.exec_time_s,
                 collisions: s.collisions as f64,
                 deadlocks: f64::from(s.deadlocks),
                 tasks_completed: s.tasks_completed,
                 fault_crossings: 0.0,
-                recovery_activations: 0.0,
+                recovery_activations: f64::from(s.recovery_activations),
+                recovered_robots: f64::from(s.recovered_robots),
                 replan_us_max: replan_us_max as f64,
             },
         });
@@ -186,6 +225,7 @@ fn summarise(runs: &[RunReport]) -> Summary {
             tasks_completed: mean(|f| f.tasks_completed),
             fault_crossings: mean(|f| f.fault_crossings),
             recovery_activations: mean(|f| f.recovery_activations),
+            recovered_robots: mean(|f| f.recovered_robots),
             // The worst replan of all runs, not a mean.
             replan_us_max: runs
                 .iter()
@@ -267,6 +307,64 @@ fn trigger_json(map: &Map, trigger: &Trigger) -> serde_json::Value {
     }
 }
 
+fn robot_ids(robots: &[RobotId]) -> Vec<u32> {
+    robots.iter().map(|r| r.0).collect()
+}
+
+/// A Communication Supervision event (thesis 4.2) as a `--record` object, nodes by id.
+fn comm_event_json(map: &Map, event: &CommEvent) -> serde_json::Value {
+    let ids = |nodes: &[NodeIdx]| nodes.iter().map(|n| map.id(*n).0).collect::<Vec<_>>();
+    match event {
+        CommEvent::Detected {
+            robot,
+            fault,
+            nodes,
+            entry_exit,
+        } => serde_json::json!({
+            "event": "fault_detected", "robot": robot.0, "fault": fault,
+            "nodes": ids(nodes), "entry_exit": ids(entry_exit),
+        }),
+        CommEvent::Extended {
+            robot,
+            fault,
+            added,
+        } => serde_json::json!({
+            "event": "fault_extended", "robot": robot.0, "fault": fault, "added": ids(added),
+        }),
+        CommEvent::Merged {
+            robot,
+            into,
+            from,
+            added,
+        } => serde_json::json!({
+            "event": "fault_merged", "robot": robot.0, "fault": into, "from": from,
+            "added": ids(added),
+        }),
+        CommEvent::Corrected {
+            robot,
+            fault,
+            exit,
+            removed,
+        } => serde_json::json!({
+            "event": "fault_corrected", "robot": robot.0, "fault": fault,
+            "exit": map.id(*exit).0, "removed": ids(removed),
+        }),
+        CommEvent::Removed { fault, by, node } => serde_json::json!({
+            "event": "fault_removed", "robot": by.0, "fault": fault, "node": map.id(*node).0,
+        }),
+        CommEvent::Cleared { fault, by, node } => serde_json::json!({
+            "event": "fault_node_cleared", "robot": by.0, "fault": fault, "node": map.id(*node).0,
+        }),
+        CommEvent::RecoveryPathAdded {
+            robot,
+            fault,
+            added,
+        } => serde_json::json!({
+            "event": "fault_recovery_path", "robot": robot.0, "fault": fault, "added": ids(added),
+        }),
+    }
+}
+
 /// One `--record` line per central event.
 fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
     let cause = |c: &ReplanCause| match c {
@@ -275,7 +373,20 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             "kind": "planning",
             "conditions": triggers.iter().map(|t| trigger_json(map, t)).collect::<Vec<_>>(),
         }),
+        ReplanCause::RobotsLost(robots) => serde_json::json!({
+            "kind": "communication", "what": "robots_lost", "robots": robot_ids(robots),
+        }),
+        ReplanCause::RobotsFound(robots) => serde_json::json!({
+            "kind": "communication", "what": "robots_found", "robots": robot_ids(robots),
+        }),
+        ReplanCause::Recovery(robot) => serde_json::json!({
+            "kind": "communication", "what": "recovery", "robots": [robot.0],
+        }),
+        ReplanCause::LockWindow => serde_json::json!({
+            "kind": "communication", "what": "lock_window",
+        }),
     };
+    let ids = |nodes: &[NodeIdx]| nodes.iter().map(|n| map.id(*n).0).collect::<Vec<_>>();
     let value = match event {
         CentralEvent::Replanned {
             t_s,
@@ -298,10 +409,42 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             "seed": seed, "t_s": t_s, "event": "step_done", "robot": robot.0, "k": done.k.0,
         }),
         CentralEvent::GoalReached { t_s, robot, node } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "goal_reached", "robot": robot.0, "node_index": node.0,
+            "seed": seed, "t_s": t_s, "event": "goal_reached", "robot": robot.0, "node": map.id(*node).0,
         }),
         CentralEvent::MissionDone { t_s, robot } => serde_json::json!({
             "seed": seed, "t_s": t_s, "event": "mission_done", "robot": robot.0,
+        }),
+        CentralEvent::Communication { t_s, event } => {
+            let mut value = comm_event_json(map, event);
+            value["seed"] = serde_json::json!(seed);
+            value["t_s"] = serde_json::json!(t_s);
+            value
+        }
+        CentralEvent::RecoveryActivated {
+            t_s,
+            robot,
+            from,
+            station,
+            steps,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "recovery", "robot": robot.0,
+            "from": map.id(*from).0, "station_node": map.id(*station).0,
+            "path": ids(&steps.iter().map(|s| s.node).collect::<Vec<_>>()),
+        }),
+        CentralEvent::Locks { t_s, nodes } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "locks", "nodes": ids(nodes),
+        }),
+        CentralEvent::RecoveryImpossible { t_s, robot } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "recovery_impossible", "robot": robot.0,
+        }),
+        CentralEvent::RestReassigned {
+            t_s,
+            robot,
+            from,
+            to,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "rest_reassigned", "robot": robot.0,
+            "from": map.id(*from).0, "to": map.id(*to).0,
         }),
     };
     value.to_string()

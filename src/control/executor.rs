@@ -12,6 +12,7 @@
 //! estimate; nothing here reads a clock or does I/O.
 
 use super::params::VelocityParams;
+use super::recovery::{RobotRecovery, RECOVERY_MARGIN_S};
 use super::velocity::{MotionState, VelocityCommand, VelocityControl};
 use crate::geometry::{Heading, Pose};
 
@@ -105,7 +106,7 @@ pub struct ControlOutput {
 }
 
 /// The per-robot executor: the last list, the link watch and the Velocity Control Function.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default)]
 pub struct RobotController {
     velocity: VelocityControl,
     /// The latest list; `None` before the first one.
@@ -120,6 +121,10 @@ pub struct RobotController {
     /// schedule). Online it stays 0. Invariant: the previous cycle aimed the Velocity Control
     /// Function at this step of this list, so its state says whether the step is done.
     offline_step: usize,
+    /// The robot's own Recovery Mode (thesis 5.1), if it carries the map.
+    recovery: Option<Box<RobotRecovery>>,
+    /// Offline: when the robot plans its shift of rest station if still silent.
+    recovery_due_s: Option<f64>,
 }
 
 impl RobotController {
@@ -128,6 +133,18 @@ impl RobotController {
     /// run, which still holds it still.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A robot that plans its own Recovery Mode path when it stays silent (thesis 5.1).
+    pub fn with_recovery(recovery: RobotRecovery) -> Self {
+        Self {
+            recovery: Some(Box::new(recovery)),
+            ..Self::default()
+        }
+    }
+
+    pub fn recovery(&self) -> Option<&RobotRecovery> {
+        self.recovery.as_deref()
     }
 
     pub fn mode(&self) -> LinkMode {
@@ -156,6 +173,7 @@ impl RobotController {
         self.missed_cycles = 0;
         self.mode = LinkMode::Online;
         self.offline_step = 0;
+        self.recovery_due_s = None;
     }
 
     /// One control cycle at the best pose estimate `pose`, at time `now_s`.
@@ -171,7 +189,14 @@ impl RobotController {
             // Thesis 3.4.2: the central decides when a step is done, so the head of the list is
             // the target until a list without it arrives.
             LinkMode::Online => self.steps().first().copied(),
-            LinkMode::Offline { since_s } => self.offline_target(now_s, since_s, params),
+            LinkMode::Offline { since_s } => {
+                self.recover_if_due(now_s, params);
+                let since_s = match self.mode {
+                    LinkMode::Offline { since_s } => since_s,
+                    LinkMode::Online => since_s,
+                };
+                self.offline_target(now_s, since_s, params)
+            }
         };
         let Some(step) = target else {
             // Nothing to do: drop the target so the state reads Stop and the speeds are zero.
@@ -203,6 +228,36 @@ impl RobotController {
             // The head of the last list, which the robot was already driving to, is step 0 of
             // the offline schedule.
             self.offline_step = 0;
+            self.arm_recovery(now_s, params);
+        }
+    }
+
+    /// Thesis 5.1: the timer is the list's steps times the step time, from now.
+    fn arm_recovery(&mut self, now_s: f64, params: &ExecutorParams) {
+        if self.recovery.is_some() {
+            let slots = self.steps().len() as f64 * params.step_time_s;
+            self.recovery_due_s = Some(now_s + slots + RECOVERY_MARGIN_S);
+        }
+    }
+
+    /// Still silent when the timer runs out: plan the shift of rest station and run it offline.
+    fn recover_if_due(&mut self, now_s: f64, params: &ExecutorParams) {
+        if !self.recovery_due_s.is_some_and(|due| now_s >= due) {
+            return;
+        }
+        self.recovery_due_s = None;
+        let last = self.steps().to_vec();
+        let Some(recovery) = self.recovery.as_mut() else {
+            return;
+        };
+        if let Some(steps) = recovery.plan(&last, now_s) {
+            self.list = Some(CommandList {
+                steps,
+                at_destination: false,
+            });
+            self.mode = LinkMode::Offline { since_s: now_s };
+            self.offline_step = 0;
+            self.arm_recovery(now_s, params);
         }
     }
 

@@ -11,6 +11,7 @@
 
 pub mod executor;
 pub mod params;
+pub mod recovery;
 pub mod velocity;
 pub mod wheels;
 

@@ -3,7 +3,8 @@
 //! names the file, the field and, where it can, the line.
 
 use super::{
-    Kinematics, Mission, PlannerConfig, RobotId, RobotTask, SupervisorConfig, SupervisorMode,
+    Kinematics, LockMode, Mission, PlannerConfig, RobotId, RobotTask, SupervisorConfig,
+    SupervisorMode,
 };
 use crate::geometry::Heading;
 use crate::map::{read_map, Map, MapError, MapErrorKind, NodeId, NodeIdx, StationId};
@@ -54,6 +55,15 @@ struct RawSupervisor {
     mode: Option<RawMode>,
     distance_threshold_m: Option<Spanned<f64>>,
     max_step_difference: Option<u32>,
+    lock: Option<RawLock>,
+}
+
+/// The file's spelling of `LockMode`.
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum RawLock {
+    Area,
+    Window,
 }
 
 /// The file's spelling of `SupervisorMode`.
@@ -314,6 +324,10 @@ impl MissionFile {
                 false,
             )?,
             max_step_difference: raw.supervisor.max_step_difference.unwrap_or(1),
+            lock_mode: match raw.supervisor.lock {
+                None | Some(RawLock::Area) => LockMode::Area,
+                Some(RawLock::Window) => LockMode::Window,
+            },
         };
         let planner = PlannerConfig {
             fault_cost: self.number_in_range(

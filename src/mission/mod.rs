@@ -39,6 +39,20 @@ pub struct SupervisorConfig {
     pub distance_threshold_m: f64,
     /// Condition 2 of thesis 4.1.
     pub max_step_difference: u32,
+    /// How the Communication Supervision locks the nodes around a silent robot.
+    pub lock_mode: LockMode,
+}
+
+/// How the nodes around a silent robot are locked for the others (`[supervisor] lock`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LockMode {
+    /// The thesis (4.2.1): the whole estimated fault and its entry/exit nodes.
+    #[default]
+    Area,
+    /// Ours (thesis 6.2 future work): the silent robot's reserved nodes and the faulted nodes,
+    /// but an entry/exit node only while the robot's predicted position is within one link of
+    /// it; the others are freed.
+    Window,
 }
 
 impl Default for SupervisorConfig {
@@ -47,6 +61,7 @@ impl Default for SupervisorConfig {
             mode: SupervisorMode::Critical,
             distance_threshold_m: 0.10,
             max_step_difference: 1,
+            lock_mode: LockMode::Area,
         }
     }
 }

@@ -173,6 +173,25 @@ pub enum PlanError {
     TooManyRobots(usize),
 }
 
+impl PlanError {
+    /// The robot the failure is about, when it names one.
+    pub fn robot(&self) -> Option<RobotId> {
+        match self {
+            PlanError::DuplicateRobot(robot)
+            | PlanError::UnknownNode { robot, .. }
+            | PlanError::Unreachable { robot, .. }
+            | PlanError::CutOff { robot, .. }
+            | PlanError::NoConflictFreePath { robot, .. }
+            | PlanError::GoalHeld { robot }
+            | PlanError::WalledOff { robot }
+            | PlanError::SearchBudget { robot } => Some(*robot),
+            PlanError::UnknownLockedNode { .. }
+            | PlanError::SharedNode(..)
+            | PlanError::TooManyRobots(_) => None,
+        }
+    }
+}
+
 /// One try at planning the fleet in a given order.
 struct Attempt<'a> {
     request: &'a PlanRequest,

@@ -17,9 +17,11 @@ use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
 use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::control::wheels::wheel_speeds;
+use crate::control::recovery::RobotRecovery;
 use crate::control::{CommandList, ExecutorParams, RobotController, VelocityParams};
-use crate::geometry::{wrap_angle_rad, Pose};
-use crate::map::Map;
+use crate::supervise::recovery::RecoveryRules;
+use crate::geometry::{wrap_angle_rad, Heading, Pose};
+use crate::map::{Map, NodeIdx};
 use crate::mission::{Mission, RobotId};
 use crate::plan::PlanError;
 
@@ -95,6 +97,14 @@ pub struct RunSummary {
     /// Goals (workstations and rest stations) reached over goals assigned.
     pub tasks_completed: f64,
     pub finished: bool,
+    pub interventions_communication: u32,
+    pub recovery_activations: u32,
+    pub recovered_robots: u32,
+    /// Recovery paths a robot planned for itself that differ from the central's prediction
+    /// (thesis 5.1; must be 0).
+    pub recovery_mismatches: u32,
+    /// Robots silent at the end of the run (must be 0 in a finished run).
+    pub silent_at_end: u32,
 }
 
 pub struct World {
@@ -109,6 +119,11 @@ pub struct World {
     deadlocked: bool,
     /// Whether ticks report localisations and command lists (for `--record` and replay).
     recording: bool,
+    /// The central's Recovery Mode predictions not yet matched by the robot's own path.
+    predicted_recoveries: Vec<(RobotId, Vec<(NodeIdx, Heading)>)>,
+    /// Per robot, how many entries of its own recovery log were compared.
+    recoveries_checked: Vec<usize>,
+    recovery_mismatches: u32,
 }
 
 impl World {
@@ -124,7 +139,12 @@ impl World {
                     id: task.id,
                     body: Body::at_rest(pose),
                     noise: Noise::new(config.seed, i as u32, config.noise),
-                    controller: RobotController::new(),
+                    // Each robot carries the map and the mission's stations for its own
+                    // Recovery Mode (thesis 5.1).
+                    controller: RobotController::with_recovery(RobotRecovery::new(
+                        map.clone(),
+                        RecoveryRules::for_robot(mission, &map, task.id),
+                    )),
                     estimate: pose,
                     wheels: WheelCommand::STOP,
                 }
@@ -150,6 +170,9 @@ impl World {
             progress_s: 0.0,
             deadlocked: false,
             recording: false,
+            predicted_recoveries: Vec::new(),
+            recoveries_checked: vec![0; mission.robots.len()],
+            recovery_mismatches: 0,
         })
     }
 
@@ -225,6 +248,7 @@ impl World {
                 };
             }
             outcome.events = self.central.drain_events();
+            self.check_recoveries(&outcome.events);
         }
         for robot in &mut self.robots {
             let disturbance = robot.noise.wheel_disturbance(now_s);
@@ -267,6 +291,38 @@ impl World {
         outcome
     }
 
+    /// Thesis 5.1 as the thesis calls ideal: each path a silent robot plans for itself must be
+    /// the path the central predicted for it. Predictions are queued from the central's events;
+    /// each new entry of a robot's own log is compared with its oldest open prediction.
+    fn check_recoveries(&mut self, events: &[CentralEvent]) {
+        for event in events {
+            if let CentralEvent::RecoveryActivated { robot, steps, .. } = event {
+                let path = steps.iter().map(|s| (s.node, s.heading)).collect();
+                self.predicted_recoveries.push((*robot, path));
+            }
+        }
+        for (i, robot) in self.robots.iter().enumerate() {
+            let Some(recovery) = robot.controller.recovery() else {
+                continue;
+            };
+            let planned = recovery.log.len();
+            while self.recoveries_checked[i] < planned {
+                let own = &recovery.log[self.recoveries_checked[i]].steps;
+                self.recoveries_checked[i] += 1;
+                match self.predicted_recoveries.iter().position(|(r, _)| *r == robot.id) {
+                    Some(at) => {
+                        let (_, predicted) = self.predicted_recoveries.remove(at);
+                        if &predicted != own {
+                            self.recovery_mismatches += 1;
+                        }
+                    }
+                    // The robot planned a path the central never predicted.
+                    None => self.recovery_mismatches += 1,
+                }
+            }
+        }
+    }
+
     /// Runs to the end (every robot done, a deadlock, or the time limit).
     pub fn run(&mut self) -> RunSummary {
         while !self.is_over() {
@@ -285,9 +341,15 @@ impl World {
             tasks_completed: if self.goals_total == 0 {
                 1.0
             } else {
-                f64::from(reached) / f64::from(self.goals_total)
+                // A recovered robot's shift of rest station is one goal more than assigned.
+                (f64::from(reached) / f64::from(self.goals_total)).min(1.0)
             },
             finished: self.central.all_done(),
+            interventions_communication: self.central.communication_interventions(),
+            recovery_activations: self.central.recovery_activations(),
+            recovered_robots: self.central.recovered_robots() as u32,
+            recovery_mismatches: self.recovery_mismatches,
+            silent_at_end: self.central.robots().iter().filter(|r| r.silent).count() as u32,
         }
     }
 }

@@ -100,14 +100,19 @@ mod tests {
     }
 
     #[test]
-    fn test_h_robot_3_retreats_from_station_2_to_station_1() {
-        // Thesis 5.2.2: stations 3 and 5 are workstations, 4 is robot 1's rest, so the nearest
-        // free station to station 2 is station 1.
+    fn test_h_robot_3_retreats_to_the_nearest_station_nobody_else_needs() {
+        // Thesis 5.2.2 excludes stations 3 and 5 (workstations) and 4 (robot 1's rest) and
+        // sends robot 3 to station 1; but its Table 5.6 makes station 1 robot 2's rest, and two
+        // robots cannot rest on one node. By the same rule station 1 is excluded too, and the
+        // nearest station left on our floor is 10.
         let (mission, map) = test_h();
         let rules = RecoveryRules::for_robot(&mission, &map, RobotId(3));
         let from = map.station_node(StationId(2)).unwrap();
         let chosen = rules.choose_station(&map, from, &[from]);
-        assert_eq!(chosen, map.station_node(StationId(1)));
+        assert_eq!(chosen, map.station_node(StationId(10)));
+        for taken in [1, 3, 4, 5, 7, 8] {
+            assert!(!rules.candidates.contains(&map.station_node(StationId(taken)).unwrap()));
+        }
         // Once station 1 was tried too, the next nearest free one.
         let next = rules
             .choose_station(&map, from, &[from, chosen.unwrap()])
@@ -120,7 +125,7 @@ mod tests {
     fn the_path_ends_at_the_station_and_is_the_same_every_time() {
         let (mission, map) = test_h();
         let from = map.station_node(StationId(2)).unwrap();
-        let to = map.station_node(StationId(1)).unwrap();
+        let to = map.station_node(StationId(10)).unwrap();
         let mut central = Planner::new(&map);
         let mut robot = Planner::new(&map);
         let heading = Heading::new(0).unwrap();

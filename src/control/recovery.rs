@@ -1,0 +1,99 @@
+//! The robot's own Recovery Mode (thesis 5.1, as the thesis calls ideal): the Robot Control
+//! Module holds the map, the mission's stations and the same deterministic planner as the
+//! central. When it has run its last command list offline and is still silent once the timer
+//! runs out, it plans the shift of rest station by itself with the same function the central
+//! uses to predict it (`supervise::recovery`), so the two agree without a packet.
+
+use super::executor::TargetStep;
+use crate::geometry::Point;
+use crate::map::{Map, NodeIdx};
+use crate::plan::Planner;
+use crate::supervise::recovery::{recovery_plan, RecoveryRules};
+
+/// A silent robot waits this much past the end of its last list's time slots before it plans
+/// by itself, so the central, whose own timer starts a little later (three missed camera
+/// cycles against four missed command cycles), has locked the path first.
+pub const RECOVERY_MARGIN_S: f64 = 1.0;
+
+/// One path the robot planned for itself.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecoveryRecord {
+    pub t_s: f64,
+    pub from: NodeIdx,
+    pub station: NodeIdx,
+    /// The path's nodes and headings, k = 0 first.
+    pub steps: Vec<(NodeIdx, crate::geometry::Heading)>,
+}
+
+/// What the robot carries for Recovery Mode.
+pub struct RobotRecovery {
+    map: Map,
+    planner: Planner,
+    rules: RecoveryRules,
+    tried: Vec<NodeIdx>,
+    /// Every path planned so far, for tests and reports.
+    pub log: Vec<RecoveryRecord>,
+}
+
+impl std::fmt::Debug for RobotRecovery {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RobotRecovery")
+            .field("rules", &self.rules)
+            .field("tried", &self.tried)
+            .field("log", &self.log)
+            .finish_non_exhaustive()
+    }
+}
+
+impl RobotRecovery {
+    pub fn new(map: Map, rules: RecoveryRules) -> Self {
+        let planner = Planner::new(&map);
+        Self {
+            map,
+            planner,
+            rules,
+            tried: Vec::new(),
+            log: Vec::new(),
+        }
+    }
+
+    /// Plans the shift of rest station from where the last list ends. `None` when there is
+    /// no list, no free station or no path: the robot then holds still, as before.
+    pub fn plan(&mut self, last_list: &[TargetStep], now_s: f64) -> Option<Vec<TargetStep>> {
+        let last = last_list.last()?;
+        let from = self.map.nearest_node(Point {
+            x_m: last.x_m,
+            y_m: last.y_m,
+        });
+        let station = self.rules.choose_station(&self.map, from, &self.tried)?;
+        let plan = recovery_plan(
+            &mut self.planner,
+            self.rules.robot(),
+            from,
+            last.heading,
+            station,
+        )
+        .ok()?;
+        self.tried.push(station);
+        self.log.push(RecoveryRecord {
+            t_s: now_s,
+            from,
+            station,
+            steps: plan.steps.iter().map(|s| (s.node, s.heading)).collect(),
+        });
+        Some(
+            plan.steps
+                .iter()
+                .map(|s| {
+                    let p = self.map.position(s.node);
+                    TargetStep {
+                        index: s.k.0,
+                        x_m: p.x_m,
+                        y_m: p.y_m,
+                        heading: s.heading,
+                    }
+                })
+                .collect(),
+        )
+    }
+}
