@@ -480,20 +480,30 @@ impl CommunicationSupervisor {
                 return events;
             };
             let other = self.faults.iter().position(|f| {
-                f.id != into && f.nodes.intersection(&self.faults[target].nodes).next().is_some()
+                f.id != into
+                    && f.nodes
+                        .intersection(&self.faults[target].nodes)
+                        .next()
+                        .is_some()
             });
             let Some(other) = other else {
                 return events;
             };
             let absorbed = self.faults.remove(other);
-            let target = self.faults.iter_mut().find(|f| f.id == into).expect("present");
+            let target = self
+                .faults
+                .iter_mut()
+                .find(|f| f.id == into)
+                .expect("present");
             let added: Vec<NodeIdx> = absorbed
                 .nodes
                 .iter()
                 .copied()
                 .filter(|n| target.nodes.insert(*n))
                 .collect();
-            target.entry_exit.extend(absorbed.entry_exit.iter().copied());
+            target
+                .entry_exit
+                .extend(absorbed.entry_exit.iter().copied());
             let faulted = target.nodes.clone();
             target.entry_exit.retain(|n| !faulted.contains(n));
             target.inside.extend(absorbed.inside.iter().copied());

@@ -26,7 +26,11 @@ impl RecoveryRules {
     pub fn for_robot(mission: &Mission, map: &Map, robot: RobotId) -> Self {
         let mut excluded: Vec<NodeIdx> = Vec::new();
         for task in &mission.robots {
-            excluded.extend(task.workstations.iter().filter_map(|s| map.station_node(*s)));
+            excluded.extend(
+                task.workstations
+                    .iter()
+                    .filter_map(|s| map.station_node(*s)),
+            );
             if task.id != robot {
                 excluded.extend(map.station_node(task.rest));
             }
