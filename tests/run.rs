@@ -78,7 +78,10 @@ fn test_a_runs_safely_and_reports_every_key() {
         // Test A has no faults: nothing is faulted, the floor it crossed is unfaulted.
         assert_eq!(run["faults"].as_array().map(Vec::len), Some(0), "{run}");
         let states = run["node_states"].as_object().unwrap();
-        assert!(states.len() >= 10 && states.values().all(|s| s == "unfaulted"), "{run}");
+        assert!(
+            states.len() >= 10 && states.values().all(|s| s == "unfaulted"),
+            "{run}"
+        );
         assert_eq!(run["collisions"].as_f64(), Some(0.0), "{run}");
         assert_eq!(run["deadlocks"].as_f64(), Some(0.0), "{run}");
         assert_eq!(run["tasks_completed"].as_f64(), Some(1.0), "{run}");

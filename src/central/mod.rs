@@ -152,7 +152,10 @@ pub enum CentralEvent {
         robot: RobotId,
     },
     /// The Communication Supervision Sub-Module changed the fault map.
-    Communication { t_s: f64, event: CommEvent },
+    Communication {
+        t_s: f64,
+        event: CommEvent,
+    },
     /// Recovery Mode sent a silent robot from `from` to the station at `station` along
     /// `steps` (thesis 5.1).
     RecoveryActivated {
@@ -163,9 +166,15 @@ pub enum CentralEvent {
         steps: Vec<PlanStep>,
     },
     /// The nodes locked for the plans changed (thesis 4.2.1 locking; empty = all unlocked).
-    Locks { t_s: f64, nodes: Vec<NodeIdx> },
+    Locks {
+        t_s: f64,
+        nodes: Vec<NodeIdx>,
+    },
     /// Recovery Mode found no station to send a silent robot to.
-    RecoveryImpossible { t_s: f64, robot: RobotId },
+    RecoveryImpossible {
+        t_s: f64,
+        robot: RobotId,
+    },
     /// A rest station inside a mapped fault was moved to the closest one with communication
     /// (thesis 5.1, after a robot exits a fault).
     RestReassigned {
@@ -340,6 +349,7 @@ impl Central {
         );
         track.pose = pose;
         track.seen_s = now_s;
+        track.heard = true;
         let node = track.node;
         let events = if track.silent {
             // Heard again: positive evidence of where it is (thesis 4.2.1 correction).
@@ -360,7 +370,8 @@ impl Central {
                     });
                 }
                 if done.mission_done {
-                    self.events.push(CentralEvent::MissionDone { t_s: now_s, robot });
+                    self.events
+                        .push(CentralEvent::MissionDone { t_s: now_s, robot });
                 }
             }
             let recovery = &mut self.recovery[i];
@@ -374,7 +385,8 @@ impl Central {
             self.comm.observe_connected(robot, node, node != previous)
         };
         for event in events {
-            self.events.push(CentralEvent::Communication { t_s: now_s, event });
+            self.events
+                .push(CentralEvent::Communication { t_s: now_s, event });
         }
     }
 
@@ -453,7 +465,9 @@ impl Central {
         let stale: Vec<bool> = self
             .robots
             .iter()
-            .map(|r| r.silent || (cause != ReplanCause::Initial && now_s - r.seen_s > STALE_AFTER_S))
+            .map(|r| {
+                r.silent || (cause != ReplanCause::Initial && now_s - r.seen_s > STALE_AFTER_S)
+            })
             .collect();
         let mut locked: BTreeSet<NodeIdx> = self.comm.locked_nodes().into_iter().collect();
         for (track, &stale) in self.robots.iter().zip(&stale) {
@@ -566,7 +580,8 @@ impl Central {
             let remaining_steps = track.remaining_steps();
             let events = self.comm.robot_lost(track.id, track.node, &path);
             for event in events {
-                self.events.push(CentralEvent::Communication { t_s: now_s, event });
+                self.events
+                    .push(CentralEvent::Communication { t_s: now_s, event });
             }
             // Thesis 5.1: the timer is the robot's remaining steps times the step time.
             self.recovery[i].deadline_s =
@@ -584,7 +599,9 @@ impl Central {
         let robot = self.robots[i].id;
         let (from, heading) = self.robots[i].final_pose_of_plan();
         let recovery = &mut self.recovery[i];
-        let Some(station) = recovery.rules.choose_station(&self.map, from, &recovery.tried)
+        let Some(station) = recovery
+            .rules
+            .choose_station(&self.map, from, &recovery.tried)
         else {
             recovery.deadline_s = None;
             self.events
@@ -605,9 +622,16 @@ impl Central {
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
         self.recovery_activations += 1;
         let track = &mut self.robots[i];
-        // Its sub-missions count as done; the shift of rest station is its new one.
-        track.goals_reached += track.goals.len() as u32;
-        track.goals = vec![station];
+        if track.heard {
+            // Its timer ran out: it has run its whole list, so its sub-missions count as done
+            // and the shift of rest station is its new one (thesis 5.1).
+            track.goals_reached += track.goals.len() as u32;
+            track.goals = vec![station];
+        } else {
+            // Silent from the start: it never had a list, so it has done nothing yet; it goes
+            // where it can be heard, then on with its mission.
+            track.goals.insert(0, station);
+        }
         track.done = false;
         track.install(&plan, now_s);
         track.reserve_remaining(now_s);
@@ -620,7 +644,8 @@ impl Central {
             steps: plan.steps.clone(),
         });
         for event in self.comm.add_recovery_path(robot, &path) {
-            self.events.push(CentralEvent::Communication { t_s: now_s, event });
+            self.events
+                .push(CentralEvent::Communication { t_s: now_s, event });
         }
         Some(robot)
     }

@@ -37,6 +37,8 @@ pub struct RobotTrack {
     pub goals_reached: u32,
     /// Not localised for a while: inside a communication fault (thesis 4.2).
     pub silent: bool,
+    /// Localised at least once (a robot silent from the start never got a command list).
+    pub heard: bool,
     /// Since when the silent robot's schedule runs: its loss, or its recovery path.
     pub schedule_start_s: f64,
     /// Nodes held for a silent robot until a fresh pose shows it has left them: every node of
@@ -59,6 +61,7 @@ impl RobotTrack {
             done,
             goals_reached: 0,
             silent: false,
+            heard: false,
             schedule_start_s: 0.0,
             reserved: Vec::new(),
         }
@@ -136,7 +139,7 @@ impl RobotTrack {
 
     /// How many steps are left (the Recovery Mode timer counts them, thesis 5.1).
     pub fn remaining_steps(&self) -> usize {
-        if self.done {
+        if self.done || !self.heard {
             0
         } else {
             self.remaining().len()
@@ -172,10 +175,11 @@ impl RobotTrack {
     }
 
     /// Where the plan ends (node and heading): a silent robot's predicted resting place.
+    /// A robot never heard is where it started, with no list to run.
     pub fn final_pose_of_plan(&self) -> (NodeIdx, Heading) {
         match self.steps.last() {
-            Some(step) => (step.node, step.heading),
-            None => (self.node, Heading::nearest(self.pose.theta_rad)),
+            Some(step) if self.heard => (step.node, step.heading),
+            _ => (self.node, Heading::nearest(self.pose.theta_rad)),
         }
     }
 

@@ -190,7 +190,7 @@ impl RobotController {
             // the target until a list without it arrives.
             LinkMode::Online => self.steps().first().copied(),
             LinkMode::Offline { since_s } => {
-                self.recover_if_due(now_s, params);
+                self.recover_if_due(pose, now_s, params);
                 let since_s = match self.mode {
                     LinkMode::Offline { since_s } => since_s,
                     LinkMode::Online => since_s,
@@ -241,7 +241,7 @@ impl RobotController {
     }
 
     /// Still silent when the timer runs out: plan the shift of rest station and run it offline.
-    fn recover_if_due(&mut self, now_s: f64, params: &ExecutorParams) {
+    fn recover_if_due(&mut self, pose: Pose, now_s: f64, params: &ExecutorParams) {
         if !self.recovery_due_s.is_some_and(|due| now_s >= due) {
             return;
         }
@@ -250,7 +250,7 @@ impl RobotController {
         let Some(recovery) = self.recovery.as_mut() else {
             return;
         };
-        if let Some(steps) = recovery.plan(&last, now_s) {
+        if let Some(steps) = recovery.plan(&last, pose, now_s) {
             self.list = Some(CommandList {
                 steps,
                 at_destination: false,

@@ -5,7 +5,7 @@
 //! uses to predict it (`supervise::recovery`), so the two agree without a packet.
 
 use super::executor::TargetStep;
-use crate::geometry::Point;
+use crate::geometry::{Heading, Point, Pose};
 use crate::map::{Map, NodeIdx};
 use crate::plan::Planner;
 use crate::supervise::recovery::{recovery_plan, RecoveryRules};
@@ -22,7 +22,7 @@ pub struct RecoveryRecord {
     pub from: NodeIdx,
     pub station: NodeIdx,
     /// The path's nodes and headings, k = 0 first.
-    pub steps: Vec<(NodeIdx, crate::geometry::Heading)>,
+    pub steps: Vec<(NodeIdx, Heading)>,
 }
 
 /// What the robot carries for Recovery Mode.
@@ -57,20 +57,34 @@ impl RobotRecovery {
         }
     }
 
-    /// Plans the shift of rest station from where the last list ends. `None` when there is
-    /// no list, no free station or no path: the robot then holds still, as before.
-    pub fn plan(&mut self, last_list: &[TargetStep], now_s: f64) -> Option<Vec<TargetStep>> {
-        let last = last_list.last()?;
-        let from = self.map.nearest_node(Point {
-            x_m: last.x_m,
-            y_m: last.y_m,
-        });
+    /// Plans the shift of rest station from where the last list ends, or from where the robot
+    /// stands when it has no list (it never heard the central, or its mission was over).
+    /// `None` when there is no free station or no path: the robot then holds still.
+    pub fn plan(
+        &mut self,
+        last_list: &[TargetStep],
+        pose: Pose,
+        now_s: f64,
+    ) -> Option<Vec<TargetStep>> {
+        let (from, heading) = match last_list.last() {
+            Some(last) => (
+                self.map.nearest_node(Point {
+                    x_m: last.x_m,
+                    y_m: last.y_m,
+                }),
+                last.heading,
+            ),
+            None => (
+                self.map.nearest_node(pose.position()),
+                Heading::nearest(pose.theta_rad),
+            ),
+        };
         let station = self.rules.choose_station(&self.map, from, &self.tried)?;
         let plan = recovery_plan(
             &mut self.planner,
             self.rules.robot(),
             from,
-            last.heading,
+            heading,
             station,
         )
         .ok()?;

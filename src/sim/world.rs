@@ -16,14 +16,14 @@ use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
 use crate::central::{Central, CentralConfig, CentralEvent};
-use crate::control::wheels::wheel_speeds;
 use crate::control::recovery::RobotRecovery;
+use crate::control::wheels::wheel_speeds;
 use crate::control::{CommandList, ExecutorParams, RobotController, VelocityParams};
-use crate::supervise::recovery::RecoveryRules;
 use crate::geometry::{wrap_angle_rad, Heading, Pose};
 use crate::map::{Map, NodeIdx};
 use crate::mission::{Mission, RobotId};
 use crate::plan::PlanError;
+use crate::supervise::recovery::RecoveryRules;
 
 /// Everything about a simulated run besides the mission and the map.
 #[derive(Clone, Debug)]
@@ -309,7 +309,11 @@ impl World {
             while self.recoveries_checked[i] < planned {
                 let own = &recovery.log[self.recoveries_checked[i]].steps;
                 self.recoveries_checked[i] += 1;
-                match self.predicted_recoveries.iter().position(|(r, _)| *r == robot.id) {
+                match self
+                    .predicted_recoveries
+                    .iter()
+                    .position(|(r, _)| *r == robot.id)
+                {
                     Some(at) => {
                         let (_, predicted) = self.predicted_recoveries.remove(at);
                         if &predicted != own {

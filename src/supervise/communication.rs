@@ -71,6 +71,8 @@ pub struct LostRobot {
     pub entry: NodeIdx,
     /// The nodes it was predicted to cross while silent, in order (its estimate).
     pub path: Vec<NodeIdx>,
+    /// The first unfaulted node of its path, where it was expected to come out.
+    pub estimated_exit: Option<NodeIdx>,
 }
 
 /// What the sub-module did, for the central's replans, reports and the console.
@@ -137,6 +139,12 @@ pub struct CommunicationSupervisor {
     losses: Vec<f64>,
     /// Times a connected robot arrived on the node.
     visits: Vec<f64>,
+    /// Each node's neighbours, by index.
+    adjacency: Vec<Vec<NodeIdx>>,
+}
+
+fn map_adjacent(adjacency: &[Vec<NodeIdx>], a: NodeIdx, b: NodeIdx) -> bool {
+    adjacency.get(a.index()).is_some_and(|ns| ns.contains(&b))
 }
 
 impl CommunicationSupervisor {
@@ -149,6 +157,9 @@ impl CommunicationSupervisor {
             lost: Vec::new(),
             losses: vec![0.0; n],
             visits: vec![0.0; n],
+            adjacency: (0..n)
+                .map(|i| map.neighbours(NodeIdx(i as u32)).map(|(m, _)| m).collect())
+                .collect(),
         }
     }
 
@@ -290,7 +301,8 @@ impl CommunicationSupervisor {
         entry: NodeIdx,
         path: &[NodeIdx],
     ) -> Vec<CommEvent> {
-        if self.is_lost(robot) {
+        let n = self.unfaulted.len();
+        if self.is_lost(robot) || entry.index() >= n || path.iter().any(|p| p.index() >= n) {
             return Vec::new();
         }
         // The estimate: the path up to the first node known to have communication.
@@ -379,6 +391,7 @@ impl CommunicationSupervisor {
             fault: fault_id,
             entry,
             path: estimate,
+            estimated_exit: exit,
         });
         events.extend(self.merge_overlapping(robot, fault_id));
         events
@@ -387,6 +400,9 @@ impl CommunicationSupervisor {
     /// Recovery Mode gave the silent `robot` a new path (thesis 5.1): its nodes that are not
     /// known to have communication join the robot's fault.
     pub fn add_recovery_path(&mut self, robot: RobotId, path: &[NodeIdx]) -> Vec<CommEvent> {
+        if path.iter().any(|p| p.index() >= self.unfaulted.len()) {
+            return Vec::new();
+        }
         let Some(lost) = self.lost.iter_mut().find(|l| l.robot == robot) else {
             return Vec::new();
         };
@@ -416,6 +432,9 @@ impl CommunicationSupervisor {
     /// 4.5d): the nodes of its estimate after the exit go back to not mapped, the exit becomes
     /// an entry/exit node; the nodes it crossed while silent count as losses.
     pub fn robot_found(&mut self, robot: RobotId, exit: NodeIdx) -> Vec<CommEvent> {
+        if exit.index() >= self.unfaulted.len() {
+            return Vec::new();
+        }
         let Some(i) = self.lost.iter().position(|l| l.robot == robot) else {
             return Vec::new();
         };
@@ -447,6 +466,22 @@ impl CommunicationSupervisor {
             fault.nodes.remove(n);
         }
         fault.inside.remove(&robot);
+        // The exit it was expected at is no entry/exit of the corrected fault unless the fault
+        // still reaches it or another silent robot expects to leave there.
+        if let Some(expected) = lost.estimated_exit.filter(|e| *e != exit) {
+            let still_expected = self
+                .lost
+                .iter()
+                .any(|l| l.estimated_exit == Some(expected) || l.entry == expected);
+            if !still_expected
+                && !fault
+                    .nodes
+                    .iter()
+                    .any(|n| map_adjacent(&self.adjacency, *n, expected))
+            {
+                fault.entry_exit.remove(&expected);
+            }
+        }
         let fault_id = fault.id;
         self.unfaulted[exit.index()] = true;
         for n in crossed {

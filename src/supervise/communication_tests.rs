@@ -213,6 +213,7 @@ fn fig_4_5_silent_robot_estimates_fault_up_to_first_unfaulted_node() {
             fault: 1,
             entry: n(1),
             path: ns(&[2, 3, 4]),
+            estimated_exit: Some(n(9)),
         }]
     );
     assert!(cs.is_lost(R1));
@@ -248,18 +249,17 @@ fn fig_4_5d_found_before_estimated_exit_corrects_fault() {
     );
     assert!(cs.lost().is_empty());
     assert!(!cs.is_lost(R1));
-    // As implemented, the estimate's exit 9 stays a possible entry/exit node of the fault,
-    // although the corrected fault no longer reaches it (the thesis's "the possible entry/exit
-    // nodes are corrected" could be read as dropping it).
-    assert_fault(&cs, 1, &[2], &[1, 3, 9], &[]);
+    // Thesis 4.2.1: the possible entry/exit nodes are corrected too. The estimate's exit 9 is
+    // no neighbour of the corrected fault, so it is no longer one of its entries.
+    assert_fault(&cs, 1, &[2], &[1, 3], &[]);
     assert_states(
         &cs,
         &map,
         States {
             faulted: &[2],
-            entry_exit: &[1, 3, 9],
+            entry_exit: &[1, 3],
             frontier: &[7],
-            unfaulted: &[0],
+            unfaulted: &[0, 9],
         },
     );
     // The exit node has communication: once the fault is gone it shows as unfaulted, while the
@@ -426,6 +426,7 @@ fn second_robot_silent_at_entry_exit_node_extends_fault() {
             fault: 1,
             entry: n(9),
             path: ns(&[4, 3, 8, 13]),
+            estimated_exit: Some(n(12)),
         }
     );
     assert_eq!(cs.locked_nodes(), ns(&[2, 3, 4, 8, 13]));
@@ -555,7 +556,8 @@ fn fig_4_8_less_than_sixty_percent_without_common_nodes_is_a_distinct_fault() {
         }]
     );
     assert_fault(&cs, 1, &[1, 2, 3], &[0, 4], &[R1]);
-    assert_fault(&cs, 2, &[13], &[10, 12, 14], &[]);
+    // 10, the exit its estimate expected, is no neighbour of the corrected fault any more.
+    assert_fault(&cs, 2, &[13], &[12, 14], &[]);
     assert_eq!(cs.locked_nodes(), ns(&[1, 2, 3]));
 }
 
@@ -621,7 +623,8 @@ fn fig_4_6_faults_sharing_faulted_nodes_merge_into_one() {
             removed: vec![],
         }]
     );
-    assert_fault(&cs, 2, &[1, 3, 7, 8], &[0, 2, 4, 9, 11, 12], &[]);
+    // 11, the expected exit, is dropped: R2 came out at 12 and 11 borders no faulted node.
+    assert_fault(&cs, 2, &[1, 3, 7, 8], &[0, 2, 4, 9, 12], &[]);
     assert!(cs.locked_nodes().is_empty());
 }
 

@@ -115,7 +115,9 @@ mod tests {
         let chosen = rules.choose_station(&map, from, &[from]);
         assert_eq!(chosen, map.station_node(StationId(10)));
         for taken in [1, 3, 4, 5, 7, 8] {
-            assert!(!rules.candidates.contains(&map.station_node(StationId(taken)).unwrap()));
+            assert!(!rules
+                .candidates
+                .contains(&map.station_node(StationId(taken)).unwrap()));
         }
         // Once station 1 was tried too, the next nearest free one.
         let next = rules
