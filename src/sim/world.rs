@@ -9,9 +9,18 @@
 //!   control runs its cycle on its latest pose estimate (the last camera pose advanced by the
 //!   wheels' odometry) and sets new wheel speeds.
 //!
+//! With a fault set ([`WorldConfig::faults`]) both radio directions go through the fault model:
+//! while a robot's true body centre is in an active zone, the central gets no localisation of it
+//! and the robot gets neither command lists nor camera poses (the overhead camera's pose reaches
+//! the robot by radio too), so it runs on odometry; a packet is delivered only if the robot is
+//! outside every active zone both when it is sent and when it arrives. Outside zones each robot's
+//! uplink and downlink are seeded [`PacketShim`]s (loss, fixed delay, duplicates). Without a
+//! fault set the packets go straight through, exactly as before faults existed.
+//!
 //! A run is a function of the mission, the map and the seed: nothing here reads a clock.
 
 use super::clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_S};
+use super::faults::{FaultInjector, FaultSet, PacketShim};
 use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
@@ -37,6 +46,8 @@ pub struct WorldConfig {
     pub max_time_s: f64,
     /// The central plans 1-robust (default) or as the thesis's TEA* (for experiments).
     pub one_step_robust: bool,
+    /// Injected communication faults; `None` (the default) is a perfect radio.
+    pub faults: Option<FaultSet>,
 }
 
 impl WorldConfig {
@@ -54,6 +65,7 @@ impl WorldConfig {
             deadlock_after_s: 60.0,
             max_time_s: 3600.0,
             one_step_robust: true,
+            faults: None,
         }
     }
 }
@@ -68,6 +80,34 @@ struct SimRobot {
     wheels: WheelCommand,
 }
 
+/// What travels on a robot's downlink.
+#[derive(Clone, Debug)]
+enum Downlink {
+    /// The camera's measurement of the robot, relayed to it (it resets the odometry estimate).
+    Pose(Pose),
+    Commands(CommandList),
+}
+
+/// One robot's radio under the fault model.
+struct Radio {
+    /// Camera -> central localisation packets.
+    up: PacketShim<Pose>,
+    /// Central -> robot: camera poses and command lists.
+    down: PacketShim<Downlink>,
+    /// The active zone the body centre is in, as of the current tick.
+    zone: Option<usize>,
+}
+
+struct FaultModel {
+    injector: FaultInjector,
+    /// One per robot, in mission order.
+    radios: Vec<Radio>,
+}
+
+/// Robot `i`'s uplink is stream `PACKET_STREAM | 2i`, its downlink `PACKET_STREAM | 2i + 1`,
+/// disjoint from the noise and zone streams.
+const PACKET_STREAM: u64 = 4 << 32;
+
 /// What one tick did, for the shell (timing replans, recording, drawing).
 #[derive(Debug, Default)]
 pub struct TickOutcome {
@@ -78,10 +118,16 @@ pub struct TickOutcome {
     pub new_contacts: Vec<(usize, usize)>,
     /// The central ran its cycle this tick.
     pub central_cycle: bool,
-    /// With recording on: the camera's measurements this tick.
+    /// With recording on: the localisations the central received this tick (with faults, fewer
+    /// than the camera measured, and possibly late or twice).
     pub localisations: Vec<(RobotId, Pose)>,
-    /// With recording on: the command lists the central sent this tick.
+    /// With recording on: the command lists the central sent this tick (before the fault model).
     pub commands: Vec<(RobotId, CommandList)>,
+    /// Robots whose body centre entered an active fault zone this tick, with the zone's index in
+    /// [`FaultSet::zones`].
+    pub zone_entries: Vec<(RobotId, usize)>,
+    /// Robots whose body centre left an active fault zone (or whose zone went inactive).
+    pub zone_exits: Vec<(RobotId, usize)>,
 }
 
 /// The outcome of a run.
@@ -95,6 +141,8 @@ pub struct RunSummary {
     /// Goals (workstations and rest stations) reached over goals assigned.
     pub tasks_completed: f64,
     pub finished: bool,
+    /// Times a robot's body centre entered an active fault zone (one per entry).
+    pub fault_crossings: u32,
 }
 
 pub struct World {
@@ -109,6 +157,8 @@ pub struct World {
     deadlocked: bool,
     /// Whether ticks report localisations and command lists (for `--record` and replay).
     recording: bool,
+    faults: Option<FaultModel>,
+    fault_crossings: u32,
 }
 
 impl World {
@@ -139,6 +189,16 @@ impl World {
             one_step_robust: config.one_step_robust,
             ..CentralConfig::from_mission(mission, &map)
         };
+        let faults = config.faults.as_ref().map(|set| FaultModel {
+            injector: FaultInjector::new(set, &map, config.seed),
+            radios: (0..robots.len() as u64)
+                .map(|i| Radio {
+                    up: PacketShim::new(set.packets, config.seed, PACKET_STREAM | (2 * i)),
+                    down: PacketShim::new(set.packets, config.seed, PACKET_STREAM | (2 * i + 1)),
+                    zone: None,
+                })
+                .collect(),
+        });
         let central = Central::with_config(map, mission, central_config, 0.0)?;
         Ok(Self {
             central,
@@ -150,6 +210,8 @@ impl World {
             progress_s: 0.0,
             deadlocked: false,
             recording: false,
+            faults,
+            fault_crossings: 0,
         })
     }
 
@@ -171,6 +233,30 @@ impl World {
         self.robots.iter().map(|r| (r.id, r.body.pose))
     }
 
+    /// The fault set of the run, if any (zone names and areas).
+    pub fn fault_set(&self) -> Option<&FaultSet> {
+        self.config.faults.as_ref()
+    }
+
+    /// The indices of the fault zones active now (empty without faults).
+    pub fn active_zones(&mut self) -> Vec<usize> {
+        let now_s = self.time_s();
+        let Some(model) = self.faults.as_mut() else {
+            return Vec::new();
+        };
+        (0..model.injector.zone_count())
+            .filter(|&z| model.injector.is_active(z, now_s))
+            .collect()
+    }
+
+    /// The active fault zone each robot's body centre was in at the last tick.
+    pub fn robot_zones(&self) -> impl Iterator<Item = (RobotId, Option<usize>)> + '_ {
+        self.robots.iter().enumerate().map(|(i, r)| {
+            let zone = self.faults.as_ref().and_then(|m| m.radios[i].zone);
+            (r.id, zone)
+        })
+    }
+
     pub fn is_over(&self) -> bool {
         self.central.all_done() || self.deadlocked || self.time_s() >= self.config.max_time_s
     }
@@ -182,31 +268,78 @@ impl World {
             t_s: now_s,
             ..TickOutcome::default()
         };
+        self.update_zones(now_s, &mut outcome);
         if self.tick.is_every(LOCALISATION_PERIOD_MS) {
-            for robot in &mut self.robots {
-                // The simulated camera: the true pose plus seeded jitter (thesis 3.3). The later
-                // fault issue cuts these packets inside fault zones here.
+            for (i, robot) in self.robots.iter_mut().enumerate() {
+                // The simulated camera: the true pose plus seeded jitter (thesis 3.3). The jitter
+                // is drawn whether or not the packet gets through, so faults shift no noise.
                 let (dx, dy, dtheta) = robot.noise.jitter();
                 let p = robot.body.pose;
                 let measured =
                     Pose::new(p.x_m + dx, p.y_m + dy, wrap_angle_rad(p.theta_rad + dtheta));
-                self.central.localise(robot.id, measured, now_s);
-                if self.recording {
-                    outcome.localisations.push((robot.id, measured));
+                match self.faults.as_mut().map(|m| &mut m.radios[i]) {
+                    None => {
+                        self.central.localise(robot.id, measured, now_s);
+                        if self.recording {
+                            outcome.localisations.push((robot.id, measured));
+                        }
+                        robot.estimate = measured;
+                    }
+                    Some(radio) => {
+                        if radio.zone.is_none() {
+                            radio.up.send(now_s, measured);
+                            radio.down.send(now_s, Downlink::Pose(measured));
+                        }
+                    }
                 }
-                robot.estimate = measured;
             }
         }
-        if self.tick.is_every(CONTROL_PERIOD_MS) {
+        if let Some(model) = self.faults.as_mut() {
+            for (robot, radio) in self.robots.iter().zip(&mut model.radios) {
+                for pose in radio.up.deliver(now_s) {
+                    if radio.zone.is_none() {
+                        self.central.localise(robot.id, pose, now_s);
+                        if self.recording {
+                            outcome.localisations.push((robot.id, pose));
+                        }
+                    }
+                }
+            }
+        }
+        let control = self.tick.is_every(CONTROL_PERIOD_MS);
+        if control {
             outcome.central_cycle = true;
             for (id, list) in self.central.cycle(now_s) {
                 if self.recording {
                     outcome.commands.push((id, list.clone()));
                 }
-                if let Some(robot) = self.robots.iter_mut().find(|r| r.id == id) {
-                    robot.controller.receive(list, now_s);
+                let Some(i) = self.robots.iter().position(|r| r.id == id) else {
+                    continue;
+                };
+                match self.faults.as_mut().map(|m| &mut m.radios[i]) {
+                    None => self.robots[i].controller.receive(list, now_s),
+                    Some(radio) => {
+                        if radio.zone.is_none() {
+                            radio.down.send(now_s, Downlink::Commands(list));
+                        }
+                    }
                 }
             }
+        }
+        if let Some(model) = self.faults.as_mut() {
+            for (robot, radio) in self.robots.iter_mut().zip(&mut model.radios) {
+                for packet in radio.down.deliver(now_s) {
+                    if radio.zone.is_some() {
+                        continue;
+                    }
+                    match packet {
+                        Downlink::Pose(pose) => robot.estimate = pose,
+                        Downlink::Commands(list) => robot.controller.receive(list, now_s),
+                    }
+                }
+            }
+        }
+        if control {
             for robot in &mut self.robots {
                 let out = robot.controller.cycle(
                     robot.estimate,
@@ -267,6 +400,30 @@ impl World {
         outcome
     }
 
+    /// Finds the active zone of each robot's true body centre at `now_s` and reports entries
+    /// and exits; a robot that starts inside a zone enters it at t = 0.
+    fn update_zones(&mut self, now_s: f64, outcome: &mut TickOutcome) {
+        let Some(model) = self.faults.as_mut() else {
+            return;
+        };
+        for (robot, radio) in self.robots.iter().zip(&mut model.radios) {
+            let zone = model
+                .injector
+                .active_zone_at(robot.body.pose.position(), now_s);
+            if zone == radio.zone {
+                continue;
+            }
+            if let Some(left) = radio.zone {
+                outcome.zone_exits.push((robot.id, left));
+            }
+            if let Some(entered) = zone {
+                outcome.zone_entries.push((robot.id, entered));
+                self.fault_crossings += 1;
+            }
+            radio.zone = zone;
+        }
+    }
+
     /// Runs to the end (every robot done, a deadlock, or the time limit).
     pub fn run(&mut self) -> RunSummary {
         while !self.is_over() {
@@ -288,6 +445,7 @@ impl World {
                 f64::from(reached) / f64::from(self.goals_total)
             },
             finished: self.central.all_done(),
+            fault_crossings: self.fault_crossings,
         }
     }
 }

@@ -1,0 +1,121 @@
+//! Fault injection on the simulated floor, through the library: the thesis's induced faults are
+//! crossed, a dead floor silences the central, and an empty fault set changes nothing.
+
+use agv_supervisor::map::Map;
+use agv_supervisor::mission::{load_mission, Mission};
+use agv_supervisor::sim::{
+    load_faults, FaultSet, PacketFaults, RunSummary, World, WorldConfig, ZoneArea,
+};
+use std::path::Path;
+
+fn mission(name: &str) -> (Mission, Map) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+    load_mission(&path, None).unwrap()
+}
+
+/// Runs to the end, returning the summary and the number of localisations the central got.
+fn run(mission: &Mission, map: &Map, config: WorldConfig) -> (RunSummary, usize, Vec<String>) {
+    let mut world = World::new(map.clone(), mission, config).unwrap();
+    world.set_recording(true);
+    let mut heard = 0;
+    let mut zone_log = Vec::new();
+    while !world.is_over() {
+        let outcome = world.tick();
+        heard += outcome.localisations.len();
+        for (robot, z) in outcome.zone_entries {
+            zone_log.push(format!("{:.2} {} in {z}", outcome.t_s, robot.0));
+        }
+        for (robot, z) in outcome.zone_exits {
+            zone_log.push(format!("{:.2} {} out {z}", outcome.t_s, robot.0));
+        }
+    }
+    (world.summary(), heard, zone_log)
+}
+
+#[test]
+fn every_fault_file_loads_against_the_shop_floor() {
+    let (_, map) = mission("missions/test-g.toml");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/faults");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let set = load_faults(&path, &map).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!set.zones.is_empty(), "{}", path.display());
+            count += 1;
+        }
+    }
+    assert_eq!(count, 5);
+}
+
+#[test]
+fn test_g_crosses_its_induced_fault() {
+    let (mission, map) = mission("missions/test-g.toml");
+    let faults = load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
+    let ids: Vec<u32> = match &faults.zones[0].area {
+        ZoneArea::Nodes(nodes) => nodes.iter().map(|&n| map.id(n).0).collect(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        ids,
+        [16, 2],
+        "thesis Fig. 5.2 (docs/thesis-notes.md section 5)"
+    );
+    let config = WorldConfig {
+        faults: Some(faults),
+        max_time_s: 900.0,
+        ..WorldConfig::new(&mission, &map, 1)
+    };
+    let (summary, heard, zone_log) = run(&mission, &map, config);
+    assert!(summary.fault_crossings >= 1, "{summary:?}");
+    assert!(heard > 0);
+    let entries = zone_log.iter().filter(|l| l.contains(" in ")).count();
+    assert_eq!(entries as u32, summary.fault_crossings, "{zone_log:?}");
+}
+
+#[test]
+fn a_dead_floor_silences_the_central_from_the_start() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let config = WorldConfig {
+        faults: Some(FaultSet::whole_floor(&map)),
+        max_time_s: 5.0,
+        ..WorldConfig::new(&mission, &map, 1)
+    };
+    let (summary, heard, zone_log) = run(&mission, &map, config);
+    assert_eq!(heard, 0, "the central heard a robot inside the dead zone");
+    // Every robot is inside at t = 0: one entry each, and none leaves.
+    assert_eq!(summary.fault_crossings as usize, mission.robots.len());
+    assert!(zone_log
+        .iter()
+        .all(|l| l.starts_with("0.00 ") && l.ends_with(" in 0")));
+}
+
+#[test]
+fn an_empty_fault_set_changes_nothing() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let plain = run(&mission, &map, WorldConfig::new(&mission, &map, 2));
+    let empty = WorldConfig {
+        faults: Some(FaultSet::default()),
+        ..WorldConfig::new(&mission, &map, 2)
+    };
+    assert_eq!(run(&mission, &map, empty), plain);
+    // A lossy radio does change the run, and the central hears fewer localisations.
+    let lossy = WorldConfig {
+        faults: Some(FaultSet {
+            zones: Vec::new(),
+            packets: PacketFaults {
+                loss: 0.3,
+                delay_s: 0.0,
+                duplicate: 0.0,
+            },
+        }),
+        max_time_s: plain.0.exec_time_s,
+        ..WorldConfig::new(&mission, &map, 2)
+    };
+    let (_, heard, _) = run(&mission, &map, lossy);
+    let ratio = heard as f64 / plain.1 as f64;
+    assert!(
+        (0.6..0.8).contains(&ratio),
+        "heard {ratio} of the localisations"
+    );
+}
