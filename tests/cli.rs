@@ -1,6 +1,7 @@
 //! The `agv` binary end to end: every thesis mission plans conflict-free as JSON, and every
-//! broken map and mission in `maps/invalid/` and `missions/invalid/` exits 2 with the error its
-//! first line expects (file, line, field, problem).
+//! broken map, mission and fault file in `maps/invalid/`, `missions/invalid/` and
+//! `missions/faults/invalid/` exits 2 with the error its first line expects (file, line, field,
+//! problem).
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -205,6 +206,21 @@ fn broken_maps_exit_2_naming_file_and_line() {
 fn broken_missions_exit_2_naming_file_and_field() {
     assert_fixtures_fail("missions/invalid", "toml", 12, |mission| {
         ["plan", "--mission", mission].map(String::from).to_vec()
+    });
+}
+
+#[test]
+fn broken_fault_files_exit_2_naming_file_and_field() {
+    assert_fixtures_fail("missions/faults/invalid", "toml", 20, |faults| {
+        [
+            "run",
+            "--mission",
+            "missions/test-g.toml",
+            "--faults",
+            faults,
+        ]
+        .map(String::from)
+        .to_vec()
     });
 }
 

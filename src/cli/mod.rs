@@ -41,6 +41,9 @@ enum Command {
         /// Use this map instead of the one the mission names.
         #[arg(long)]
         map: Option<PathBuf>,
+        /// Inject the faults of this file (TOML) instead of the ones the mission names.
+        #[arg(long)]
+        faults: Option<PathBuf>,
         /// Number of seeded runs (seeds S, S+1, ...).
         #[arg(long, default_value_t = 1)]
         runs: u32,
@@ -140,6 +143,7 @@ pub fn run() -> ExitCode {
         Command::Run {
             mission,
             map,
+            faults,
             runs,
             seed,
             supervisor,
@@ -150,6 +154,7 @@ pub fn run() -> ExitCode {
         } => run::run(run::RunArgs {
             mission: &mission,
             map: map.as_deref(),
+            faults: faults.as_deref(),
             runs,
             seed,
             supervisor: supervisor.map(Into::into),

@@ -5,7 +5,7 @@ use super::RunFormat;
 use crate::central::{CentralEvent, ReplanCause};
 use crate::map::Map;
 use crate::mission::{load_mission, SupervisorMode};
-use crate::sim::{World, WorldConfig};
+use crate::sim::{load_faults, World, WorldConfig};
 use crate::supervise::planning::Trigger;
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -51,6 +51,8 @@ struct Summary {
 pub struct RunArgs<'a> {
     pub mission: &'a Path,
     pub map: Option<&'a Path>,
+    /// Replaces the mission's fault file.
+    pub faults: Option<&'a Path>,
     pub runs: u32,
     pub seed: u64,
     pub supervisor: Option<SupervisorMode>,
@@ -67,6 +69,10 @@ pub fn run(args: RunArgs) -> Result<()> {
     if let Some(mode) = args.supervisor {
         mission.supervisor.mode = mode;
     }
+    let faults = match args.faults.or(mission.faults_path.as_deref()) {
+        Some(path) => Some(load_faults(path, &map)?),
+        None => None,
+    };
     let mut record = match args.record {
         Some(path) => Some(std::io::BufWriter::new(
             std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
@@ -80,6 +86,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         let seed = args.seed.wrapping_add(u64::from(i));
         let config = WorldConfig {
             one_step_robust: args.one_step_robust,
+            faults: faults.clone(),
             ..WorldConfig::new(&mission, &map, seed)
         };
         let mut world = World::new(map.clone(), &mission, config)
@@ -129,6 +136,24 @@ pub fn run(args: RunArgs) -> Result<()> {
                 for event in &outcome.events {
                     writeln!(out, "{}", event_json(seed, &map, event))?;
                 }
+                let zone_name = |z: usize| {
+                    world
+                        .fault_set()
+                        .and_then(|f| f.zones.get(z))
+                        .map_or("", |zone| zone.name.as_str())
+                };
+                for (kind, changes) in [
+                    ("zone_entered", &outcome.zone_entries),
+                    ("zone_left", &outcome.zone_exits),
+                ] {
+                    for &(robot, zone) in changes {
+                        let line = serde_json::json!({
+                            "seed": seed, "t_s": t_s, "event": kind, "robot": robot.0,
+                            "zone": zone_name(zone), "zone_index": zone,
+                        });
+                        writeln!(out, "{line}")?;
+                    }
+                }
             }
         }
         let s = world.summary();
@@ -143,7 +168,7 @@ pub fn run(args: RunArgs) -> Result<()> {
                 collisions: s.collisions as f64,
                 deadlocks: f64::from(s.deadlocks),
                 tasks_completed: s.tasks_completed,
-                fault_crossings: 0.0,
+                fault_crossings: f64::from(s.fault_crossings),
                 recovery_activations: 0.0,
                 replan_us_max: replan_us_max as f64,
             },
