@@ -1,5 +1,6 @@
 //! Fault injection on the simulated floor, through the library: the thesis's induced faults are
-//! crossed, a dead floor silences the central, and an empty fault set changes nothing.
+//! crossed, a dead floor silences the central, an empty fault set changes nothing, and faulted
+//! runs replay per seed.
 
 use agv_supervisor::map::Map;
 use agv_supervisor::mission::{load_mission, Mission};
@@ -118,4 +119,18 @@ fn an_empty_fault_set_changes_nothing() {
         (0.6..0.8).contains(&ratio),
         "heard {ratio} of the localisations"
     );
+}
+
+#[test]
+fn faulted_runs_replay_per_seed() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/faults/sporadic-example.toml");
+    let faults = load_faults(&path, &map).unwrap();
+    let config = |seed| WorldConfig {
+        faults: Some(faults.clone()),
+        ..WorldConfig::new(&mission, &map, seed)
+    };
+    let first = run(&mission, &map, config(4));
+    assert_eq!(run(&mission, &map, config(4)), first);
+    assert_ne!(run(&mission, &map, config(5)), first);
 }

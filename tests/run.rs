@@ -1,5 +1,5 @@
 //! `agv run` end to end on the simulated fleet: the JSON report's layout, the safety figures of
-//! a thesis mission, and byte-for-byte determinism per seed.
+//! a thesis mission, byte-for-byte determinism per seed, and fault zones in the report.
 
 use serde_json::Value;
 use std::path::Path;
@@ -193,4 +193,43 @@ fn speed_paces_to_wall_time_without_changing_the_run() {
         "{wall_s} s for {floor_s} s at 400x"
     );
     assert_eq!(strip(fast), strip(paced));
+}
+
+/// Test G names its induced fault (Fig. 5.2): the report counts the crossings and `--record`
+/// has one `zone_entered` line per crossing, naming the zone; `--faults` replaces the mission's
+/// file, which changes the run.
+#[test]
+fn fault_zones_are_counted_and_recorded() {
+    let path = std::env::temp_dir().join(format!("agv-zones-{}.jsonl", std::process::id()));
+    let report = agv_run(&[
+        "--mission",
+        "missions/test-g.toml",
+        "--format",
+        "json",
+        "--record",
+        path.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let crossings = report["runs"][0]["fault_crossings"].as_f64().unwrap();
+    assert!(crossings >= 1.0, "{report}");
+    let entered: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap())
+        .filter(|e| e["event"] == "zone_entered")
+        .collect();
+    assert_eq!(entered.len() as f64, crossings);
+    for e in &entered {
+        assert_eq!(e["zone"], "induced fault of Fig. 5.2", "{e}");
+        assert!(e["robot"].is_u64() && e["zone_index"] == 0, "{e}");
+    }
+    let elsewhere = agv_run(&[
+        "--mission",
+        "missions/test-g.toml",
+        "--faults",
+        "missions/faults/fig-5-6.toml",
+        "--format",
+        "json",
+    ]);
+    assert_ne!(strip(elsewhere), strip(report));
 }

@@ -294,18 +294,7 @@ impl World {
                 }
             }
         }
-        if let Some(model) = self.faults.as_mut() {
-            for (robot, radio) in self.robots.iter().zip(&mut model.radios) {
-                for pose in radio.up.deliver(now_s) {
-                    if radio.zone.is_none() {
-                        self.central.localise(robot.id, pose, now_s);
-                        if self.recording {
-                            outcome.localisations.push((robot.id, pose));
-                        }
-                    }
-                }
-            }
-        }
+        self.deliver_uplinks(now_s, &mut outcome);
         let control = self.tick.is_every(CONTROL_PERIOD_MS);
         if control {
             outcome.central_cycle = true;
@@ -326,19 +315,7 @@ impl World {
                 }
             }
         }
-        if let Some(model) = self.faults.as_mut() {
-            for (robot, radio) in self.robots.iter_mut().zip(&mut model.radios) {
-                for packet in radio.down.deliver(now_s) {
-                    if radio.zone.is_some() {
-                        continue;
-                    }
-                    match packet {
-                        Downlink::Pose(pose) => robot.estimate = pose,
-                        Downlink::Commands(list) => robot.controller.receive(list, now_s),
-                    }
-                }
-            }
-        }
+        self.deliver_downlinks(now_s);
         if control {
             for robot in &mut self.robots {
                 let out = robot.controller.cycle(
@@ -398,6 +375,43 @@ impl World {
         }
         self.tick = self.tick.next();
         outcome
+    }
+
+    /// With faults: hands the central the localisations that arrive now, unless the robot is in
+    /// a zone.
+    fn deliver_uplinks(&mut self, now_s: f64, outcome: &mut TickOutcome) {
+        let Some(model) = self.faults.as_mut() else {
+            return;
+        };
+        for (robot, radio) in self.robots.iter().zip(&mut model.radios) {
+            for pose in radio.up.deliver(now_s) {
+                if radio.zone.is_none() {
+                    self.central.localise(robot.id, pose, now_s);
+                    if self.recording {
+                        outcome.localisations.push((robot.id, pose));
+                    }
+                }
+            }
+        }
+    }
+
+    /// With faults: hands each robot the poses and command lists that arrive now, unless it is in
+    /// a zone.
+    fn deliver_downlinks(&mut self, now_s: f64) {
+        let Some(model) = self.faults.as_mut() else {
+            return;
+        };
+        for (robot, radio) in self.robots.iter_mut().zip(&mut model.radios) {
+            for packet in radio.down.deliver(now_s) {
+                if radio.zone.is_some() {
+                    continue;
+                }
+                match packet {
+                    Downlink::Pose(pose) => robot.estimate = pose,
+                    Downlink::Commands(list) => robot.controller.receive(list, now_s),
+                }
+            }
+        }
     }
 
     /// Finds the active zone of each robot's true body centre at `now_s` and reports entries
