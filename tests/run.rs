@@ -144,14 +144,15 @@ fn record_writes_localisations_commands_and_plans_as_json_lines() {
     assert_eq!(counts["mission_done"], 3);
 }
 
-/// With the thesis's own TEA* (no step of slack between robots), Test H collides when nothing
+/// With the thesis's own TEA* (no step of slack between robots), Test H (without its induced
+/// fault, i.e. Test H', so that only the planning supervision is at work) collides when nothing
 /// supervises it and does not when the Planning Supervision does: the supervisor earns its place.
 #[test]
 fn the_planning_supervision_prevents_the_collisions_of_plain_tea_star() {
     let runs = |supervisor: &str| {
         let report = agv_run(&[
             "--mission",
-            "missions/test-h.toml",
+            "missions/test-h-prime.toml",
             "--runs",
             "3",
             "--robustness",
