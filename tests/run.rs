@@ -1,5 +1,5 @@
 //! `agv run` end to end on the simulated fleet: the JSON report's layout, the safety figures of
-//! a thesis mission, and byte-for-byte determinism per seed.
+//! a thesis mission, byte-for-byte determinism per seed, and fault zones in the report.
 
 use serde_json::Value;
 use std::path::Path;
@@ -157,14 +157,15 @@ fn record_writes_localisations_commands_and_plans_as_json_lines() {
     assert_eq!(counts["mission_done"], 3);
 }
 
-/// With the thesis's own TEA* (no step of slack between robots), Test H collides when nothing
+/// With the thesis's own TEA* (no step of slack between robots), Test H (without its induced
+/// fault, i.e. Test H', so that only the planning supervision is at work) collides when nothing
 /// supervises it and does not when the Planning Supervision does: the supervisor earns its place.
 #[test]
 fn the_planning_supervision_prevents_the_collisions_of_plain_tea_star() {
     let runs = |supervisor: &str| {
         let report = agv_run(&[
             "--mission",
-            "missions/test-h.toml",
+            "missions/test-h-prime.toml",
             "--runs",
             "3",
             "--robustness",
@@ -206,4 +207,43 @@ fn speed_paces_to_wall_time_without_changing_the_run() {
         "{wall_s} s for {floor_s} s at 400x"
     );
     assert_eq!(strip(fast), strip(paced));
+}
+
+/// Test G names its induced fault (Fig. 5.2): the report counts the crossings and `--record`
+/// has one `zone_entered` line per crossing, naming the zone; `--faults` replaces the mission's
+/// file, which changes the run.
+#[test]
+fn fault_zones_are_counted_and_recorded() {
+    let path = std::env::temp_dir().join(format!("agv-zones-{}.jsonl", std::process::id()));
+    let report = agv_run(&[
+        "--mission",
+        "missions/test-g.toml",
+        "--format",
+        "json",
+        "--record",
+        path.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let crossings = report["runs"][0]["fault_crossings"].as_f64().unwrap();
+    assert!(crossings >= 1.0, "{report}");
+    let entered: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap())
+        .filter(|e| e["event"] == "zone_entered")
+        .collect();
+    assert_eq!(entered.len() as f64, crossings);
+    for e in &entered {
+        assert_eq!(e["zone"], "induced fault of Fig. 5.2", "{e}");
+        assert!(e["robot"].is_u64() && e["zone_index"] == 0, "{e}");
+    }
+    let elsewhere = agv_run(&[
+        "--mission",
+        "missions/test-g.toml",
+        "--faults",
+        "missions/faults/fig-5-6.toml",
+        "--format",
+        "json",
+    ]);
+    assert_ne!(strip(elsewhere), strip(report));
 }

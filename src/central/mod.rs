@@ -400,7 +400,7 @@ impl Central {
         }
         if !self.found.is_empty() {
             let found = std::mem::take(&mut self.found);
-            self.reassign_rests_in_faults(now_s);
+            self.reassign_rests_in_faults(&found, now_s);
             communication_cause = Some(ReplanCause::RobotsFound(found));
         }
         if let Some(robot) = self.recover_due(now_s) {
@@ -459,8 +459,8 @@ impl Central {
 
     /// Plans every robot from where it stands now (thesis 4.1: all plans restart at k = 0).
     /// Silent robots (and robots not heard for a moment) keep their plans: the others are
-    /// planned around their reserved nodes and the locked faults. A robot the planner cannot
-    /// route (its goal locked or cut off) is planned to hold still until the next replan.
+    /// planned around their reserved nodes and the locked faults. So does a robot the planner
+    /// cannot route now.
     fn replan(&mut self, cause: ReplanCause, now_s: f64) -> Result<(), PlanError> {
         let stale: Vec<bool> = self
             .robots
@@ -518,21 +518,35 @@ impl Central {
             one_step_robust: self.config.one_step_robust,
         };
         let mut result = self.planner.plan(&request);
-        // A robot whose goal the locks cut off waits where it is (thesis 4.2.1: "forcing robot
-        // 3 to wait until the first robot reestablished communication"); one retry per robot.
+        // A robot the planner cannot route now (its goal cut off or held) waits where it is.
+        // One standing on a locked node keeps the plan it has instead, which was made together
+        // with the silent robot's and so fits its timing: held still there it would be in the
+        // silent robot's way. The others are planned around it. One retry per robot.
         for _ in 0..request.robots.len() {
             let Err(error) = &result else { break };
             if request.locked.is_empty() {
+                // Nothing is locked: the old plans stay and the next cycle asks again.
                 break;
             }
             let Some(blocked) = error.robot() else { break };
-            let Some(r) = request.robots.iter_mut().find(|r| r.id == blocked) else {
+            let Some(at) = request.robots.iter().position(|r| r.id == blocked) else {
                 break;
             };
-            if r.goals.is_empty() {
+            let on_locked = request.locked.contains(&request.robots[at].node);
+            if on_locked {
+                request.robots.remove(at);
+                if let Some(track) = self.robots.iter().find(|t| t.id == blocked) {
+                    let mut locked: BTreeSet<NodeIdx> = request.locked.iter().copied().collect();
+                    locked.insert(track.node);
+                    locked.extend(track.remaining_nodes());
+                    request.locked = locked.into_iter().collect();
+                }
+            } else if request.robots[at].goals.is_empty() {
                 break;
+            } else {
+                // Off the silent robot's way it can safely wait where it is.
+                request.robots[at].goals.clear();
             }
-            r.goals.clear();
             result = self.planner.plan(&request);
         }
         match result {
@@ -621,6 +635,9 @@ impl Central {
         recovery.active = true;
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
         self.recovery_activations += 1;
+        // The robot cannot hear that a connected robot was sent to this station since the
+        // mission began; the connected one can be told, so it is the one that moves.
+        self.move_rests_off(station, robot, now_s);
         let track = &mut self.robots[i];
         if track.heard {
             // Its timer ran out: it has run its whole list, so its sub-missions count as done
@@ -650,9 +667,61 @@ impl Central {
         Some(robot)
     }
 
-    /// Thesis 5.1: after a robot exits a fault, every rest station inside a mapped fault moves
-    /// to the closest station with communication that no other robot works or rests at.
-    fn reassign_rests_in_faults(&mut self, now_s: f64) {
+    /// Gives every connected robot other than `keep` whose rest is `station` the closest free
+    /// station with communication instead.
+    fn move_rests_off(&mut self, station: NodeIdx, keep: RobotId, now_s: f64) {
+        for i in 0..self.robots.len() {
+            let track = &self.robots[i];
+            if track.id == keep || track.silent || track.goals.last() != Some(&station) {
+                continue;
+            }
+            if let Some(to) = self.free_station_near(station, i, &[station]) {
+                let track = &mut self.robots[i];
+                if let Some(last) = track.goals.last_mut() {
+                    *last = to;
+                }
+                self.events.push(CentralEvent::RestReassigned {
+                    t_s: now_s,
+                    robot: track.id,
+                    from: station,
+                    to,
+                });
+            }
+        }
+    }
+
+    /// The free station nearest `from` for robot `i`: no workstation, not inside a mapped fault,
+    /// not another robot's rest or resting place, not in `avoid`.
+    fn free_station_near(&self, from: NodeIdx, i: usize, avoid: &[NodeIdx]) -> Option<NodeIdx> {
+        let faulted: BTreeSet<NodeIdx> = self
+            .comm
+            .faults()
+            .iter()
+            .flat_map(|f| f.nodes.iter().copied())
+            .collect();
+        let taken: BTreeSet<NodeIdx> = self
+            .robots
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .flat_map(|(_, r)| r.goals.last().copied().into_iter().chain([r.node]))
+            .collect();
+        let distances = self.map.distances_m(from);
+        self.free_stations
+            .iter()
+            .copied()
+            .filter(|n| !faulted.contains(n) && !taken.contains(n) && !avoid.contains(n))
+            .filter(|n| distances[n.index()].is_finite())
+            .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]))
+    }
+
+    /// Thesis 5.1: after a robot exits a fault, its rest station, if inside a mapped fault,
+    /// moves to the closest station with communication that no other robot works or rests at.
+    /// Only the exiting robots' own: read as "every robot's", the thesis's Tests G and H could
+    /// not have happened (in both, the robot that maps the fault first exits before the other
+    /// robot's rest station inside it is reached, and that robot still ends its mission there
+    /// and needs Recovery Mode, thesis 5.2).
+    fn reassign_rests_in_faults(&mut self, found: &[RobotId], now_s: f64) {
         let faulted: BTreeSet<NodeIdx> = self
             .comm
             .faults()
@@ -663,24 +732,13 @@ impl Central {
             let Some(&rest) = self.robots[i].goals.last() else {
                 continue;
             };
-            if self.robots[i].silent || !faulted.contains(&rest) {
+            if self.robots[i].silent
+                || !faulted.contains(&rest)
+                || !found.contains(&self.robots[i].id)
+            {
                 continue;
             }
-            let taken: BTreeSet<NodeIdx> = self
-                .robots
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .filter_map(|(_, r)| r.goals.last().copied().or(Some(r.node)))
-                .collect();
-            let distances = self.map.distances_m(rest);
-            let to = self
-                .free_stations
-                .iter()
-                .copied()
-                .filter(|n| !faulted.contains(n) && !taken.contains(n) && *n != rest)
-                .filter(|n| distances[n.index()].is_finite())
-                .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]));
+            let to = self.free_station_near(rest, i, &[rest]);
             if let Some(to) = to {
                 let track = &mut self.robots[i];
                 if let Some(last) = track.goals.last_mut() {

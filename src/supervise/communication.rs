@@ -318,9 +318,25 @@ impl CommunicationSupervisor {
             }
             estimate.push(n);
         }
-        if estimate.is_empty() && !self.unfaulted[entry.index()] {
-            // Silent where it stands (it never moved, or it rests here): the fault is its node.
-            estimate.push(entry);
+        if estimate.is_empty() {
+            match path.iter().find(|n| **n != entry) {
+                // The robot is silent on its way to the next node, so that node cannot be
+                // trusted, whatever an earlier robot saw there (a node's area is not all in
+                // or out of a fault, Fig. 4.11).
+                Some(&next) => {
+                    self.unfaulted[next.index()] = false;
+                    exit = path
+                        .iter()
+                        .copied()
+                        .find(|n| *n != entry && *n != next && self.unfaulted[n.index()]);
+                    estimate.push(next);
+                }
+                // Silent where it stands (it never moved, or it rests here): its own node.
+                None => {
+                    self.unfaulted[entry.index()] = false;
+                    estimate.push(entry);
+                }
+            }
         }
         let in_fault = |f: &Fault| estimate.iter().filter(|n| f.nodes.contains(n)).count();
         let mut events = Vec::new();
@@ -445,8 +461,20 @@ impl CommunicationSupervisor {
         let exit_at = lost.path.iter().position(|n| *n == exit);
         let (crossed, beyond): (&[NodeIdx], &[NodeIdx]) = match exit_at {
             Some(at) => (&lost.path[..at], &lost.path[at + 1..]),
-            // Seen off its predicted path: it was where it was predicted until now.
-            None => (&lost.path[..], &[]),
+            // Out where it was expected: it crossed the whole estimate.
+            None if lost.estimated_exit == Some(exit) => (&lost.path[..], &[]),
+            None if lost.path.is_empty() => (&[], &[]),
+            // Off its predicted path: it came out next to the last estimate node that borders
+            // the exit; back where it went silent (no node borders it), it got no farther
+            // than the first.
+            None => {
+                let last = lost
+                    .path
+                    .iter()
+                    .rposition(|n| map_adjacent(&self.adjacency, *n, exit))
+                    .unwrap_or(0);
+                (&lost.path[..=last], &lost.path[last + 1..])
+            }
         };
         let fault = &mut self.faults[fi];
         let mut removed = Vec::new();
