@@ -16,3 +16,4 @@ pub mod plan;
 pub mod proto;
 pub mod sim;
 pub mod supervise;
+pub mod toml_position;

@@ -13,6 +13,7 @@ const CORE: &[&str] = &[
     "src/control",
     "src/sim",
     "src/supervise",
+    "src/toml_position.rs",
 ];
 const NEVER_IN_CORE: &[&str] = &[
     "Instant::now",

@@ -8,6 +8,7 @@ use super::{
 };
 use crate::geometry::Heading;
 use crate::map::{read_map, Map, MapError, MapErrorKind, NodeId, NodeIdx, StationId};
+use crate::toml_position::{field_at, line_at};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -177,53 +178,6 @@ pub fn load_mission(path: &Path, map_override: Option<&Path>) -> Result<(Mission
     };
     let mission = file.resolve(&map)?;
     Ok((mission, map))
-}
-
-/// The dotted field at a byte offset of a mission file, e.g. `robots[1].id`, for errors that
-/// the TOML layer reports by position only.
-fn field_at(text: &str, offset: usize) -> String {
-    let end = offset.min(text.len());
-    let before = &text[..end];
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let line = text[line_start..].lines().next().unwrap_or("");
-    let key = line
-        .split_once('=')
-        .map(|(k, _)| k.trim())
-        .filter(|k| !k.is_empty() && !k.starts_with('['));
-    let mut table = None;
-    let mut robots = 0usize;
-    for header in before[..line_start]
-        .lines()
-        .map(str::trim)
-        .filter(|l| l.starts_with('['))
-    {
-        if header.starts_with("[[robots]]") {
-            robots += 1;
-            table = Some(format!("robots[{}]", robots - 1));
-        } else {
-            table = Some(
-                header
-                    .trim_matches(|c| c == '[' || c == ']')
-                    .trim()
-                    .to_owned(),
-            );
-        }
-    }
-    match (table, key) {
-        (Some(t), Some(k)) => format!("{t}.{k}"),
-        (None, Some(k)) => k.to_owned(),
-        (Some(t), None) => t,
-        (None, None) => "toml".to_owned(),
-    }
-}
-
-fn line_at(text: &str, offset: usize) -> u32 {
-    let end = offset.min(text.len());
-    text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count() as u32
-        + 1
 }
 
 impl MissionFile {

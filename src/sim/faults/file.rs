@@ -5,6 +5,7 @@
 use super::{Activity, FaultSet, FaultZone, PacketFaults, ZoneArea, ZoneKind};
 use crate::geometry::Point;
 use crate::map::{Map, NodeId};
+use crate::toml_position::{field_at, line_at};
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -336,53 +337,6 @@ impl Checker<'_> {
             ),
         }
     }
-}
-
-/// The dotted field at a byte offset, e.g. `zones[1].kind`, for errors that the TOML layer
-/// reports by position only.
-fn field_at(text: &str, offset: usize) -> String {
-    let end = offset.min(text.len());
-    let before = &text[..end];
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let line = text[line_start..].lines().next().unwrap_or("");
-    let key = line
-        .split_once('=')
-        .map(|(k, _)| k.trim())
-        .filter(|k| !k.is_empty() && !k.starts_with('['));
-    let mut table = None;
-    let mut zones = 0usize;
-    for header in before[..line_start]
-        .lines()
-        .map(str::trim)
-        .filter(|l| l.starts_with('['))
-    {
-        if header.starts_with("[[zones]]") {
-            zones += 1;
-            table = Some(format!("zones[{}]", zones - 1));
-        } else {
-            let name = header.split(']').next().unwrap_or("");
-            table = Some(
-                name.trim_matches(|c| c == '[' || c == ']')
-                    .trim()
-                    .to_owned(),
-            );
-        }
-    }
-    match (table, key) {
-        (Some(t), Some(k)) => format!("{t}.{k}"),
-        (None, Some(k)) => k.to_owned(),
-        (Some(t), None) => t,
-        (None, None) => "toml".to_owned(),
-    }
-}
-
-fn line_at(text: &str, offset: usize) -> u32 {
-    let end = offset.min(text.len());
-    text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count() as u32
-        + 1
 }
 
 #[cfg(test)]
