@@ -32,7 +32,7 @@ use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotReq
 use crate::supervise::association::associate;
 use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
 use crate::supervise::planning::{self, RobotProgress, Trigger};
-use crate::supervise::recovery::{recovery_plan, RecoveryRules};
+use crate::supervise::recovery::RecoveryRules;
 use std::collections::BTreeSet;
 
 /// Parameters of the control cycle.
@@ -112,14 +112,6 @@ pub enum ReplanCause {
     Recovery(RobotId),
     /// The time-window lock freed or took entry/exit nodes.
     LockWindow,
-}
-
-impl ReplanCause {
-    /// Whether the Communication Supervision asked for the replan (a "communication
-    /// intervention").
-    pub fn is_communication(&self) -> bool {
-        !matches!(self, ReplanCause::Initial | ReplanCause::Planning(_))
-    }
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -320,10 +312,6 @@ impl Central {
         &self.comm
     }
 
-    pub fn map(&self) -> &Map {
-        &self.map
-    }
-
     /// Takes the events recorded since the last call.
     pub fn drain_events(&mut self) -> Vec<CentralEvent> {
         std::mem::take(&mut self.events)
@@ -466,7 +454,8 @@ impl Central {
             .robots
             .iter()
             .map(|r| {
-                r.silent || (cause != ReplanCause::Initial && now_s - r.seen_s > STALE_AFTER_S)
+                r.silent
+                    || (!matches!(cause, ReplanCause::Initial) && now_s - r.seen_s > STALE_AFTER_S)
             })
             .collect();
         let mut locked: BTreeSet<NodeIdx> = self.comm.locked_nodes().into_iter().collect();
@@ -613,25 +602,19 @@ impl Central {
         let robot = self.robots[i].id;
         let (from, heading) = self.robots[i].final_pose_of_plan();
         let recovery = &mut self.recovery[i];
-        let Some(station) = recovery
-            .rules
-            .choose_station(&self.map, from, &recovery.tried)
-        else {
+        let retreat = recovery.rules.retreat(
+            &self.map,
+            &mut self.planner,
+            from,
+            heading,
+            &mut recovery.tried,
+        );
+        let Some((station, plan)) = retreat else {
             recovery.deadline_s = None;
             self.events
                 .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
             return None;
         };
-        let plan = match recovery_plan(&mut self.planner, robot, from, heading, station) {
-            Ok(plan) => plan,
-            Err(_) => {
-                recovery.deadline_s = None;
-                self.events
-                    .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
-                return None;
-            }
-        };
-        recovery.tried.push(station);
         recovery.active = true;
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
         self.recovery_activations += 1;
@@ -676,29 +659,29 @@ impl Central {
                 continue;
             }
             if let Some(to) = self.free_station_near(station, i, &[station]) {
-                let track = &mut self.robots[i];
-                if let Some(last) = track.goals.last_mut() {
-                    *last = to;
-                }
-                self.events.push(CentralEvent::RestReassigned {
-                    t_s: now_s,
-                    robot: track.id,
-                    from: station,
-                    to,
-                });
+                self.move_rest(i, station, to, now_s);
             }
         }
+    }
+
+    /// Robot `i`'s rest station (its last goal) becomes `to`.
+    fn move_rest(&mut self, i: usize, from: NodeIdx, to: NodeIdx, now_s: f64) {
+        let track = &mut self.robots[i];
+        if let Some(last) = track.goals.last_mut() {
+            *last = to;
+        }
+        self.events.push(CentralEvent::RestReassigned {
+            t_s: now_s,
+            robot: track.id,
+            from,
+            to,
+        });
     }
 
     /// The free station nearest `from` for robot `i`: no workstation, not inside a mapped fault,
     /// not another robot's rest or resting place, not in `avoid`.
     fn free_station_near(&self, from: NodeIdx, i: usize, avoid: &[NodeIdx]) -> Option<NodeIdx> {
-        let faulted: BTreeSet<NodeIdx> = self
-            .comm
-            .faults()
-            .iter()
-            .flat_map(|f| f.nodes.iter().copied())
-            .collect();
+        let faulted = self.comm.faulted_nodes();
         let taken: BTreeSet<NodeIdx> = self
             .robots
             .iter()
@@ -722,12 +705,7 @@ impl Central {
     /// robot's rest station inside it is reached, and that robot still ends its mission there
     /// and needs Recovery Mode, thesis 5.2).
     fn reassign_rests_in_faults(&mut self, found: &[RobotId], now_s: f64) {
-        let faulted: BTreeSet<NodeIdx> = self
-            .comm
-            .faults()
-            .iter()
-            .flat_map(|f| f.nodes.iter().copied())
-            .collect();
+        let faulted = self.comm.faulted_nodes();
         for i in 0..self.robots.len() {
             let Some(&rest) = self.robots[i].goals.last() else {
                 continue;
@@ -738,18 +716,8 @@ impl Central {
             {
                 continue;
             }
-            let to = self.free_station_near(rest, i, &[rest]);
-            if let Some(to) = to {
-                let track = &mut self.robots[i];
-                if let Some(last) = track.goals.last_mut() {
-                    *last = to;
-                }
-                self.events.push(CentralEvent::RestReassigned {
-                    t_s: now_s,
-                    robot: track.id,
-                    from: rest,
-                    to,
-                });
+            if let Some(to) = self.free_station_near(rest, i, &[rest]) {
+                self.move_rest(i, rest, to, now_s);
             }
         }
     }

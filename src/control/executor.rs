@@ -185,18 +185,13 @@ impl RobotController {
         params: &ExecutorParams,
     ) -> ControlOutput {
         self.watch_link(now_s, params);
+        // Armed only while Offline; may hand the robot its own recovery list (thesis 5.1).
+        self.recover_if_due(pose, now_s, params);
         let target = match self.mode {
             // Thesis 3.4.2: the central decides when a step is done, so the head of the list is
             // the target until a list without it arrives.
             LinkMode::Online => self.steps().first().copied(),
-            LinkMode::Offline { since_s } => {
-                self.recover_if_due(pose, now_s, params);
-                let since_s = match self.mode {
-                    LinkMode::Offline { since_s } => since_s,
-                    LinkMode::Online => since_s,
-                };
-                self.offline_target(now_s, since_s, params)
-            }
+            LinkMode::Offline { since_s } => self.offline_target(now_s, since_s, params),
         };
         let Some(step) = target else {
             // Nothing to do: drop the target so the state reads Stop and the speeds are zero.

@@ -8,7 +8,7 @@ use super::executor::TargetStep;
 use crate::geometry::{Heading, Point, Pose};
 use crate::map::{Map, NodeIdx};
 use crate::plan::Planner;
-use crate::supervise::recovery::{recovery_plan, RecoveryRules};
+use crate::supervise::recovery::RecoveryRules;
 
 /// A silent robot waits this much past the end of its last list's time slots before it plans
 /// by itself, so the central, whose own timer starts a little later (three missed camera
@@ -79,16 +79,9 @@ impl RobotRecovery {
                 Heading::nearest(pose.theta_rad),
             ),
         };
-        let station = self.rules.choose_station(&self.map, from, &self.tried)?;
-        let plan = recovery_plan(
-            &mut self.planner,
-            self.rules.robot(),
-            from,
-            heading,
-            station,
-        )
-        .ok()?;
-        self.tried.push(station);
+        let (station, plan) =
+            self.rules
+                .retreat(&self.map, &mut self.planner, from, heading, &mut self.tried)?;
         self.log.push(RecoveryRecord {
             t_s: now_s,
             from,

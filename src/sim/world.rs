@@ -263,25 +263,6 @@ impl World {
         self.config.faults.as_ref()
     }
 
-    /// The indices of the fault zones active now (empty without faults).
-    pub fn active_zones(&mut self) -> Vec<usize> {
-        let now_s = self.time_s();
-        let Some(model) = self.faults.as_mut() else {
-            return Vec::new();
-        };
-        (0..model.injector.zone_count())
-            .filter(|&z| model.injector.is_active(z, now_s))
-            .collect()
-    }
-
-    /// The active fault zone each robot's body centre was in at the last tick.
-    pub fn robot_zones(&self) -> impl Iterator<Item = (RobotId, Option<usize>)> + '_ {
-        self.robots.iter().enumerate().map(|(i, r)| {
-            let zone = self.faults.as_ref().and_then(|m| m.radios[i].zone);
-            (r.id, zone)
-        })
-    }
-
     pub fn is_over(&self) -> bool {
         self.central.all_done() || self.deadlocked || self.time_s() >= self.config.max_time_s
     }

@@ -218,6 +218,14 @@ impl CommunicationSupervisor {
         states
     }
 
+    /// Every faulted node of every mapped fault.
+    pub fn faulted_nodes(&self) -> BTreeSet<NodeIdx> {
+        self.faults
+            .iter()
+            .flat_map(|f| f.nodes.iter().copied())
+            .collect()
+    }
+
     /// Nodes other robots may not enter: every faulted node of a fault a silent robot is in
     /// (thesis 4.2.1: "the estimated location of the fault is locked"), sorted.
     pub fn locked_nodes(&self) -> Vec<NodeIdx> {

@@ -44,10 +44,6 @@ impl RecoveryRules {
         Self { robot, candidates }
     }
 
-    pub fn robot(&self) -> RobotId {
-        self.robot
-    }
-
     /// The nearest candidate station to `from` by path length, skipping the stations in `tried`
     /// (the ones the robot already sat silent at); ties go to the lower station number. `None`
     /// when no candidate is left or reachable.
@@ -60,6 +56,25 @@ impl RecoveryRules {
             .filter(|n| distances.get(n.index()).is_some_and(|d| d.is_finite()))
             // Stations are listed by number, and min_by keeps the first of equal distances.
             .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]))
+    }
+}
+
+impl RecoveryRules {
+    /// One activation of Recovery Mode, as the central predicts it and the robot runs it: the
+    /// nearest station not yet tried and the path there from `from` and `heading`. The station
+    /// joins `tried`. `None` when no station is left or none can be reached.
+    pub fn retreat(
+        &self,
+        map: &Map,
+        planner: &mut Planner,
+        from: NodeIdx,
+        heading: Heading,
+        tried: &mut Vec<NodeIdx>,
+    ) -> Option<(NodeIdx, RobotPlan)> {
+        let station = self.choose_station(map, from, tried)?;
+        let plan = recovery_plan(planner, self.robot, from, heading, station).ok()?;
+        tried.push(station);
+        Some((station, plan))
     }
 }
 

@@ -186,10 +186,6 @@ impl FaultInjector {
         }
     }
 
-    pub fn zone_count(&self) -> usize {
-        self.zones.len()
-    }
-
     /// The first zone (in file order) that is active at `t_s` and contains `p`.
     pub fn active_zone_at(&mut self, p: Point, t_s: f64) -> Option<usize> {
         // The nearest node is found at most once per query, and only if some box holds `p`.
