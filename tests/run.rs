@@ -34,6 +34,23 @@ fn strip(mut v: Value) -> Value {
 }
 
 /// The figures of a run and of the summary (sorted, as serde_json writes them).
+/// `agv run ARGS --record FILE`: the report and the recorded events, one JSON value per line.
+fn agv_run_recorded(args: &[&str]) -> (Value, Vec<Value>) {
+    let path = std::env::temp_dir().join(format!(
+        "agv-record-{}-{}.jsonl",
+        std::process::id(),
+        args.join("-").replace('/', "_")
+    ));
+    let report = agv_run(&[args, &["--record", path.to_str().unwrap()]].concat());
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let events = text
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("each line is JSON"))
+        .collect();
+    (report, events)
+}
+
 const KEYS: [&str; 12] = [
     "collisions",
     "deadlocks",
@@ -107,21 +124,11 @@ fn the_same_seed_gives_the_same_run() {
 
 #[test]
 fn record_writes_localisations_commands_and_plans_as_json_lines() {
-    let path = std::env::temp_dir().join(format!("agv-record-{}.jsonl", std::process::id()));
-    let report = agv_run(&[
-        "--mission",
-        "missions/test-a.toml",
-        "--format",
-        "json",
-        "--record",
-        path.to_str().unwrap(),
-    ]);
-    let text = std::fs::read_to_string(&path).unwrap();
-    std::fs::remove_file(&path).unwrap();
+    let (report, events) =
+        agv_run_recorded(&["--mission", "missions/test-a.toml", "--format", "json"]);
     let mut counts = std::collections::BTreeMap::new();
     let mut last_t = 0.0;
-    for line in text.lines() {
-        let event: Value = serde_json::from_str(line).expect("each line is JSON");
+    for event in &events {
         let t = event["t_s"].as_f64().expect("every event has a time");
         assert!(t >= last_t, "events in time order");
         last_t = t;
@@ -214,22 +221,12 @@ fn speed_paces_to_wall_time_without_changing_the_run() {
 /// file, which changes the run.
 #[test]
 fn fault_zones_are_counted_and_recorded() {
-    let path = std::env::temp_dir().join(format!("agv-zones-{}.jsonl", std::process::id()));
-    let report = agv_run(&[
-        "--mission",
-        "missions/test-g.toml",
-        "--format",
-        "json",
-        "--record",
-        path.to_str().unwrap(),
-    ]);
-    let text = std::fs::read_to_string(&path).unwrap();
-    std::fs::remove_file(&path).unwrap();
+    let (report, events) =
+        agv_run_recorded(&["--mission", "missions/test-g.toml", "--format", "json"]);
     let crossings = report["runs"][0]["fault_crossings"].as_f64().unwrap();
     assert!(crossings >= 1.0, "{report}");
-    let entered: Vec<Value> = text
-        .lines()
-        .map(|l| serde_json::from_str::<Value>(l).unwrap())
+    let entered: Vec<&Value> = events
+        .iter()
         .filter(|e| e["event"] == "zone_entered")
         .collect();
     assert_eq!(entered.len() as f64, crossings);
@@ -237,6 +234,22 @@ fn fault_zones_are_counted_and_recorded() {
         assert_eq!(e["zone"], "induced fault of Fig. 5.2", "{e}");
         assert!(e["robot"].is_u64() && e["zone_index"] == 0, "{e}");
     }
+    // The Communication Supervision's steps are in the record too, with their nodes (ids).
+    let seen = |name: &str| events.iter().filter(|e| e["event"] == name).count();
+    assert!(seen("fault_detected") >= 1 && seen("fault_corrected") >= 1);
+    assert!(seen("locks") >= 2, "a lock and an unlock");
+    assert_eq!(
+        seen("recovery") as f64,
+        report["runs"][0]["recovery_activations"].as_f64().unwrap()
+    );
+    let detected = events
+        .iter()
+        .find(|e| e["event"] == "fault_detected")
+        .unwrap();
+    assert!(
+        detected["nodes"].as_array().is_some_and(|n| !n.is_empty()),
+        "{detected}"
+    );
     let elsewhere = agv_run(&[
         "--mission",
         "missions/test-g.toml",

@@ -180,8 +180,8 @@ pub fn run(args: RunArgs) -> Result<()> {
             .iter()
             .map(|f| FaultReport {
                 id: f.id,
-                nodes: f.nodes.iter().map(|n| map.id(*n).0).collect(),
-                entry_exit: f.entry_exit.iter().map(|n| map.id(*n).0).collect(),
+                nodes: node_ids(&map, &f.nodes),
+                entry_exit: node_ids(&map, &f.entry_exit),
             })
             .collect();
         let node_states = comm
@@ -332,13 +332,18 @@ fn trigger_json(map: &Map, trigger: &Trigger) -> serde_json::Value {
     }
 }
 
+/// Node indices as the map's node ids, for reports.
+fn node_ids<'a>(map: &Map, nodes: impl IntoIterator<Item = &'a NodeIdx>) -> Vec<u32> {
+    nodes.into_iter().map(|n| map.id(*n).0).collect()
+}
+
 fn robot_ids(robots: &[RobotId]) -> Vec<u32> {
     robots.iter().map(|r| r.0).collect()
 }
 
 /// A Communication Supervision event (thesis 4.2) as a `--record` object, nodes by id.
 fn comm_event_json(map: &Map, event: &CommEvent) -> serde_json::Value {
-    let ids = |nodes: &[NodeIdx]| nodes.iter().map(|n| map.id(*n).0).collect::<Vec<_>>();
+    let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     match event {
         CommEvent::Detected {
             robot,
@@ -411,7 +416,7 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             "kind": "communication", "what": "lock_window",
         }),
     };
-    let ids = |nodes: &[NodeIdx]| nodes.iter().map(|n| map.id(*n).0).collect::<Vec<_>>();
+    let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     let value = match event {
         CentralEvent::Replanned {
             t_s,

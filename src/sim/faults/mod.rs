@@ -383,8 +383,9 @@ mod tests {
         }
     }
 
-    fn random_trace(seed: u64, times: impl Iterator<Item = f64>) -> Vec<bool> {
-        let mut inj = injector(
+    /// One random zone on node 0, on for 20 s and off for 60 s on average.
+    fn random_injector(seed: u64) -> FaultInjector {
+        injector(
             vec![zone(
                 ZoneArea::Nodes(vec![NodeIdx(0)]),
                 Activity::Random {
@@ -393,7 +394,11 @@ mod tests {
                 },
             )],
             seed,
-        );
+        )
+    }
+
+    fn random_trace(seed: u64, times: impl Iterator<Item = f64>) -> Vec<bool> {
+        let mut inj = random_injector(seed);
         times.map(|t| inj.is_active(0, t)).collect()
     }
 
@@ -413,16 +418,7 @@ mod tests {
     #[test]
     fn random_activity_matches_the_means_over_a_long_time() {
         // 200 000 s is about 2 500 on/off cycles: the on fraction is 20 / 80 within a few %.
-        let mut inj = injector(
-            vec![zone(
-                ZoneArea::Nodes(vec![NodeIdx(0)]),
-                Activity::Random {
-                    mean_on_s: 20.0,
-                    mean_off_s: 60.0,
-                },
-            )],
-            3,
-        );
+        let mut inj = random_injector(3);
         // Sampled every 0.25 s, so few periods are too short to be seen.
         let samples = 800_000;
         let mut on = 0u32;
