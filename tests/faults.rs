@@ -3,7 +3,7 @@
 //! runs replay per seed.
 
 use agv_supervisor::map::Map;
-use agv_supervisor::mission::{load_mission, Mission};
+use agv_supervisor::mission::{load_mission, LockMode, Mission};
 use agv_supervisor::sim::{
     load_faults, FaultSet, PacketFaults, RunSummary, World, WorldConfig, ZoneArea,
 };
@@ -167,4 +167,36 @@ fn tests_g_and_h_recover_the_silent_robot_safely() {
             assert!(s.interventions_communication >= 2, "{what}");
         }
     }
+}
+
+/// Beyond the thesis (its 6.2): the time-window lock frees the entry/exit nodes a silent robot
+/// is not near, and must stay as safe as the area lock on Test H. It replans when its window
+/// moves, so it intervenes at least as often for the Communication Supervision.
+#[test]
+fn the_window_lock_is_as_safe_as_the_area_lock_on_test_h() {
+    let (mut mission, map) = mission("missions/test-h.toml");
+    let fault_path = mission.faults_path.clone().unwrap();
+    let mut extra_replans = 0;
+    for seed in 1..=3 {
+        let mut runs = Vec::new();
+        for lock in [LockMode::Area, LockMode::Window] {
+            mission.supervisor.lock_mode = lock;
+            let config = WorldConfig {
+                faults: Some(load_faults(&fault_path, &map).unwrap()),
+                ..WorldConfig::new(&mission, &map, seed)
+            };
+            let (s, _, _) = run(&mission, &map, config);
+            let what = format!("{lock:?} seed {seed}: {s:?}");
+            assert!(s.finished && s.tasks_completed == 1.0, "{what}");
+            assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
+            assert!(
+                s.recovery_activations >= 1 && s.recovery_mismatches == 0,
+                "{what}"
+            );
+            runs.push(s);
+        }
+        extra_replans +=
+            runs[1].interventions_communication as i64 - runs[0].interventions_communication as i64;
+    }
+    assert!(extra_replans > 0, "the window never moved");
 }

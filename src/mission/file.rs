@@ -582,6 +582,13 @@ rest = "nearest"
     }
 
     #[test]
+    fn lock_mode_defaults_to_the_thesis_area_lock() {
+        assert_eq!(resolve(GOOD).unwrap().supervisor.lock_mode, LockMode::Area);
+        let window = resolve(&format!("{GOOD}\n[supervisor]\nlock = \"window\"\n")).unwrap();
+        assert_eq!(window.supervisor.lock_mode, LockMode::Window);
+    }
+
+    #[test]
     fn errors_name_file_line_and_field() {
         assert_eq!(
             error_of(&GOOD.replace("workstations = [3]", "workstations = [9]")),
@@ -617,6 +624,10 @@ rest = "nearest"
         );
         assert!(error_of(&format!("{GOOD}\n[supervisor]\nmode = \"lax\"\n"))
             .starts_with("m/t.toml:19: supervisor.mode: unknown variant `lax`"));
+        assert!(
+            error_of(&format!("{GOOD}\n[supervisor]\nlock = \"zone\"\n"))
+                .starts_with("m/t.toml:19: supervisor.lock: unknown variant `zone`")
+        );
         assert_eq!(
             error_of(&format!(
                 "{GOOD}\n[supervisor]\ndistance_threshold_m = -1.0\n"
