@@ -725,6 +725,11 @@ impl Central {
     /// The entry/exit nodes the window lock holds now: those within one link of where a
     /// silent robot is predicted to be (its reserved step at the elapsed step count).
     fn window_entries(&self, now_s: f64) -> Vec<NodeIdx> {
+        // Checked every cycle in window mode: nothing to hold, nothing to allocate, while
+        // every robot is heard.
+        if !self.comm.any_lost() {
+            return Vec::new();
+        }
         let entries = self.comm.locked_entries();
         let mut held = BTreeSet::new();
         for track in self.robots.iter().filter(|t| t.silent) {
