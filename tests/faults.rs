@@ -3,9 +3,11 @@
 //! runs replay per seed.
 
 use agv_supervisor::map::Map;
-use agv_supervisor::mission::{load_mission, LockMode, Mission};
+use agv_supervisor::map::NodeId;
+use agv_supervisor::mission::{load_mission, LockMode, Mission, MoveRests};
 use agv_supervisor::sim::{
-    load_faults, FaultSet, PacketFaults, RunSummary, World, WorldConfig, ZoneArea,
+    load_faults, Activity, FaultSet, FaultZone, PacketFaults, RunSummary, World, WorldConfig,
+    ZoneArea, ZoneKind,
 };
 use std::path::Path;
 
@@ -70,8 +72,45 @@ fn test_g_crosses_its_induced_fault() {
     let (summary, heard, zone_log) = run(&mission, &map, config);
     assert!(summary.fault_crossings >= 1, "{summary:?}");
     assert!(heard > 0);
+    // A crossing is at least one entry; re-entries within 0.51 s are the same crossing.
     let entries = zone_log.iter().filter(|l| l.contains(" in ")).count();
-    assert_eq!(entries as u32, summary.fault_crossings, "{zone_log:?}");
+    assert!(entries as u32 >= summary.fault_crossings, "{zone_log:?}");
+}
+
+/// Thesis 4.2.3: with the dynamic cost of eq. 4.2 (Test F) robot 2 keeps to its detour after
+/// robot 1 has mapped the fault, so the fault is crossed once (by robot 1); without it (Test E)
+/// robot 2 turns back onto its shorter path through the fault. Robot 2 pays with time.
+#[test]
+fn dynamic_cost_keeps_robot_2_out_of_the_fault_in_test_f() {
+    let mut crossings = [0, 0];
+    let mut robot_2_done_s = [0.0, 0.0];
+    for (i, name) in ["missions/test-e.toml", "missions/test-f.toml"]
+        .iter()
+        .enumerate()
+    {
+        let (mission, map) = mission(name);
+        let faults = load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
+        for seed in 1..=3 {
+            let config = WorldConfig {
+                faults: Some(faults.clone()),
+                ..WorldConfig::new(&mission, &map, seed)
+            };
+            let mut world = World::new(map.clone(), &mission, config).unwrap();
+            let s = world.run();
+            let what = format!("{name} seed {seed}: {s:?}");
+            assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
+            assert_eq!(s.tasks_completed, 1.0, "{what}");
+            crossings[i] += s.fault_crossings;
+            robot_2_done_s[i] += world.central().robots()[1]
+                .done_at_s
+                .expect("robot 2 finishes");
+        }
+    }
+    assert_eq!(crossings, [6, 3], "E crosses twice per run, F once");
+    assert!(
+        robot_2_done_s[1] > robot_2_done_s[0] + 15.0,
+        "robot 2's detour in F is longer: {robot_2_done_s:?}"
+    );
 }
 
 #[test]
@@ -199,4 +238,69 @@ fn the_window_lock_is_as_safe_as_the_area_lock_on_test_h() {
             runs[1].interventions_communication as i64 - runs[0].interventions_communication as i64;
     }
     assert!(extra_replans > 0, "the window never moved");
+}
+
+/// Beyond the thesis (its 6.2): with `move_rests = "all"` a rest station that a fault already
+/// covers is moved before its robot goes there. In Test G robot 3 maps the fault over robot
+/// 2's rest station (node 16) first on these seeds, so robot 2 never enters it: no Recovery
+/// Mode, one crossing instead of two, and robot 2 still ends its mission.
+#[test]
+fn moving_every_rest_out_of_a_known_fault_spares_test_g_its_recovery() {
+    let (mut mission, map) = mission("missions/test-g.toml");
+    let faults = load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
+    for (move_rests, recoveries) in [(MoveRests::Exiting, 1), (MoveRests::All, 0)] {
+        mission.supervisor.move_rests = move_rests;
+        for seed in 2..=4 {
+            let config = WorldConfig {
+                faults: Some(faults.clone()),
+                ..WorldConfig::new(&mission, &map, seed)
+            };
+            let mut world = World::new(map.clone(), &mission, config).unwrap();
+            let s = world.run();
+            let what = format!("{move_rests:?} seed {seed}: {s:?}");
+            assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
+            assert_eq!(s.tasks_completed, 1.0, "{what}");
+            assert_eq!(s.silent_at_end, 0, "{what}");
+            assert_eq!(s.recovery_activations, recoveries, "{what}");
+            let robot_2_rest = world.central().robots()[1].node;
+            let rest_16 = map.index_of(NodeId(16)).unwrap();
+            assert_ne!(robot_2_rest, rest_16, "{what}: robot 2 ends off node 16");
+        }
+    }
+}
+
+/// Beyond the thesis (issue: a robot that starts its mission inside a fault): robot 1 of Test
+/// A starts on station 8 inside a persistent zone, so the central never hears it and it never
+/// gets a command list. When its timer runs out, Recovery Mode sends it to the nearest station
+/// where it can be heard, the robot plans that same path by itself, and once heard it goes on
+/// with its whole mission.
+#[test]
+fn a_robot_silent_from_the_start_is_brought_out_and_finishes_its_mission() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let start = mission.robots[0].start;
+    let faults = FaultSet {
+        zones: vec![FaultZone {
+            name: "dead start station".into(),
+            kind: ZoneKind::Persistent,
+            area: ZoneArea::Nodes(vec![start]),
+            activity: Activity::Always,
+        }],
+        packets: PacketFaults::default(),
+    };
+    for seed in 1..=3 {
+        let config = WorldConfig {
+            faults: Some(faults.clone()),
+            ..WorldConfig::new(&mission, &map, seed)
+        };
+        let mut world = World::new(map.clone(), &mission, config).unwrap();
+        let s = world.run();
+        let what = format!("seed {seed}: {s:?}");
+        assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
+        assert!(s.recovery_activations >= 1, "{what}");
+        assert!(s.robot_recoveries >= 1, "{what}");
+        assert_eq!(s.recovery_mismatches, 0, "{what}");
+        assert_eq!(s.silent_at_end, 0, "{what}");
+        assert_eq!(s.tasks_completed, 1.0, "{what}");
+        assert!(s.finished, "{what}");
+    }
 }

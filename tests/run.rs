@@ -66,8 +66,8 @@ const KEYS: [&str; 12] = [
     "tasks_completed",
 ];
 
-/// A run's keys beyond the figures: the final fault map and node states.
-const RUN_ONLY_KEYS: [&str; 2] = ["faults", "node_states"];
+/// A run's keys beyond the figures: the final fault map, node states and finish times.
+const RUN_ONLY_KEYS: [&str; 3] = ["faults", "node_states", "robot_done_s"];
 
 #[test]
 fn test_a_runs_safely_and_reports_every_key() {

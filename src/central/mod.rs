@@ -26,7 +26,7 @@ pub use track::{RobotTrack, StepDone};
 use crate::control::{CommandList, TargetStep};
 use crate::geometry::{Heading, Pose};
 use crate::map::{Map, NodeIdx};
-pub use crate::mission::LockMode;
+pub use crate::mission::{LockMode, MoveRests};
 use crate::mission::{Mission, RobotId, SupervisorConfig};
 use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
 use crate::supervise::association::associate;
@@ -328,13 +328,10 @@ impl Central {
             return;
         };
         let track = &mut self.robots[i];
-        let previous = track.node;
-        track.node = associate(
-            map,
-            pose.position(),
-            Some(track.node),
-            config.association_jump_m,
-        );
+        // After a silence the node it was last heard on says nothing about where it is now
+        // (it may be several links on), so it is placed on the nearest node of the whole map.
+        let last_node = (!track.silent).then_some(track.node);
+        track.node = associate(map, pose.position(), last_node, config.association_jump_m);
         track.pose = pose;
         track.seen_s = now_s;
         track.heard = true;
@@ -370,7 +367,7 @@ impl Central {
             self.found.push(robot);
             self.comm.robot_found(robot, node)
         } else {
-            self.comm.observe_connected(robot, node, node != previous)
+            self.comm.observe_connected(robot, node)
         };
         for event in events {
             self.events
@@ -388,8 +385,13 @@ impl Central {
         }
         if !self.found.is_empty() {
             let found = std::mem::take(&mut self.found);
-            self.reassign_rests_in_faults(&found, now_s);
+            self.reassign_rests_in_faults(Some(&found), now_s);
             communication_cause = Some(ReplanCause::RobotsFound(found));
+        } else if communication_cause.is_some()
+            && self.config.supervisor.move_rests == MoveRests::All
+        {
+            // A new loss maps a fault too: move every rest station it now covers.
+            self.reassign_rests_in_faults(None, now_s);
         }
         if let Some(robot) = self.recover_due(now_s) {
             communication_cause = Some(ReplanCause::Recovery(robot));
@@ -700,20 +702,22 @@ impl Central {
 
     /// Thesis 5.1: after a robot exits a fault, its rest station, if inside a mapped fault,
     /// moves to the closest station with communication that no other robot works or rests at.
-    /// Only the exiting robots' own: read as "every robot's", the thesis's Tests G and H could
-    /// not have happened (in both, the robot that maps the fault first exits before the other
-    /// robot's rest station inside it is reached, and that robot still ends its mission there
-    /// and needs Recovery Mode, thesis 5.2).
-    fn reassign_rests_in_faults(&mut self, found: &[RobotId], now_s: f64) {
+    /// By default only the exiting robots' own: read as "every robot's", the thesis's Tests G
+    /// and H could not have happened (in both, the robot that maps the fault first exits before
+    /// the other robot's rest station inside it is reached, and that robot still ends its
+    /// mission there and needs Recovery Mode, thesis 5.2). `MoveRests::All` moves every one.
+    /// `found`: the robots just heard again; with `move_rests = "all"` every robot is moved,
+    /// whether found or not (`None` asks for that when nobody was found).
+    fn reassign_rests_in_faults(&mut self, found: Option<&[RobotId]>, now_s: f64) {
+        let every_robot = self.config.supervisor.move_rests == MoveRests::All;
         let faulted = self.comm.faulted_nodes();
         for i in 0..self.robots.len() {
             let Some(&rest) = self.robots[i].goals.last() else {
                 continue;
             };
-            if self.robots[i].silent
-                || !faulted.contains(&rest)
-                || !found.contains(&self.robots[i].id)
-            {
+            let id = self.robots[i].id;
+            let concerned = every_robot || found.is_some_and(|f| f.contains(&id));
+            if self.robots[i].silent || !faulted.contains(&rest) || !concerned {
                 continue;
             }
             if let Some(to) = self.free_station_near(rest, i, &[rest]) {
@@ -762,5 +766,42 @@ pub fn command_list(map: &Map, steps: &[crate::plan::PlanStep], done: bool) -> C
     CommandList {
         steps,
         at_destination: done,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::NodeId;
+    use crate::mission::load_mission;
+    use std::path::Path;
+
+    fn central(mission: &str) -> Central {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(mission);
+        let (mission, map) = load_mission(&path, None).expect("mission loads");
+        Central::new(map, &mission, 0.0).expect("plans")
+    }
+
+    /// Robot 1 of Test E is last heard on node 22 and heard again just past the middle of link
+    /// 15-16. Node 16 is no neighbour of 22, but that is where it is: after a silence the robot
+    /// is placed on the nearest node of the map, not near the node it was last heard on.
+    #[test]
+    fn a_robot_heard_again_is_placed_on_its_nearest_node() {
+        let mut central = central("missions/test-e.toml");
+        let robot = RobotId(1);
+        // From its start on 21 down the column: 20, then 22.
+        central.localise(robot, Pose::new(0.58, 1.0, 0.0), 0.0);
+        central.localise(robot, Pose::new(0.58, 0.77, 0.0), 0.1);
+        central.cycle(0.1);
+        assert_eq!(central.map.id(central.robots()[0].node), NodeId(22));
+        central.cycle(1.0);
+        assert!(central.robots()[0].silent, "no pose for 1 s: lost");
+        central.localise(robot, Pose::new(0.86, 0.77, 0.0), 1.1);
+        assert!(!central.robots()[0].silent);
+        assert_eq!(
+            central.map.id(central.robots()[0].node),
+            NodeId(16),
+            "not 15, the neighbour of 22 nearest to it"
+        );
     }
 }

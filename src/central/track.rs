@@ -33,6 +33,8 @@ pub struct RobotTrack {
     pub current: usize,
     pub step_started_s: f64,
     pub done: bool,
+    /// When the robot last finished its mission (it may be given more work after).
+    pub done_at_s: Option<f64>,
     /// Goals reached so far (for the report's tasks completed).
     pub goals_reached: u32,
     /// Not localised for a while: inside a communication fault (thesis 4.2).
@@ -59,6 +61,7 @@ impl RobotTrack {
             current: 0,
             step_started_s: 0.0,
             done,
+            done_at_s: done.then_some(0.0),
             goals_reached: 0,
             silent: false,
             heard: false,
@@ -124,6 +127,7 @@ impl RobotTrack {
         let mission_done = self.current >= self.steps.len() && self.goals.is_empty();
         if mission_done {
             self.done = true;
+            self.done_at_s = Some(now_s);
         }
         StepDone {
             k: step.k,

@@ -41,6 +41,8 @@ struct RunReport {
     faults: Vec<FaultReport>,
     /// Every mapped node's state, by node id; not-mapped nodes are left out.
     node_states: BTreeMap<u32, &'static str>,
+    /// When each robot finished its mission, by robot id (null if it did not).
+    robot_done_s: BTreeMap<u32, Option<f64>>,
 }
 
 #[derive(Serialize, Clone)]
@@ -194,10 +196,17 @@ pub fn run(args: RunArgs) -> Result<()> {
                 (id, state.name())
             })
             .collect();
+        let robot_done_s = world
+            .central()
+            .robots()
+            .iter()
+            .map(|r| (r.id.0, r.done_at_s))
+            .collect();
         runs.push(RunReport {
             seed,
             faults,
             node_states,
+            robot_done_s,
             figures: Figures {
                 interventions: planning + communication,
                 interventions_planning: planning,

@@ -3,7 +3,7 @@
 //! names the file, the field and, where it can, the line.
 
 use super::{
-    Kinematics, LockMode, Mission, PlannerConfig, RobotId, RobotTask, SupervisorConfig,
+    Kinematics, LockMode, Mission, MoveRests, PlannerConfig, RobotId, RobotTask, SupervisorConfig,
     SupervisorMode,
 };
 use crate::geometry::Heading;
@@ -57,6 +57,15 @@ struct RawSupervisor {
     distance_threshold_m: Option<Spanned<f64>>,
     max_step_difference: Option<u32>,
     lock: Option<RawLock>,
+    move_rests: Option<RawMoveRests>,
+}
+
+/// The file's spelling of `MoveRests`.
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum RawMoveRests {
+    Exiting,
+    All,
 }
 
 /// The file's spelling of `LockMode`.
@@ -281,6 +290,10 @@ impl MissionFile {
             lock_mode: match raw.supervisor.lock {
                 None | Some(RawLock::Area) => LockMode::Area,
                 Some(RawLock::Window) => LockMode::Window,
+            },
+            move_rests: match raw.supervisor.move_rests {
+                None | Some(RawMoveRests::Exiting) => MoveRests::Exiting,
+                Some(RawMoveRests::All) => MoveRests::All,
             },
         };
         let planner = PlannerConfig {
@@ -586,6 +599,12 @@ rest = "nearest"
         assert_eq!(resolve(GOOD).unwrap().supervisor.lock_mode, LockMode::Area);
         let window = resolve(&format!("{GOOD}\n[supervisor]\nlock = \"window\"\n")).unwrap();
         assert_eq!(window.supervisor.lock_mode, LockMode::Window);
+        assert_eq!(
+            resolve(GOOD).unwrap().supervisor.move_rests,
+            MoveRests::Exiting
+        );
+        let all = resolve(&format!("{GOOD}\n[supervisor]\nmove_rests = \"all\"\n")).unwrap();
+        assert_eq!(all.supervisor.move_rests, MoveRests::All);
     }
 
     #[test]
@@ -627,6 +646,10 @@ rest = "nearest"
         assert!(
             error_of(&format!("{GOOD}\n[supervisor]\nlock = \"zone\"\n"))
                 .starts_with("m/t.toml:19: supervisor.lock: unknown variant `zone`")
+        );
+        assert!(
+            error_of(&format!("{GOOD}\n[supervisor]\nmove_rests = \"some\"\n"))
+                .starts_with("m/t.toml:19: supervisor.move_rests: unknown variant `some`")
         );
         assert_eq!(
             error_of(&format!(

@@ -41,6 +41,22 @@ pub struct SupervisorConfig {
     pub max_step_difference: u32,
     /// How the Communication Supervision locks the nodes around a silent robot.
     pub lock_mode: LockMode,
+    /// Whose rest stations inside a mapped fault are moved (`[supervisor] move_rests`).
+    pub move_rests: MoveRests,
+}
+
+/// Whose rest station is moved out of a mapped fault to the closest station with
+/// communication (`[supervisor] move_rests`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MoveRests {
+    /// Our reading of thesis 5.1: the rest station of a robot that just exited a fault. The
+    /// thesis's Tests G and H need it: there the other robot still goes to its rest station
+    /// inside the fault and is brought out by Recovery Mode.
+    #[default]
+    Exiting,
+    /// Beyond the thesis (its 6.2): every robot's, as soon as the fault is mapped, so no robot
+    /// is sent into a known fault to rest.
+    All,
 }
 
 /// How the nodes around a silent robot are locked for the others (`[supervisor] lock`).
@@ -62,6 +78,7 @@ impl Default for SupervisorConfig {
             distance_threshold_m: 0.10,
             max_step_difference: 1,
             lock_mode: LockMode::Area,
+            move_rests: MoveRests::Exiting,
         }
     }
 }

@@ -98,7 +98,14 @@ struct Radio {
     down: PacketShim<Downlink>,
     /// The active zone the body centre is in, as of the current tick.
     zone: Option<usize>,
+    /// The zone the body centre last left, and when.
+    left: Option<(usize, f64)>,
 }
+
+/// A robot back in the zone it left less than this ago is still on the same crossing: the
+/// central could not even have noticed the gap (it needs 3 missed camera frames, 0.51 s), and
+/// a body wobbling on a zone's edge would otherwise count many crossings.
+const SAME_CROSSING_S: f64 = 0.51;
 
 struct FaultModel {
     injector: FaultInjector,
@@ -218,6 +225,7 @@ impl World {
                     up: PacketShim::new(set.packets, config.seed, PACKET_STREAM | (2 * i)),
                     down: PacketShim::new(set.packets, config.seed, PACKET_STREAM | (2 * i + 1)),
                     zone: None,
+                    left: None,
                 })
                 .collect(),
         });
@@ -436,10 +444,16 @@ impl World {
             }
             if let Some(left) = radio.zone {
                 outcome.zone_exits.push((robot.id, left));
+                radio.left = Some((left, now_s));
             }
             if let Some(entered) = zone {
                 outcome.zone_entries.push((robot.id, entered));
-                self.fault_crossings += 1;
+                let same_crossing = radio
+                    .left
+                    .is_some_and(|(z, t)| z == entered && now_s - t < SAME_CROSSING_S);
+                if !same_crossing {
+                    self.fault_crossings += 1;
+                }
             }
             radio.zone = zone;
         }

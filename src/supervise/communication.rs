@@ -25,9 +25,20 @@ use std::collections::BTreeSet;
 /// merged (thesis 4.2.1: 60 %).
 pub const MERGE_SHARE: f64 = 0.6;
 
-/// Half a node's area lies on the far side of its links' middles (thesis Fig. 4.11), so a
-/// robot lost on an entry/exit node counts as half a loss there.
+/// A robot is on a node from the middle of one link to the middle of the next (thesis Fig.
+/// 4.11), so where it went silent, or was heard again, only part of its stay had no radio: the
+/// stay counts as half lost, half heard.
 const ENTRY_EXIT_LOSS_WEIGHT: f64 = 0.5;
+
+/// A connected robot's current stay on a node, for the fault probability: the share of the
+/// stay that counts as heard when it leaves the node (1 from a connected arrival, half when it
+/// was heard again on this node after a silence).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Stay {
+    robot: RobotId,
+    node: NodeIdx,
+    heard_share: f64,
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum NodeState {
@@ -135,10 +146,12 @@ pub struct CommunicationSupervisor {
     faults: Vec<Fault>,
     next_id: u32,
     lost: Vec<LostRobot>,
-    /// Losses per node (a robot silent while on it, entry/exit counted half).
+    /// Per node, the stays of robots that had no radio (entry/exit stays count half).
     losses: Vec<f64>,
-    /// Times a connected robot arrived on the node.
+    /// Per node, the stays of robots that had radio, credited when the stay ends.
     visits: Vec<f64>,
+    /// Each connected robot's current stay.
+    stays: Vec<Stay>,
     /// Each node's neighbours, by index.
     adjacency: Vec<Vec<NodeIdx>>,
 }
@@ -157,6 +170,7 @@ impl CommunicationSupervisor {
             lost: Vec::new(),
             losses: vec![0.0; n],
             visits: vec![0.0; n],
+            stays: Vec::new(),
             adjacency: (0..n)
                 .map(|i| map.neighbours(NodeIdx(i as u32)).map(|(m, _)| m).collect())
                 .collect(),
@@ -245,8 +259,11 @@ impl CommunicationSupervisor {
         entries.into_iter().collect()
     }
 
-    /// Per node, the estimated probability of losing a robot there: losses over losses plus
-    /// connected arrivals. It keeps a node's history after its fault is removed (thesis 4.2.3).
+    /// Per node, the estimated probability of losing a robot there (eq. 4.2's `prob`): the
+    /// stays on it without radio over all its finished stays. A stay is one robot's time on the
+    /// node's area (Fig. 4.11); one that ended or began in silence counts half each way, so a
+    /// passage that went silent is never also counted as a connected one. It keeps a node's
+    /// history after its fault is removed (thesis 4.2.3).
     pub fn fault_probability(&self) -> Vec<f64> {
         self.losses
             .iter()
@@ -257,19 +274,27 @@ impl CommunicationSupervisor {
 
     /// A connected robot is on `node` (a fresh localisation). The node has communication:
     /// it is unfaulted, and a fault that had it as faulted is wrong or gone (thesis 4.2.2).
-    /// `arrived` says the robot just came to this node (for the fault probability).
-    pub fn observe_connected(
-        &mut self,
-        robot: RobotId,
-        node: NodeIdx,
-        arrived: bool,
-    ) -> Vec<CommEvent> {
+    pub fn observe_connected(&mut self, robot: RobotId, node: NodeIdx) -> Vec<CommEvent> {
         if node.index() >= self.unfaulted.len() {
             return Vec::new();
         }
         self.unfaulted[node.index()] = true;
-        if arrived {
-            self.visits[node.index()] += 1.0;
+        match self.stays.iter_mut().find(|s| s.robot == robot) {
+            Some(stay) if stay.node == node => {}
+            Some(stay) => {
+                // It left its last node with radio: that stay was heard.
+                self.visits[stay.node.index()] += stay.heard_share;
+                *stay = Stay {
+                    robot,
+                    node,
+                    heard_share: 1.0,
+                };
+            }
+            None => self.stays.push(Stay {
+                robot,
+                node,
+                heard_share: 1.0,
+            }),
         }
         let mut events = Vec::new();
         let Some(i) = self.faults.iter().position(|f| f.nodes.contains(&node)) else {
@@ -312,6 +337,13 @@ impl CommunicationSupervisor {
         let n = self.unfaulted.len();
         if self.is_lost(robot) || entry.index() >= n || path.iter().any(|p| p.index() >= n) {
             return Vec::new();
+        }
+        // Its stay on the node it was last heard on ends in silence: half lost, and the heard
+        // part of it, if any is left, counts as heard.
+        if let Some(i) = self.stays.iter().position(|s| s.robot == robot) {
+            let stay = self.stays.swap_remove(i);
+            self.losses[stay.node.index()] += ENTRY_EXIT_LOSS_WEIGHT;
+            self.visits[stay.node.index()] += (stay.heard_share - ENTRY_EXIT_LOSS_WEIGHT).max(0.0);
         }
         // The estimate: the path up to the first node known to have communication.
         let mut estimate = Vec::new();
@@ -454,7 +486,7 @@ impl CommunicationSupervisor {
 
     /// The silent `robot` is seen again, on `exit`. Corrects its fault (thesis 4.2.1, Fig.
     /// 4.5d): the nodes of its estimate after the exit go back to not mapped, the exit becomes
-    /// an entry/exit node; the nodes it crossed while silent count as losses.
+    /// an entry/exit node; the nodes it crossed while silent count as lost stays.
     pub fn robot_found(&mut self, robot: RobotId, exit: NodeIdx) -> Vec<CommEvent> {
         if exit.index() >= self.unfaulted.len() {
             return Vec::new();
@@ -472,9 +504,10 @@ impl CommunicationSupervisor {
             // Out where it was expected: it crossed the whole estimate.
             None if lost.estimated_exit == Some(exit) => (&lost.path[..], &[]),
             None if lost.path.is_empty() => (&[], &[]),
+            // Heard again where it went silent: it never got into the next node's area.
+            None if exit == lost.entry => (&[], &lost.path[..]),
             // Off its predicted path: it came out next to the last estimate node that borders
-            // the exit; back where it went silent (no node borders it), it got no farther
-            // than the first.
+            // the exit; if none borders it, it got no farther than the first.
             None => {
                 let last = lost
                     .path
@@ -525,9 +558,14 @@ impl CommunicationSupervisor {
                 self.losses[n.index()] += 1.0;
             }
         }
-        for n in [lost.entry, exit] {
-            self.losses[n.index()] += ENTRY_EXIT_LOSS_WEIGHT;
-        }
+        // Heard again part way through its stay on the exit: half of that stay was silent.
+        self.losses[exit.index()] += ENTRY_EXIT_LOSS_WEIGHT;
+        self.stays.retain(|s| s.robot != robot);
+        self.stays.push(Stay {
+            robot,
+            node: exit,
+            heard_share: 1.0 - ENTRY_EXIT_LOSS_WEIGHT,
+        });
         // The exit node itself was estimated faulted but has communication: not a removal of
         // a mapped node, so it is not reported among `removed`.
         removed.retain(|n| *n != exit);

@@ -60,7 +60,7 @@ fn set(ids: &[u32]) -> BTreeSet<NodeIdx> {
 /// A connected robot arrives on each node in turn; none of them is faulted.
 fn cross(cs: &mut CommunicationSupervisor, robot: RobotId, ids: &[u32]) {
     for &id in ids {
-        assert_eq!(cs.observe_connected(robot, n(id), true), vec![]);
+        assert_eq!(cs.observe_connected(robot, n(id)), vec![]);
     }
 }
 
@@ -189,7 +189,7 @@ fn connected_robots_map_the_nodes_they_cross_as_unfaulted() {
     let map = grid();
     let mut cs = CommunicationSupervisor::new(&map);
     cross(&mut cs, R1, &[0, 1, 6]);
-    assert_eq!(cs.observe_connected(R2, n(14), false), vec![]);
+    assert_eq!(cs.observe_connected(R2, n(14)), vec![]);
     assert_states(
         &cs,
         &map,
@@ -265,7 +265,7 @@ fn fig_4_5d_found_before_estimated_exit_corrects_fault() {
     // The exit node has communication: once the fault is gone it shows as unfaulted, while the
     // removed estimate node 4 is not mapped.
     assert_eq!(
-        cs.observe_connected(R2, n(2), true),
+        cs.observe_connected(R2, n(2)),
         vec![CommEvent::Removed {
             fault: 1,
             by: R2,
@@ -685,7 +685,7 @@ fn fig_4_10_connected_robot_on_faulted_node_removes_fault_nobody_is_in() {
     );
     // Fig. 4.10e: R2 has communication on 3.
     assert_eq!(
-        cs.observe_connected(R2, n(3), true),
+        cs.observe_connected(R2, n(3)),
         vec![CommEvent::Removed {
             fault: 1,
             by: R2,
@@ -719,7 +719,7 @@ fn fig_4_10_connected_robot_on_faulted_node_removes_fault_nobody_is_in() {
 fn connected_robot_on_faulted_node_with_silent_robot_inside_clears_only_that_node() {
     let (map, mut cs) = fig_4_5();
     assert_eq!(
-        cs.observe_connected(R2, n(3), true),
+        cs.observe_connected(R2, n(3)),
         vec![CommEvent::Cleared {
             fault: 1,
             by: R2,
@@ -739,7 +739,7 @@ fn connected_robot_on_faulted_node_with_silent_robot_inside_clears_only_that_nod
         },
     );
     // Seen on an entry/exit node: no fault has it as faulted, nothing happens to the fault.
-    assert_eq!(cs.observe_connected(R2, n(9), true), vec![]);
+    assert_eq!(cs.observe_connected(R2, n(9)), vec![]);
     assert_fault(&cs, 1, &[2, 4], &[1, 9], &[R1]);
 }
 
@@ -775,39 +775,59 @@ fn only_faults_with_a_robot_inside_are_locked() {
 }
 
 #[test]
-fn fault_probability_counts_silent_crossings_and_half_entry_exit_losses() {
+fn fault_probability_counts_silent_stays_and_half_entry_exit_stays() {
     let (_map, mut cs) = fig_4_5();
-    // Nothing is counted while the robot is still silent.
-    assert_eq!(cs.fault_probability(), vec![0.0; 15]);
+    // R1's stay on 0 was heard (it left for 1 with radio); its stay on 1 ended in silence: half
+    // lost, half heard. Nothing it crossed silently is counted before it is heard again.
+    let p = cs.fault_probability();
+    assert_close(p[1], 0.5, "entry node 1 while R1 is silent");
+    assert_eq!(p[0], 0.0);
+    assert_eq!(p[2], 0.0, "2 is only estimated so far");
     cs.robot_found(R1, n(3));
-    // Crossed while silent: 2 (one loss, never visited connected). Entry 1 (visited once) and
-    // exit 3 count half a loss each. 4 was only estimated, 0 and 9 were never lost.
+    // Crossed while silent: 2, a whole lost stay. Exit 3: heard again part way, so half lost
+    // and (until it leaves) nothing heard. 4 was only estimated, 0 and 9 were never lost.
     let p = cs.fault_probability();
     assert_close(p[2], 1.0, "node 2");
-    assert_close(p[1], 0.5 / 1.5, "entry node 1");
-    assert_close(p[3], 1.0, "exit node 3");
+    assert_close(p[1], 0.5, "entry node 1");
+    assert_close(p[3], 1.0, "exit node 3 before R1 leaves it");
     for id in [0, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14] {
         assert_eq!(p[id], 0.0, "node {id} was never lost");
     }
-    // A connected arrival on 2 removes the fault but the history stays, diluted.
+    // R1 leaves 3 with radio: the heard half of that stay is credited.
+    cross(&mut cs, R1, &[8]);
+    assert_close(
+        cs.fault_probability()[3],
+        0.5,
+        "exit node 3 after R1 left it",
+    );
+    // A connected robot on 2 removes the fault, but the history stays and is diluted only as
+    // its stays end: one heard stay, then a second.
     assert_eq!(
-        cs.observe_connected(R2, n(2), true),
+        cs.observe_connected(R2, n(2)),
         vec![CommEvent::Removed {
             fault: 1,
             by: R2,
             node: n(2),
         }]
     );
-    assert_close(cs.fault_probability()[2], 0.5, "node 2 after one arrival");
-    cross(&mut cs, R2, &[2, 2]);
     assert_close(
         cs.fault_probability()[2],
-        0.25,
-        "node 2 after three arrivals",
+        1.0,
+        "node 2 while R2 is still on it",
     );
-    // Being seen without arriving does not dilute it.
-    assert_eq!(cs.observe_connected(R2, n(2), false), vec![]);
-    assert_close(cs.fault_probability()[2], 0.25, "node 2, not an arrival");
+    cross(&mut cs, R2, &[7]);
+    assert_close(
+        cs.fault_probability()[2],
+        0.5,
+        "node 2 after one heard stay",
+    );
+    // Seen again and again on the same node is one stay, not many.
+    cross(&mut cs, R2, &[2, 2, 2, 7]);
+    assert_close(
+        cs.fault_probability()[2],
+        1.0 / 3.0,
+        "node 2 after two heard stays",
+    );
     assert_eq!(cs.fault_probability()[0], 0.0);
 }
 
@@ -819,10 +839,29 @@ fn fault_probability_counts_every_crossed_node_when_found_at_estimated_exit() {
     for id in [2, 3, 4] {
         assert_close(p[id], 1.0, "crossed node");
     }
-    // Entry 1 and exit 9 were visited once each by connected robots.
-    assert_close(p[1], 0.5 / 1.5, "entry node 1");
-    assert_close(p[9], 0.5 / 1.5, "exit node 9");
+    // The scout is still on 9, so none of 9's stays has ended heard yet.
+    assert_close(p[1], 0.5, "entry node 1");
+    assert_close(p[9], 1.0, "exit node 9");
+    cross(&mut cs, SCOUT, &[14]);
+    assert_close(
+        cs.fault_probability()[9],
+        0.5 / 1.5,
+        "exit node 9 after the scout left",
+    );
     assert_eq!(p[0], 0.0);
+}
+
+#[test]
+fn silent_stay_that_comes_back_where_it_went_silent_is_half_lost() {
+    let map = grid();
+    let mut cs = CommunicationSupervisor::new(&map);
+    cross(&mut cs, R1, &[5, 6]);
+    cs.robot_lost(R1, n(6), &ns(&[7, 8]));
+    cs.robot_found(R1, n(6));
+    cross(&mut cs, R1, &[11]);
+    // Half lost going silent, half lost coming back, the two heard halves credited.
+    assert_close(cs.fault_probability()[6], 0.5, "node 6");
+    assert_eq!(cs.fault_probability()[7], 0.0, "7 was never reached");
 }
 
 #[test]
@@ -886,7 +925,7 @@ fn robot_found_when_not_lost_changes_nothing() {
 fn out_of_range_node_is_ignored_by_observe_connected() {
     let (_map, mut cs) = fig_4_5();
     let before = cs.clone();
-    assert_eq!(cs.observe_connected(R2, NodeIdx(15), true), vec![]);
-    assert_eq!(cs.observe_connected(R2, NodeIdx(u32::MAX), false), vec![]);
+    assert_eq!(cs.observe_connected(R2, NodeIdx(15)), vec![]);
+    assert_eq!(cs.observe_connected(R2, NodeIdx(u32::MAX)), vec![]);
     assert_eq!(cs, before);
 }
