@@ -198,14 +198,16 @@ impl RobotTrack {
         remaining[elapsed.min(remaining.len() - 1)].node
     }
 
-    /// A silent robot is seen again on `node`: the steps of its plan up to the first one on
-    /// that node were done while it was silent.
+    /// A silent robot is seen again on `node`: the steps of its plan before the first one on
+    /// that node were done while it was silent. That step itself is left to `advance`, which
+    /// checks its end condition: a robot belongs to a node once past the middle of the link
+    /// there, so being seen on it is no arrival (nor a finished turn or wait).
     pub fn catch_up(&mut self, node: NodeIdx, now_s: f64) -> Vec<StepDone> {
         let Some(offset) = self.remaining().iter().position(|s| s.node == node) else {
             return Vec::new();
         };
         let mut done = Vec::new();
-        for _ in 0..=offset {
+        for _ in 0..offset {
             if self.done || self.current >= self.steps.len() {
                 break;
             }
@@ -235,5 +237,97 @@ impl RobotTrack {
             &self.steps[self.current.min(self.steps.len())..],
             false,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Point;
+    use crate::map::{MapBuilder, NodeId};
+    use crate::mission::{LockMode, SupervisorConfig};
+
+    /// 1 (0, 0) - 2 (0.2, 0) - 3 (0.4, 0).
+    fn row() -> Map {
+        let mut b = MapBuilder::new("row", 0.5, 0.1);
+        for (id, x) in [(1, 0.0), (2, 0.2), (3, 0.4)] {
+            b.node(NodeId(id), Point::new(x, 0.0)).unwrap();
+        }
+        b.link(NodeId(1), NodeId(2)).unwrap();
+        b.link(NodeId(2), NodeId(3)).unwrap();
+        b.build().unwrap()
+    }
+
+    fn config() -> CentralConfig {
+        CentralConfig {
+            supervisor: SupervisorConfig::default(),
+            fault_cost: 0.0,
+            step_time_s: 5.0,
+            arrived_within_m: 0.04,
+            heading_within_rad: 10f64.to_radians(),
+            association_jump_m: 0.3,
+            one_step_robust: true,
+            lost_after_s: 0.51,
+            lock_mode: LockMode::Area,
+        }
+    }
+
+    /// A track on node 1 heading +X with `goals` (node ids) and a plan through `path`
+    /// (node id, compass heading, action), k = 0 first.
+    fn track(map: &Map, goals: &[u32], path: &[(u32, u8, Action)]) -> RobotTrack {
+        let n = |id| map.index_of(NodeId(id)).unwrap();
+        let pose = Pose::new(0.0, 0.0, 0.0);
+        let mut t = RobotTrack::new(
+            RobotId(1),
+            pose,
+            n(1),
+            goals.iter().map(|&g| n(g)).collect(),
+        );
+        let steps = path
+            .iter()
+            .enumerate()
+            .map(|(k, &(id, h, action))| PlanStep {
+                k: Step(k as u32),
+                node: n(id),
+                heading: Heading::new(h).unwrap(),
+                action,
+            })
+            .collect();
+        t.install(
+            &RobotPlan {
+                id: RobotId(1),
+                priority: 1,
+                steps,
+            },
+            0.0,
+        );
+        t
+    }
+
+    fn at(t: &mut RobotTrack, x_m: f64, theta_rad: f64) {
+        t.pose = Pose::new(x_m, 0.0, theta_rad);
+    }
+
+    #[test]
+    fn a_robot_heard_again_past_the_middle_of_a_link_has_not_arrived() {
+        let map = row();
+        let mut t = track(
+            &map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+            ],
+        );
+        // Silent since node 1, seen again 7 cm short of node 3: it belongs to node 3 already.
+        at(&mut t, 0.33, 0.0);
+        let done = t.catch_up(map.index_of(NodeId(3)).unwrap(), 10.0);
+        assert_eq!(done.len(), 1, "the move to 2 was done while silent");
+        assert!(!t.done && t.goals.len() == 1);
+        assert!(t.advance(&map, &config(), 10.1).is_empty());
+        at(&mut t, 0.4, 0.0);
+        let done = t.advance(&map, &config(), 12.0);
+        assert!(done[0].mission_done && t.done);
     }
 }
