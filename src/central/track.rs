@@ -115,7 +115,13 @@ impl RobotTrack {
 
     fn complete_current(&mut self, now_s: f64) -> StepDone {
         let step = self.steps[self.current];
-        let goal = (self.goals.first() == Some(&step.node)).then(|| self.goals.remove(0));
+        // The planner ends a path on the rest station only once it is free for good, so a path
+        // may pass the rest station, step aside for another robot and come back: the last goal
+        // is reached by the last step alone. Taken at a pass, a replan while the robot is
+        // aside would plan it with no goal and leave it done wherever it stood.
+        let last_step = self.current + 1 >= self.steps.len();
+        let reached = self.goals.first() == Some(&step.node) && (self.goals.len() > 1 || last_step);
+        let goal = reached.then(|| self.goals.remove(0));
         if goal.is_some() {
             self.goals_reached += 1;
         }
@@ -306,6 +312,39 @@ mod tests {
 
     fn at(t: &mut RobotTrack, x_m: f64, theta_rad: f64) {
         t.pose = Pose::new(x_m, 0.0, theta_rad);
+    }
+
+    #[test]
+    fn a_rest_station_passed_on_the_way_is_reached_only_by_the_last_step() {
+        let map = row();
+        // Rest at 2: the plan passes it, steps aside to 3 for another robot and comes back.
+        let mut t = track(
+            &map,
+            &[2],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+                (3, 6, Action::Rotate),
+                (2, 6, Action::Move),
+            ],
+        );
+        at(&mut t, 0.2, 0.0);
+        let done = t.advance(&map, &config(), 1.0);
+        assert_eq!(done.len(), 1);
+        assert_eq!(done[0].goal, None, "passing the rest station is no arrival");
+        assert_eq!(
+            t.goals.len(),
+            1,
+            "a replan now must still send it back to 2"
+        );
+        at(&mut t, 0.4, std::f64::consts::PI);
+        assert_eq!(t.advance(&map, &config(), 2.0).len(), 2);
+        assert!(!t.done);
+        at(&mut t, 0.2, std::f64::consts::PI);
+        let done = t.advance(&map, &config(), 3.0);
+        assert_eq!(done[0].goal, map.index_of(NodeId(2)));
+        assert!(done[0].mission_done && t.done && t.goals_reached == 1);
     }
 
     #[test]
