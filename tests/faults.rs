@@ -2,10 +2,10 @@
 //! crossed, a dead floor silences the central, an empty fault set changes nothing, and faulted
 //! runs replay per seed.
 
-use agv_supervisor::map::Map;
-use agv_supervisor::mission::{load_mission, LockMode, Mission};
+use agv_supervisor::map::{read_map, Map};
+use agv_supervisor::mission::{load_mission, parse_mission, LockMode, Mission};
 use agv_supervisor::sim::{
-    load_faults, FaultSet, PacketFaults, RunSummary, World, WorldConfig, ZoneArea,
+    load_faults, parse_faults, FaultSet, PacketFaults, RunSummary, World, WorldConfig, ZoneArea,
 };
 use std::path::Path;
 
@@ -199,4 +199,54 @@ fn the_window_lock_is_as_safe_as_the_area_lock_on_test_h() {
             runs[1].interventions_communication as i64 - runs[0].interventions_communication as i64;
     }
     assert!(extra_replans > 0, "the window never moved");
+}
+
+/// A robot silent from the start never had a list of the central's: Recovery Mode sends it to
+/// the nearest free station (2, dead too), and the next activation must start where that path
+/// ended, on both sides (thesis 5.1), not where the central last saw it (nowhere: its start).
+#[test]
+fn a_robot_silent_from_the_start_recovers_again_from_where_its_path_ended() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mission_text = r#"
+        name = "silent from the start"
+        map = "../maps/shopfloor.xml"
+        [[robots]]
+        id = 1
+        start = 5
+        heading_deg = 180
+        rest = 5
+        [[robots]]
+        id = 2
+        start = 7
+        heading_deg = 0
+        workstations = [9]
+        rest = 7
+    "#;
+    // Stations 5 (node 18) and 2 (node 12) are both dead.
+    let faults_text = r#"
+        [[zones]]
+        name = "stations 5 and 2"
+        kind = "persistent"
+        nodes = [18, 12, 11]
+    "#;
+    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
+    let map = read_map(&file.map_path).unwrap();
+    let mission = file.resolve(&map).unwrap();
+    let faults = parse_faults(faults_text, Path::new("inline-faults.toml"), &map).unwrap();
+    for seed in 1..=3 {
+        let config = WorldConfig {
+            faults: Some(faults.clone()),
+            ..WorldConfig::new(&mission, &map, seed)
+        };
+        let (s, _, _) = run(&mission, &map, config);
+        let what = format!("seed {seed}: {s:?}");
+        assert!(s.recovery_activations >= 2, "{what}");
+        assert_eq!(s.recovery_mismatches, 0, "{what}");
+        assert!(s.finished && s.tasks_completed == 1.0, "{what}");
+        assert_eq!(
+            (s.collisions, s.deadlocks, s.silent_at_end),
+            (0, 0, 0),
+            "{what}"
+        );
+    }
 }

@@ -600,7 +600,13 @@ impl Central {
             self.robots[i].silent && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
         })?;
         let robot = self.robots[i].id;
-        let (from, heading) = self.robots[i].final_pose_of_plan();
+        // After an activation the robot's last list is the recovery path (it planned the same
+        // one), so the next starts where that path ends, as the robot's own does; also for a
+        // robot never heard, which `final_pose_of_plan` places at its start.
+        let (from, heading) = match self.robots[i].steps.last() {
+            Some(step) if self.recovery[i].active => (step.node, step.heading),
+            _ => self.robots[i].final_pose_of_plan(),
+        };
         let recovery = &mut self.recovery[i];
         let retreat = recovery.rules.retreat(
             &self.map,
