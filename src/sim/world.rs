@@ -34,6 +34,10 @@ use crate::mission::{Mission, RobotId};
 use crate::plan::PlanError;
 use crate::supervise::recovery::RecoveryRules;
 
+/// Plan steps (of the map's step time) with none completed, a mission unfinished, that make a
+/// deadlock.
+pub const DEADLOCK_AFTER_STEPS: f64 = 12.0;
+
 /// Everything about a simulated run besides the mission and the map.
 #[derive(Clone, Debug)]
 pub struct WorldConfig {
@@ -54,6 +58,7 @@ pub struct WorldConfig {
 
 impl WorldConfig {
     pub fn new(mission: &Mission, map: &Map, seed: u64) -> Self {
+        let step_time_s = crate::central::step_time_s(map, mission.kinematics.linear_speed_mps);
         Self {
             seed,
             noise: NoiseParams::default(),
@@ -61,10 +66,13 @@ impl WorldConfig {
             velocity: VelocityParams::from_kinematics(&mission.kinematics),
             // The offline timer keeps the central's step time (thesis 3.4.3-3.4.4).
             executor: ExecutorParams {
-                step_time_s: crate::central::step_time_s(map, mission.kinematics.linear_speed_mps),
+                step_time_s,
                 ..ExecutorParams::default()
             },
-            deadlock_after_s: 60.0,
+            // Counted in steps: 60 s on the shop floor's 5 s steps. On a floor with longer
+            // steps (the warehouse's 1 m links take 25.7 s) 60 s is two wait steps, less than
+            // one robot may spend silent in a fault while the others wait for it.
+            deadlock_after_s: DEADLOCK_AFTER_STEPS * step_time_s,
             max_time_s: 3600.0,
             one_step_robust: true,
             faults: None,
