@@ -26,7 +26,7 @@ pub use track::{RobotTrack, StepDone};
 use crate::control::{CommandList, TargetStep};
 use crate::geometry::{Heading, Pose};
 use crate::map::{Map, NodeIdx};
-pub use crate::mission::{LockMode, MoveRests};
+pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
 use crate::mission::{Mission, RobotId, SupervisorConfig};
 use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
 use crate::supervise::association::associate;
@@ -428,11 +428,18 @@ impl Central {
             self.communication_interventions += 1;
             // A failed replan keeps the old plans; robots the planner cannot route hold still.
             let _ = self.replan(cause, now_s);
-        } else if !self.comm.any_lost() {
-            // Thesis 4.2: the Planning Supervision is overruled while a robot is silent.
+        } else if !self.comm.any_lost()
+            || self.config.supervisor.planning_while_lost == PlanningWhileLost::Connected
+        {
+            // Thesis 4.2 overrules the Planning Supervision while a robot is silent; by default
+            // it keeps watching the connected robots (`PlanningWhileLost`).
             let triggers = {
-                let fleet: Vec<RobotProgress> =
-                    self.robots.iter().map(RobotTrack::progress).collect();
+                let fleet: Vec<RobotProgress> = self
+                    .robots
+                    .iter()
+                    .filter(|r| !r.silent)
+                    .map(RobotTrack::progress)
+                    .collect();
                 planning::check(&self.map, &self.config.supervisor, &fleet)
             };
             if !triggers.is_empty() {
@@ -509,34 +516,49 @@ impl Central {
             one_step_robust: self.config.one_step_robust,
         };
         let mut result = self.planner.plan(&request);
-        // A robot the planner cannot route now (its goal cut off or held) waits where it is.
-        // One standing on a locked node keeps the plan it has instead, which was made together
-        // with the silent robot's and so fits its timing: held still there it would be in the
-        // silent robot's way. The others are planned around it. One retry per robot.
-        for _ in 0..request.robots.len() {
+        // With nodes locked, a robot the planner cannot route now (its goal cut off or held)
+        // waits where it is while the others are planned around it. One standing on a locked
+        // node first leaves the locked area for the nearest free node and waits there: locked
+        // nodes are obstacles for every plan but a recovery's (thesis 4.2.1), and the silent
+        // robot drives its old list on its own time slots, so an old plan that follows it
+        // closely is not safe. At most two retries per robot.
+        for _ in 0..2 * request.robots.len() {
             let Err(error) = &result else { break };
             if request.locked.is_empty() {
-                // Nothing is locked: the old plans stay and the next cycle asks again.
+                // Nothing is locked: the old plans, made together, stay and the next cycle
+                // asks again (holding a robot here makes the next check fire again at once).
                 break;
             }
             let Some(blocked) = error.robot() else { break };
             let Some(at) = request.robots.iter().position(|r| r.id == blocked) else {
                 break;
             };
-            let on_locked = request.locked.contains(&request.robots[at].node);
-            if on_locked {
-                request.robots.remove(at);
-                if let Some(track) = self.robots.iter().find(|t| t.id == blocked) {
-                    let mut locked: BTreeSet<NodeIdx> = request.locked.iter().copied().collect();
-                    locked.insert(track.node);
-                    locked.extend(track.remaining_nodes());
-                    request.locked = locked.into_iter().collect();
-                }
-            } else if request.robots[at].goals.is_empty() {
-                break;
+            let from = request.robots[at].node;
+            let on_locked = request.locked.contains(&from);
+            let escape = if on_locked {
+                self.nearest_free_node(from, &request, blocked)
             } else {
-                // Off the silent robot's way it can safely wait where it is.
-                request.robots[at].goals.clear();
+                None
+            };
+            match escape {
+                Some(exit) if request.robots[at].goals != [exit] => {
+                    request.robots[at].goals = vec![exit];
+                }
+                _ if on_locked => {
+                    // Walled in by locked nodes: it keeps the plan it has, which was made
+                    // together with the silent robot's (held still it would be in that robot's
+                    // way); the others are planned around that plan's nodes.
+                    request.robots.remove(at);
+                    if let Some(track) = self.robots.iter().find(|t| t.id == blocked) {
+                        let mut locked: BTreeSet<NodeIdx> =
+                            request.locked.iter().copied().collect();
+                        locked.insert(track.node);
+                        locked.extend(track.remaining_nodes());
+                        request.locked = locked.into_iter().collect();
+                    }
+                }
+                _ if request.robots[at].goals.is_empty() => break,
+                _ => request.robots[at].goals.clear(),
             }
             result = self.planner.plan(&request);
         }
@@ -561,6 +583,38 @@ impl Central {
                 Err(error)
             }
         }
+    }
+
+    /// The node nearest `from` in links that a path from `from` reaches without entering a
+    /// locked node, and that no other robot of `request` stands on or ends on.
+    fn nearest_free_node(
+        &self,
+        from: NodeIdx,
+        request: &PlanRequest,
+        robot: RobotId,
+    ) -> Option<NodeIdx> {
+        let taken: BTreeSet<NodeIdx> = request
+            .robots
+            .iter()
+            .filter(|r| r.id != robot)
+            .flat_map(|r| std::iter::once(r.node).chain(r.goals.last().copied()))
+            .collect();
+        let locked: BTreeSet<NodeIdx> = request.locked.iter().copied().collect();
+        let mut seen = vec![false; self.map.node_count()];
+        let mut queue = std::collections::VecDeque::from([from]);
+        seen[from.index()] = true;
+        while let Some(n) = queue.pop_front() {
+            if !locked.contains(&n) && !taken.contains(&n) {
+                return Some(n);
+            }
+            for (m, _) in self.map.neighbours(n) {
+                if !seen[m.index()] && !locked.contains(&m) {
+                    seen[m.index()] = true;
+                    queue.push_back(m);
+                }
+            }
+        }
+        None
     }
 
     fn install(&mut self, plan: &FleetPlan, now_s: f64) {
@@ -658,15 +712,33 @@ impl Central {
         Some(robot)
     }
 
-    /// Gives every connected robot other than `keep` whose rest is `station` the closest free
-    /// station with communication instead.
+    /// Gives every connected robot other than `keep` whose rest is `station`, or that already
+    /// rests there, the closest free station with communication instead. The silent robot
+    /// cannot know where the others rest now (only the mission's stations), so it is the
+    /// connected one, which can be told, that moves out of its way.
     fn move_rests_off(&mut self, station: NodeIdx, keep: RobotId, now_s: f64) {
         for i in 0..self.robots.len() {
             let track = &self.robots[i];
-            if track.id == keep || track.silent || track.goals.last() != Some(&station) {
+            let heading_there = track.goals.last() == Some(&station);
+            let resting_there = track.done && track.node == station;
+            if track.id == keep || track.silent || !(heading_there || resting_there) {
                 continue;
             }
-            if let Some(to) = self.free_station_near(station, i, &[station]) {
+            let Some(to) = self.free_station_near(station, i, &[station]) else {
+                continue;
+            };
+            if resting_there {
+                let track = &mut self.robots[i];
+                track.goals = vec![to];
+                track.done = false;
+                track.done_at_s = None;
+                self.events.push(CentralEvent::RestReassigned {
+                    t_s: now_s,
+                    robot: track.id,
+                    from: station,
+                    to,
+                });
+            } else {
                 self.move_rest(i, station, to, now_s);
             }
         }

@@ -3,6 +3,7 @@
 
 use super::RunFormat;
 use crate::central::{CentralEvent, ReplanCause};
+use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::mission::{load_mission, SupervisorMode};
@@ -152,6 +153,23 @@ pub fn run(args: RunArgs) -> Result<()> {
                 }
                 for event in &outcome.events {
                     writeln!(out, "{}", event_json(seed, &map, event))?;
+                }
+                if !outcome.new_contacts.is_empty() {
+                    // True body poses (not the camera's), to see where the two touched.
+                    let poses: Vec<(RobotId, Pose)> = world.poses().collect();
+                    for &(a, b) in &outcome.new_contacts {
+                        let pose = |i: usize| {
+                            poses.get(i).map(|(id, p)| {
+                                serde_json::json!({"robot": id.0, "x_m": p.x_m, "y_m": p.y_m,
+                                    "theta_deg": p.theta_rad.to_degrees()})
+                            })
+                        };
+                        let line = serde_json::json!({
+                            "seed": seed, "t_s": t_s, "event": "contact",
+                            "robots": [pose(a), pose(b)],
+                        });
+                        writeln!(out, "{line}")?;
+                    }
                 }
                 let zone_name = |z: usize| {
                     world

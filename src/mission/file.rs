@@ -3,8 +3,8 @@
 //! names the file, the field and, where it can, the line.
 
 use super::{
-    Kinematics, LockMode, Mission, MoveRests, PlannerConfig, RobotId, RobotTask, SupervisorConfig,
-    SupervisorMode,
+    Kinematics, LockMode, Mission, MoveRests, PlannerConfig, PlanningWhileLost, RobotId, RobotTask,
+    SupervisorConfig, SupervisorMode,
 };
 use crate::geometry::Heading;
 use crate::map::{read_map, Map, MapError, MapErrorKind, NodeId, NodeIdx, StationId};
@@ -58,6 +58,15 @@ struct RawSupervisor {
     max_step_difference: Option<u32>,
     lock: Option<RawLock>,
     move_rests: Option<RawMoveRests>,
+    planning_while_lost: Option<RawPlanningWhileLost>,
+}
+
+/// The file's spelling of `PlanningWhileLost`.
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum RawPlanningWhileLost {
+    Connected,
+    Overruled,
 }
 
 /// The file's spelling of `MoveRests`.
@@ -294,6 +303,10 @@ impl MissionFile {
             move_rests: match raw.supervisor.move_rests {
                 None | Some(RawMoveRests::Exiting) => MoveRests::Exiting,
                 Some(RawMoveRests::All) => MoveRests::All,
+            },
+            planning_while_lost: match raw.supervisor.planning_while_lost {
+                None | Some(RawPlanningWhileLost::Connected) => PlanningWhileLost::Connected,
+                Some(RawPlanningWhileLost::Overruled) => PlanningWhileLost::Overruled,
             },
         };
         let planner = PlannerConfig {
@@ -605,6 +618,18 @@ rest = "nearest"
         );
         let all = resolve(&format!("{GOOD}\n[supervisor]\nmove_rests = \"all\"\n")).unwrap();
         assert_eq!(all.supervisor.move_rests, MoveRests::All);
+        assert_eq!(
+            resolve(GOOD).unwrap().supervisor.planning_while_lost,
+            PlanningWhileLost::Connected
+        );
+        let thesis = resolve(&format!(
+            "{GOOD}\n[supervisor]\nplanning_while_lost = \"overruled\"\n"
+        ))
+        .unwrap();
+        assert_eq!(
+            thesis.supervisor.planning_while_lost,
+            PlanningWhileLost::Overruled
+        );
     }
 
     #[test]

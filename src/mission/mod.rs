@@ -43,6 +43,22 @@ pub struct SupervisorConfig {
     pub lock_mode: LockMode,
     /// Whose rest stations inside a mapped fault are moved (`[supervisor] move_rests`).
     pub move_rests: MoveRests,
+    /// What the Planning Supervision does while a robot is silent
+    /// (`[supervisor] planning_while_lost`).
+    pub planning_while_lost: PlanningWhileLost,
+}
+
+/// What the Planning Supervision does while a robot is silent (`[supervisor]
+/// planning_while_lost`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlanningWhileLost {
+    /// Beyond the thesis: it keeps watching the connected robots (the silent ones, whose
+    /// progress nobody knows, are left out, and their nodes stay locked in every replan).
+    /// Left unwatched through a long silence, connected robots drift out of step and collide.
+    #[default]
+    Connected,
+    /// The thesis (4.2): overruled until every robot is heard again.
+    Overruled,
 }
 
 /// Whose rest station is moved out of a mapped fault to the closest station with
@@ -79,6 +95,7 @@ impl Default for SupervisorConfig {
             max_step_difference: 1,
             lock_mode: LockMode::Area,
             move_rests: MoveRests::Exiting,
+            planning_while_lost: PlanningWhileLost::Connected,
         }
     }
 }

@@ -99,6 +99,10 @@ enum Downlink {
 }
 
 /// One robot's radio under the fault model.
+/// A body that moved this far, or turned this much, since the last progress is progress.
+const DEADLOCK_MOVE_M: f64 = 0.02;
+const DEADLOCK_TURN_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
 struct Radio {
     /// Camera -> central localisation packets.
     up: PacketShim<Pose>,
@@ -181,6 +185,8 @@ pub struct World {
     goals_total: u32,
     /// When a robot last completed a plan step.
     progress_s: f64,
+    /// Each robot's body pose when progress was last seen.
+    progress_poses: Vec<Pose>,
     deadlocked: bool,
     /// Whether ticks report localisations and command lists (for `--record` and replay).
     recording: bool,
@@ -238,6 +244,7 @@ impl World {
                 .collect(),
         });
         let central = Central::with_config(map, mission, central_config, 0.0)?;
+        let progress_poses = robots.iter().map(|r| r.body.pose).collect();
         Ok(Self {
             central,
             robots,
@@ -246,6 +253,7 @@ impl World {
             contacts: ContactCounter::new(),
             goals_total,
             progress_s: 0.0,
+            progress_poses,
             deadlocked: false,
             recording: false,
             predicted_recoveries: Vec::new(),
@@ -385,13 +393,23 @@ impl World {
 
         // Deadlock rule: no robot completes a plan step for `deadlock_after_s` while some mission
         // is unfinished. Replans restart every plan at k = 0, so step indices alone cannot tell
-        // progress; completed steps can.
-        if outcome
-            .events
-            .iter()
-            .any(|e| matches!(e, CentralEvent::StepDone { .. }))
+        // progress; completed steps can. The central sees no step of a silent robot, so a body
+        // that moved (2 cm, or turned 10 degrees) since the last progress counts too.
+        let moved = self.robots.iter().zip(&self.progress_poses).any(|(r, p)| {
+            let pose = r.body.pose;
+            pose.position().distance_m(p.position()) >= DEADLOCK_MOVE_M
+                || wrap_angle_rad(pose.theta_rad - p.theta_rad).abs() >= DEADLOCK_TURN_RAD
+        });
+        if moved
+            || outcome
+                .events
+                .iter()
+                .any(|e| matches!(e, CentralEvent::StepDone { .. }))
         {
             self.progress_s = now_s;
+            for (p, r) in self.progress_poses.iter_mut().zip(&self.robots) {
+                *p = r.body.pose;
+            }
         } else if !self.central.all_done() && now_s - self.progress_s > self.config.deadlock_after_s
         {
             self.deadlocked = true;
