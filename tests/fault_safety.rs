@@ -58,6 +58,8 @@ struct Observed {
     sporadic_crossings: u32,
     /// Violations of the end-of-run checks that the summary does not cover.
     problems: Vec<String>,
+    /// The central reported that Recovery Mode had no station left to send a robot to.
+    recovery_impossible: bool,
 }
 
 /// Totals over the cases of one map: how many runs the faults bit, and how hard.
@@ -76,6 +78,8 @@ struct Tally {
     recoveries: u32,
     robot_recoveries: u32,
     failed: u32,
+    /// Runs where a robot stayed silent because the mission left no station to recover to.
+    stranded: u32,
 }
 
 impl Tally {
@@ -91,6 +95,7 @@ impl Tally {
         self.losses += o.losses;
         self.recoveries += s.recovery_activations;
         self.robot_recoveries += s.robot_recoveries;
+        self.stranded += u32::from(stranded(o));
     }
 
     /// Whether at least `share` of the runs that ran counted `runs`.
@@ -107,7 +112,7 @@ impl fmt::Display for Tally {
             "{} ran, {} skipped (no plan), {} failed; runs with fault crossings {} \
              (persistent {}, sporadic {}; {:.2} crossings a run), with losses {} ({:.2} a run), \
              with Recovery Mode {} ({:.2} activations a run), with a robot's own recovery path {} \
-             ({:.2} a run)",
+             ({:.2} a run); {} stranded (no station to recover to)",
             self.ran,
             self.skipped,
             self.failed,
@@ -121,6 +126,7 @@ impl fmt::Display for Tally {
             per_run(self.recoveries),
             self.runs_robot_recovering,
             per_run(self.robot_recoveries),
+            self.stranded,
         )
     }
 }
@@ -331,6 +337,7 @@ fn run_case(case: &Case, map: &Map) -> (RunSummary, Observed) {
                 CentralEvent::RestReassigned { robot, to, .. } => {
                     allowed[index(*robot)].insert(*to);
                 }
+                CentralEvent::RecoveryImpossible { .. } => observed.recovery_impossible = true,
                 _ => {}
             }
         }
@@ -379,11 +386,22 @@ fn run_case(case: &Case, map: &Map) -> (RunSummary, Observed) {
     (summary, observed)
 }
 
+/// A run where a robot stayed silent because Recovery Mode had tried every station it may
+/// retreat to (thesis 5.1: no workstation of the mission, no other robot's rest) and each was
+/// silent too, or there was none: no system could bring it back by that rule, and the central
+/// said so. Only safety is asked of such a run.
+fn stranded(observed: &Observed) -> bool {
+    observed.recovery_impossible
+}
+
 /// The invariants of one run; empty when it holds them all.
 fn violations(s: &RunSummary, observed: &Observed) -> Vec<String> {
     let mut out = Vec::new();
     if s.collisions != 0 {
         out.push(format!("{} collisions", s.collisions));
+    }
+    if stranded(observed) {
+        return out;
     }
     if s.deadlocks != 0 {
         out.push("deadlock".into());
