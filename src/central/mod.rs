@@ -515,6 +515,7 @@ impl Central {
             heuristic_weight: 1.0,
             one_step_robust: self.config.one_step_robust,
         };
+        self.send_off_locked_nodes(&mut request);
         let mut result = self.planner.plan(&request);
         // With nodes locked, a robot the planner cannot route now (its goal cut off or held)
         // waits where it is while the others are planned around it. One standing on a locked
@@ -582,6 +583,30 @@ impl Central {
                 });
                 Err(error)
             }
+        }
+    }
+
+    /// A connected robot standing on a locked node, at work or at rest, is in a silent robot's
+    /// way (it may drive there blind, thesis 3.4.3) or at a fault's door: it is sent to the
+    /// nearest free node first and waits there while the lock lasts. One at rest keeps its
+    /// station as its goal, so it goes back once the lock is gone.
+    fn send_off_locked_nodes(&mut self, request: &mut PlanRequest) {
+        for at in 0..request.robots.len() {
+            let (id, node) = (request.robots[at].id, request.robots[at].node);
+            if !request.locked.contains(&node) {
+                continue;
+            }
+            let Some(exit) = self.nearest_free_node(node, request, id) else {
+                continue;
+            };
+            if let Some(track) = self.robots.iter_mut().find(|t| t.id == id) {
+                if track.done {
+                    track.goals = vec![node];
+                    track.done = false;
+                    track.done_at_s = None;
+                }
+            }
+            request.robots[at].goals = vec![exit];
         }
     }
 
