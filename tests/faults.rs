@@ -34,6 +34,17 @@ fn run(mission: &Mission, map: &Map, config: WorldConfig) -> (RunSummary, usize,
     (world.summary(), heard, zone_log)
 }
 
+/// Runs `mission` with `faults` on `seed` to the end: the world as it ended, and its summary.
+fn run_with(mission: &Mission, map: &Map, faults: &FaultSet, seed: u64) -> (World, RunSummary) {
+    let config = WorldConfig {
+        faults: Some(faults.clone()),
+        ..WorldConfig::new(mission, map, seed)
+    };
+    let mut world = World::new(map.clone(), mission, config).unwrap();
+    let summary = world.run();
+    (world, summary)
+}
+
 #[test]
 fn every_fault_file_loads_against_the_shop_floor() {
     let (_, map) = mission("missions/test-g.toml");
@@ -90,12 +101,7 @@ fn dynamic_cost_keeps_robot_2_out_of_the_fault_in_test_f() {
         let (mission, map) = mission(name);
         let faults = load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
         for seed in 1..=3 {
-            let config = WorldConfig {
-                faults: Some(faults.clone()),
-                ..WorldConfig::new(&mission, &map, seed)
-            };
-            let mut world = World::new(map.clone(), &mission, config).unwrap();
-            let s = world.run();
+            let (world, s) = run_with(&mission, &map, &faults, seed);
             let what = format!("{name} seed {seed}: {s:?}");
             assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
             assert_eq!(s.tasks_completed, 1.0, "{what}");
@@ -250,12 +256,7 @@ fn moving_every_rest_out_of_a_known_fault_spares_test_g_its_recovery() {
     for (move_rests, recoveries) in [(MoveRests::Exiting, 1), (MoveRests::All, 0)] {
         mission.supervisor.move_rests = move_rests;
         for seed in 2..=4 {
-            let config = WorldConfig {
-                faults: Some(faults.clone()),
-                ..WorldConfig::new(&mission, &map, seed)
-            };
-            let mut world = World::new(map.clone(), &mission, config).unwrap();
-            let s = world.run();
+            let (world, s) = run_with(&mission, &map, &faults, seed);
             let what = format!("{move_rests:?} seed {seed}: {s:?}");
             assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
             assert_eq!(s.tasks_completed, 1.0, "{what}");
@@ -287,12 +288,7 @@ fn a_robot_silent_from_the_start_is_brought_out_and_finishes_its_mission() {
         packets: PacketFaults::default(),
     };
     for seed in 1..=3 {
-        let config = WorldConfig {
-            faults: Some(faults.clone()),
-            ..WorldConfig::new(&mission, &map, seed)
-        };
-        let mut world = World::new(map.clone(), &mission, config).unwrap();
-        let s = world.run();
+        let (_, s) = run_with(&mission, &map, &faults, seed);
         let what = format!("seed {seed}: {s:?}");
         assert_eq!((s.collisions, s.deadlocks), (0, 0), "{what}");
         assert!(s.recovery_activations >= 1, "{what}");
