@@ -524,7 +524,7 @@ fn run_cases(map_name: &'static str, cases: u64, max_robots: usize) -> Outcome {
 
 /// Shop-floor runs that still break an invariant, the open part of the fault-safety work: to be
 /// brought to 0, never raised.
-const KNOWN_FAILING_RUNS: usize = 6;
+const KNOWN_FAILING_RUNS: usize = 5;
 
 #[test]
 fn random_faults_on_the_shop_floor_keep_the_fleet_safe() {

@@ -349,3 +349,16 @@ fn a_robot_silent_from_the_start_recovers_again_from_where_its_path_ended() {
         );
     }
 }
+
+/// Test G over 100 seeds. Before the central held a move until the node ahead was clear
+/// (`central::NODE_CLEAR_M`), seeds 6, 53, 73, 75 and 86 collided: a robot entered a node one
+/// step after another left it while that one ran a step late, the desync condition 2 allows.
+#[test]
+fn test_g_is_safe_over_a_hundred_seeds() {
+    let (mission, map) = mission("missions/test-g.toml");
+    let faults = load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
+    let colliding: Vec<u64> = (1..=100)
+        .filter(|&seed| run_with(&mission, &map, &faults, seed).1.collisions > 0)
+        .collect();
+    assert_eq!(colliding, Vec::<u64>::new());
+}

@@ -27,7 +27,7 @@ use crate::control::{CommandList, TargetStep};
 use crate::geometry::{Heading, Pose};
 use crate::map::{Map, NodeIdx};
 pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
-use crate::mission::{Mission, RobotId, SupervisorConfig};
+use crate::mission::{Mission, RobotId, SupervisorConfig, SupervisorMode};
 use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
 use crate::supervise::association::associate;
 use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
@@ -74,6 +74,10 @@ impl CentralConfig {
         }
     }
 }
+
+/// A node is clear for a robot to move into once every other robot's centre is this far from
+/// it: a body length (11 cm, thesis 3.2.1) and 2 cm, so the two bodies cannot touch there.
+pub const NODE_CLEAR_M: f64 = 0.13;
 
 /// Thesis 4.2: no localisation for 3 cycles of 170 ms.
 pub const LOST_AFTER_S: f64 = 3.0 * 0.170;
@@ -448,10 +452,43 @@ impl Central {
                 let _ = self.replan(ReplanCause::Planning(triggers), now_s);
             }
         }
+        // Beyond the thesis: a move starts only once the node ahead is clear of every other
+        // robot heard. A plan lets a robot enter a node one step after another left it, and
+        // the Planning Supervision lets the other run a step late (condition 2); a move takes
+        // time, so at that limit the two bodies would still meet at the node.
+        let holds: Vec<bool> = (0..self.robots.len())
+            .map(|i| self.node_ahead_taken(i))
+            .collect();
         self.robots
             .iter()
-            .map(|r| (r.id, r.command_list(&self.map)))
+            .zip(holds)
+            .map(|(r, hold)| {
+                let list = if hold {
+                    r.hold_list(&self.map)
+                } else {
+                    r.command_list(&self.map)
+                };
+                (r.id, list)
+            })
             .collect()
+    }
+
+    /// Whether robot `i` is about to begin a move into a node that another robot's body, as
+    /// last seen, is still within `NODE_CLEAR_M` of.
+    fn node_ahead_taken(&self, i: usize) -> bool {
+        // Part of the supervision: `mode = "off"` runs the plans unwatched, as the thesis's
+        // supervisor-off comparison does.
+        if self.config.supervisor.mode == SupervisorMode::Off {
+            return false;
+        }
+        let track = &self.robots[i];
+        let Some(ahead) = track.move_not_begun(&self.map, self.config.arrived_within_m) else {
+            return false;
+        };
+        let at = self.map.position(ahead);
+        self.robots.iter().enumerate().any(|(j, other)| {
+            j != i && other.heard && other.pose.position().distance_m(at) < NODE_CLEAR_M
+        })
     }
 
     /// Plans every robot from where it stands now (thesis 4.1: all plans restart at k = 0).

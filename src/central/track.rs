@@ -237,6 +237,25 @@ impl RobotTrack {
         }
     }
 
+    /// The node a move the robot has not begun yet would take it to: its current step is a
+    /// move and it still stands at the node of the step before.
+    pub fn move_not_begun(&self, map: &Map, within_m: f64) -> Option<NodeIdx> {
+        let step = self.steps.get(self.current)?;
+        let before = self.steps.get(self.current.checked_sub(1)?)?;
+        let at_start = map.position(before.node).distance_m(self.pose.position()) <= within_m;
+        (!self.done && !self.silent && step.action == Action::Move && at_start).then_some(step.node)
+    }
+
+    /// The list that holds the robot where it stands, on the node and heading of the step
+    /// before its current one (see `Central::cycle`).
+    pub fn hold_list(&self, map: &Map) -> CommandList {
+        let before = self.current.checked_sub(1).and_then(|i| self.steps.get(i));
+        match before {
+            Some(step) => command_list(map, std::slice::from_ref(step), false),
+            None => self.command_list(map),
+        }
+    }
+
     /// The remaining steps, current first; an empty list once the mission is over.
     pub fn command_list(&self, map: &Map) -> CommandList {
         if self.done {
@@ -316,6 +335,34 @@ mod tests {
 
     fn at(t: &mut RobotTrack, x_m: f64, theta_rad: f64) {
         t.pose = Pose::new(x_m, 0.0, theta_rad);
+    }
+
+    #[test]
+    fn a_move_not_begun_names_the_node_ahead_and_the_hold_list_keeps_the_robot_put() {
+        let map = row();
+        let mut t = track(
+            &map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+            ],
+        );
+        at(&mut t, 0.0, 0.0);
+        t.advance(&map, &config(), 0.1);
+        assert_eq!(
+            t.current, 1,
+            "the start step is done, the move to 2 is current"
+        );
+        assert_eq!(t.move_not_begun(&map, 0.04), map.index_of(NodeId(2)));
+        let hold = t.hold_list(&map);
+        assert_eq!(hold.steps.len(), 1);
+        assert_eq!((hold.steps[0].x_m, hold.steps[0].y_m), (0.0, 0.0));
+        assert!(!hold.at_destination);
+        // Under way: the move has begun, so nothing is held.
+        at(&mut t, 0.05, 0.0);
+        assert_eq!(t.move_not_begun(&map, 0.04), None);
     }
 
     #[test]
