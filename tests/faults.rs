@@ -353,3 +353,65 @@ fn a_robot_silent_from_the_start_recovers_again_from_where_its_path_ended() {
         );
     }
 }
+
+/// Seeded fault-safety case 88, distilled: robot 2 rests on station 7 (node 23) when a zone
+/// over nodes 23 and 22 switches on. With no steps left it gets Recovery Mode at once, to the
+/// nearest free station by 23-22-15-16, and plans the same path itself a second later. Then the
+/// zone blinks off for 30 ms and one list gets through: the central's copy of the path, which it
+/// has not advanced since it has not localised the robot. Taken as a fresh list, it pulled the
+/// robot back to node 23 and restarted its timers there, so it stayed in the zone while the
+/// central counted on it at node 16 and, still silent, sent it on to another station (in case
+/// 88 one robot 1 rested on).
+#[test]
+fn a_blink_of_the_zone_does_not_pull_a_recovering_robot_back_into_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mission_text = r#"
+        name = "fault-safety case 88, distilled"
+        map = "../maps/shopfloor.xml"
+        [[robots]]
+        id = 1
+        start = 8
+        heading_deg = -90
+        rest = 4
+        [[robots]]
+        id = 2
+        start = 3
+        heading_deg = 0
+        rest = 7
+    "#;
+    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
+    let map = read_map(&file.map_path).unwrap();
+    let mission = file.resolve(&map).unwrap();
+    // On at 40 s, with robot 2 long at rest; the blink comes as it drives from 23 to 22, between
+    // two camera frames (every 170 ms), so only a list gets through: the central does not
+    // localise the robot.
+    for blink_s in [56.8, 58.0, 59.2] {
+        let faults_text = format!(
+            "[[zones]]\nname = \"rest of robot 2\"\nkind = \"sporadic\"\nnodes = [23, 22]\n\
+             windows = [[40.0, {blink_s}], [{}, 150.0]]\n",
+            blink_s + 0.03
+        );
+        let faults = parse_faults(&faults_text, Path::new("inline-faults.toml"), &map).unwrap();
+        let config = WorldConfig {
+            faults: Some(faults),
+            ..WorldConfig::new(&mission, &map, 88)
+        };
+        let mut world = World::new(map.clone(), &mission, config).unwrap();
+        let s = world.run();
+        let (_, pose) = world.poses().nth(1).unwrap();
+        let rests_on = map.id(map.nearest_node(pose.position())).0;
+        let what = format!("blink at {blink_s} s: {s:?}, robot 2 rests on node {rests_on}");
+        // It reached the station of the first activation, so none other was needed.
+        assert_eq!((s.recovery_activations, rests_on), (1, 16), "{what}");
+        assert!(
+            s.robot_recoveries == 1 && s.recovery_mismatches == 0,
+            "{what}"
+        );
+        assert!(s.finished && s.tasks_completed == 1.0, "{what}");
+        assert_eq!(
+            (s.collisions, s.deadlocks, s.silent_at_end),
+            (0, 0, 0),
+            "{what}"
+        );
+    }
+}

@@ -6,7 +6,8 @@
 //! done it, and a wait step is simply a step at the pose already reached. When no list arrives for
 //! a few cycles in a row the executor goes Offline and runs the last list on its own, each step
 //! held to its time slot so the silent robot keeps the plan's timing, waits included. A fresh
-//! list brings it back Online.
+//! list brings it back Online; a list that only repeats the schedule from the step being driven
+//! or an earlier one, heard just as the link comes back, does not (see [`RELINK_GRACE_S`]).
 //!
 //! Pure: the caller passes the time `now_s` (seconds on any monotonic clock) and the pose
 //! estimate; nothing here reads a clock or does I/O.
@@ -25,6 +26,19 @@ pub const OFFLINE_AFTER_CYCLES: u32 = 4;
 /// The time slot of one plan step in the offline timer, in seconds: the measured step times of
 /// thesis 3.4.4 (about 5.0 s per link, 4.3 s per quarter turn) rounded up to 5000 ms.
 pub const STEP_TIME_S: f64 = 5.0;
+
+/// How long after the link comes back a list that merely repeats the offline schedule, from the
+/// step being driven or an earlier one, is taken for the central's frozen copy of it: three
+/// camera frames (3 x 170 ms, thesis 3.3), the central's own silence threshold. The central
+/// advances a robot's list only on a fresh localisation, so while it has not localised the
+/// robot again it keeps sending the list as it was when it lost the robot (or the Recovery Mode
+/// path as it predicted it, thesis 5.1). Obeyed, that list would pull the robot back along its
+/// path to where it went silent and restart its offline timer and its Recovery Mode timer
+/// there, late against the central's, which run on (seeded fault-safety case 88: a zone that
+/// blinked off for 30 ms kept a recovering robot in the fault). Within three frames of being
+/// heard the central has localised the robot if the radio lets it, and from then on its lists
+/// show where it saw the robot.
+pub const RELINK_GRACE_S: f64 = 0.51;
 
 /// One step of a command list (one `I..X..Y..D..` group of the thesis Fig. 3.10 packet), as a
 /// domain value; `proto::command` owns the wire form.
@@ -125,6 +139,8 @@ pub struct RobotController {
     recovery: Option<Box<RobotRecovery>>,
     /// Offline: when the robot plans its shift of rest station if still silent.
     recovery_due_s: Option<f64>,
+    /// Offline: when the robot first heard a list again after its last silence.
+    relinked_s: Option<f64>,
 }
 
 impl RobotController {
@@ -164,16 +180,37 @@ impl RobotController {
         self.missed_cycles
     }
 
-    /// A fresh list from the central. It is always Online: a list that reaches the robot was
-    /// planned from where the central sees the robot now, so any offline schedule is dropped.
+    /// A list from the central. A fresh one is always Online: it was planned from where the
+    /// central sees the robot now, so any offline schedule is dropped. Offline, a stale copy of
+    /// the schedule (see [`RELINK_GRACE_S`]) only counts as heard: the schedule, its slots and
+    /// the Recovery Mode timer stand, as the central's own timer does.
     pub fn receive(&mut self, list: CommandList, now_s: f64) {
-        self.list = Some(list);
         self.heard_at_s = Some(now_s);
         self.heard_since_cycle = true;
         self.missed_cycles = 0;
+        if matches!(self.mode, LinkMode::Offline { .. }) {
+            let relinked_s = *self.relinked_s.get_or_insert(now_s);
+            if now_s - relinked_s < RELINK_GRACE_S && self.is_stale_copy(&list) {
+                return;
+            }
+        }
+        self.list = Some(list);
         self.mode = LinkMode::Online;
         self.offline_step = 0;
         self.recovery_due_s = None;
+        self.relinked_s = None;
+    }
+
+    /// Offline: `list` is the tail of the schedule being run, from the step the robot drives to
+    /// or an earlier one. The central's list after a loss is such a tail (it has dropped at most
+    /// the steps it saw done before it noticed the loss), and so is its Recovery Mode path
+    /// against the robot's own, which also has the start step.
+    fn is_stale_copy(&self, list: &CommandList) -> bool {
+        let steps = self.steps();
+        let Some(start) = steps.len().checked_sub(list.steps.len()) else {
+            return false;
+        };
+        !list.steps.is_empty() && start <= self.offline_step && steps[start..] == list.steps[..]
     }
 
     /// One control cycle at the best pose estimate `pose`, at time `now_s`.
@@ -217,8 +254,12 @@ impl RobotController {
             return;
         }
         self.missed_cycles = self.missed_cycles.saturating_add(1);
-        if self.mode == LinkMode::Online && self.missed_cycles >= params.offline_after_cycles.max(1)
-        {
+        let silent = self.missed_cycles >= params.offline_after_cycles.max(1);
+        if silent {
+            // The next list heard opens a new grace period.
+            self.relinked_s = None;
+        }
+        if self.mode == LinkMode::Online && silent {
             self.mode = LinkMode::Offline { since_s: now_s };
             // The head of the last list, which the robot was already driving to, is step 0 of
             // the offline schedule.

@@ -291,3 +291,60 @@ fn the_step_pose_turns_d_into_radians() {
     assert_eq!((p.x_m, p.y_m), (0.2, 0.5));
     assert!((p.theta_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
 }
+
+/// Cycles (each hearing `received`, if any) until the time of the next cycle is `t_s` or
+/// later; the output of the last one.
+fn cycles_until(robot: &mut Robot, t_s: f64, received: Option<&CommandList>) -> ControlOutput {
+    let mut out = robot.cycle(received);
+    while robot.now_s() < t_s {
+        out = robot.cycle(received);
+    }
+    out
+}
+
+#[test]
+fn the_centrals_frozen_copy_does_not_pull_an_offline_robot_back() {
+    // Seeded fault-safety case 88: a robot silent in a fault ran its schedule three steps on
+    // when the zone blinked off for 30 ms and one list got through: the central's list as it was
+    // when it lost the robot (the central advances a list only on a localisation). Obeyed, it
+    // sent the robot back to where it went silent, restarted its offline timer there, and kept
+    // it in the fault while the central predicted it at its recovery station.
+    let l = list(&[step(1, 0.1, 0.0), step(2, 0.3, 0.0), step(3, 0.5, 0.0)]);
+    let (mut robot, since_s) = Robot::silent_after(&l, ExecutorParams::default());
+    let out = cycles_until(&mut robot, since_s + 12.0, None);
+    assert_eq!(out.target_index, Some(3));
+    // The copy, less the first step the central saw done before it noticed the loss.
+    let copy = list(&l.steps[1..]);
+    let out = robot.cycle(Some(&copy));
+    assert_eq!(out.mode, LinkMode::Offline { since_s });
+    assert_eq!(out.target_index, Some(3), "pulled back: {out:?}");
+    assert_eq!(
+        robot.controller.missed_cycles(),
+        0,
+        "it still counts as heard"
+    );
+    // Silent again: the same schedule, to its end.
+    let out = cycles_until(&mut robot, since_s + 20.0, None);
+    assert_eq!(
+        (out.target_index, out.mode),
+        (Some(3), LinkMode::Offline { since_s })
+    );
+    let tol = VelocityParams::default().tol_findist_m;
+    assert!((robot.pose.x_m - 0.5).abs() <= tol, "{:?}", robot.pose);
+}
+
+#[test]
+fn the_same_list_heard_for_long_is_the_centrals_view_again() {
+    // Past the grace period the central has localised the robot if the radio lets it, so the
+    // list says where it saw the robot (a replan that failed keeps the old plan, caught up to
+    // the node the robot was seen on): the robot follows it Online.
+    let l = list(&[step(1, 0.1, 0.0), step(2, 0.3, 0.0), step(3, 0.5, 0.0)]);
+    let (mut robot, since_s) = Robot::silent_after(&l, ExecutorParams::default());
+    cycles_until(&mut robot, since_s + 12.0, None);
+    let copy = list(&l.steps[1..]);
+    let first_s = robot.now_s();
+    let out = cycles_until(&mut robot, first_s + RELINK_GRACE_S - 0.01, Some(&copy));
+    assert_eq!(out.mode, LinkMode::Offline { since_s });
+    let out = cycles_until(&mut robot, first_s + RELINK_GRACE_S + 0.01, Some(&copy));
+    assert_eq!((out.mode, out.target_index), (LinkMode::Online, Some(2)));
+}
