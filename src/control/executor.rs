@@ -139,8 +139,11 @@ pub struct RobotController {
     recovery: Option<Box<RobotRecovery>>,
     /// Offline: when the robot plans its shift of rest station if still silent.
     recovery_due_s: Option<f64>,
-    /// Offline: when the robot first heard a list again after its last silence.
+    /// Offline: when the robot first heard a packet again after its last silence.
     relinked_s: Option<f64>,
+    /// That first packet is yet to push back the Recovery Mode timer (done in `cycle`, which
+    /// has the step time).
+    relink_pending: bool,
 }
 
 impl RobotController {
@@ -189,7 +192,7 @@ impl RobotController {
         self.heard_since_cycle = true;
         self.missed_cycles = 0;
         if matches!(self.mode, LinkMode::Offline { .. }) {
-            let relinked_s = *self.relinked_s.get_or_insert(now_s);
+            let relinked_s = self.relink(now_s);
             if now_s - relinked_s < RELINK_GRACE_S && self.is_stale_copy(&list) {
                 return;
             }
@@ -199,6 +202,25 @@ impl RobotController {
         self.offline_step = 0;
         self.recovery_due_s = None;
         self.relinked_s = None;
+        self.relink_pending = false;
+    }
+
+    /// The camera's pose, relayed to the robot by radio (thesis 3.3), arrived: it carries no
+    /// command, but the central may have localised the robot from the same frame (see
+    /// [`RobotController::cycle`] for what that does to the Recovery Mode timer).
+    pub fn receive_pose(&mut self, now_s: f64) {
+        if matches!(self.mode, LinkMode::Offline { .. }) {
+            self.relink(now_s);
+        }
+    }
+
+    /// Offline: the first packet since the last silence opens the grace period of a stale copy
+    /// and pushes back the Recovery Mode timer. Returns when the link came back.
+    fn relink(&mut self, now_s: f64) -> f64 {
+        *self.relinked_s.get_or_insert_with(|| {
+            self.relink_pending = true;
+            now_s
+        })
     }
 
     /// Offline: `list` is the tail of the schedule being run, from the step the robot drives to
@@ -221,6 +243,10 @@ impl RobotController {
         velocity: &VelocityParams,
         params: &ExecutorParams,
     ) -> ControlOutput {
+        // Before the link watch, which forgets a relink it does not count (a pose is no list).
+        if std::mem::take(&mut self.relink_pending) {
+            self.extend_recovery(params);
+        }
         self.watch_link(now_s, params);
         // Armed only while Offline; may hand the robot its own recovery list (thesis 5.1).
         self.recover_if_due(pose, now_s, params);
@@ -274,6 +300,42 @@ impl RobotController {
             let slots = self.steps().len() as f64 * params.step_time_s;
             self.recovery_due_s = Some(now_s + slots + RECOVERY_MARGIN_S);
         }
+    }
+
+    /// Offline, heard again at `relinked_s`: the central may have localised the robot then, and
+    /// a central that hears a silent robot clears its Recovery Mode timer and, if it loses the
+    /// robot again (three frames later), starts a new one of the robot's remaining steps (thesis
+    /// 5.1). The robot cannot tell whether it was heard, so its own timer runs out no earlier
+    /// than that new one could: the slots of the steps the central can still count, from the
+    /// end of the grace period, plus the margin. Otherwise a robot the central found and lost
+    /// again would plan its path before the central has predicted and locked it (seeded
+    /// fault-safety case 43).
+    fn extend_recovery(&mut self, params: &ExecutorParams) {
+        let (Some(due_s), Some(relinked_s)) = (self.recovery_due_s, self.relinked_s) else {
+            return;
+        };
+        let slots = self.steps_the_central_may_count() as f64 * params.step_time_s;
+        let latest_s = relinked_s + RELINK_GRACE_S + slots + RECOVERY_MARGIN_S;
+        self.recovery_due_s = Some(due_s.max(latest_s));
+    }
+
+    /// Offline: the steps left counted from the first one on the node the robot is leaving (or
+    /// turning on). A central that localises the robot drops the steps before the first one on
+    /// the node it sees the robot on, and the robot belongs to the node it leaves until past the
+    /// middle of the link.
+    fn steps_the_central_may_count(&self) -> usize {
+        let steps = self.steps();
+        let Some(previous) = self.offline_step.checked_sub(1) else {
+            return steps.len();
+        };
+        let on =
+            |i: usize| (steps[i].x_m, steps[i].y_m) == (steps[previous].x_m, steps[previous].y_m);
+        let first = (0..=previous)
+            .rev()
+            .take_while(|&i| on(i))
+            .last()
+            .unwrap_or(previous);
+        steps.len() - first
     }
 
     /// Still silent when the timer runs out: plan the shift of rest station and run it offline.

@@ -348,3 +348,88 @@ fn the_same_list_heard_for_long_is_the_centrals_view_again() {
     let out = cycles_until(&mut robot, first_s + RELINK_GRACE_S + 0.01, Some(&copy));
     assert_eq!((out.mode, out.target_index), (LinkMode::Online, Some(2)));
 }
+
+/// A robot of thesis Test H (mission `test-h.toml`) that plans its own Recovery Mode path.
+fn test_h_robot() -> Robot {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-h.toml");
+    let (mission, map) = crate::mission::load_mission(&path, None).expect("test-h loads");
+    let rules = crate::supervise::recovery::RecoveryRules::for_robot(
+        &mission,
+        &map,
+        crate::mission::RobotId(3),
+    );
+    let mut robot = Robot::at(Pose::new(0.0, 0.0, 0.0));
+    robot.controller = RobotController::with_recovery(RobotRecovery::new(map, rules));
+    robot
+}
+
+/// When the robot planned its own path, if it did.
+fn planned_at_s(robot: &Robot) -> Option<f64> {
+    robot.controller.recovery()?.log.first().map(|r| r.t_s)
+}
+
+#[test]
+fn a_recovery_timer_runs_out_no_earlier_than_the_centrals_could() {
+    // Seeded fault-safety case 43: silent since 164.6 s with three steps, the robot was due to
+    // plan its path at 180.6 s. At 177.1 s the central localised it for one frame (found), lost
+    // it again and started a new timer of its remaining steps, due at 182.7 s; the robot, which
+    // heard nothing but that frame's pose, planned its path 2 s before the central locked it.
+    let l = list(&[step(1, 0.0, 0.0), step(2, 0.0, 0.0), step(3, 0.2, 0.0)]);
+    let mut robot = test_h_robot();
+    robot.cycle(Some(&l));
+    let out = cycles_until(&mut robot, 0.4, None);
+    let LinkMode::Offline { since_s } = out.mode else {
+        panic!("{out:?}");
+    };
+    let step_s = robot.params.step_time_s;
+    // On its own the timer runs out after the list's three slots and the margin.
+    let mut alone = test_h_robot();
+    alone.cycle(Some(&l));
+    cycles_until(
+        &mut alone,
+        since_s + 3.0 * step_s + RECOVERY_MARGIN_S + 0.1,
+        None,
+    );
+    let due_s = since_s + 3.0 * step_s + RECOVERY_MARGIN_S;
+    assert!(planned_at_s(&alone).is_some_and(|t| (t - due_s).abs() < 0.09));
+    // Driving step 3, off the node of steps 1 and 2 but maybe not yet past the middle of the
+    // link, when the camera's pose gets through: the central, if it saw the robot on that
+    // node, still counts all three steps.
+    cycles_until(&mut robot, since_s + 11.0, None);
+    let heard_s = robot.now_s();
+    robot.controller.receive_pose(heard_s);
+    let latest_s = heard_s + RELINK_GRACE_S + 3.0 * step_s + RECOVERY_MARGIN_S;
+    cycles_until(&mut robot, latest_s - 0.1, None);
+    assert_eq!(
+        planned_at_s(&robot),
+        None,
+        "planned before the central could"
+    );
+    cycles_until(&mut robot, latest_s + 0.1, None);
+    assert!(
+        planned_at_s(&robot).is_some_and(|t| (t - latest_s).abs() < 0.09),
+        "{:?}",
+        robot.controller.recovery()
+    );
+}
+
+#[test]
+fn the_centrals_frozen_copy_neither_stops_nor_restarts_the_recovery_timer() {
+    // Heard for a moment, the copy of its last list only pushes the timer back as a pose does.
+    let l = list(&[step(1, 0.0, 0.0), step(2, 0.2, 0.0)]);
+    let mut robot = test_h_robot();
+    robot.cycle(Some(&l));
+    let out = cycles_until(&mut robot, 0.4, None);
+    let LinkMode::Offline { since_s } = out.mode else {
+        panic!("{out:?}");
+    };
+    cycles_until(&mut robot, since_s + 5.5, None);
+    let heard_s = robot.now_s();
+    let out = robot.cycle(Some(&list(&l.steps[1..])));
+    assert_eq!(out.mode, LinkMode::Offline { since_s });
+    let latest_s = heard_s + RELINK_GRACE_S + 2.0 * robot.params.step_time_s + RECOVERY_MARGIN_S;
+    cycles_until(&mut robot, latest_s - 0.1, None);
+    assert_eq!(planned_at_s(&robot), None);
+    cycles_until(&mut robot, latest_s + 0.1, None);
+    assert!(planned_at_s(&robot).is_some_and(|t| (t - latest_s).abs() < 0.09));
+}

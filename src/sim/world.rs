@@ -430,7 +430,10 @@ impl World {
                     continue;
                 }
                 match packet {
-                    Downlink::Pose(pose) => robot.estimate = pose,
+                    Downlink::Pose(pose) => {
+                        robot.estimate = pose;
+                        robot.controller.receive_pose(now_s);
+                    }
                     Downlink::Commands(list) => robot.controller.receive(list, now_s),
                 }
             }
