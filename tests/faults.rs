@@ -415,3 +415,57 @@ fn a_blink_of_the_zone_does_not_pull_a_recovering_robot_back_into_it() {
         );
     }
 }
+
+/// Recovery Mode sends robot 2, silent at rest, to a station at once; the zone goes off before
+/// the robot's own timer runs out, so the robot follows the central's list there instead of
+/// planning the path itself. That prediction is closed when the central hears the robot: the
+/// path the robot plans by itself at its next silence is compared with the next prediction,
+/// not with the one it never needed to plan.
+#[test]
+fn a_prediction_closes_when_the_robot_is_heard_again() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mission_text = r#"
+        name = "recovered online, then by itself"
+        map = "../maps/shopfloor.xml"
+        [[robots]]
+        id = 1
+        start = 8
+        heading_deg = -90
+        rest = 4
+        [[robots]]
+        id = 2
+        start = 3
+        heading_deg = 0
+        rest = 7
+    "#;
+    // Robot 2's rest (node 23) goes dead for 0.8 s, the station it is sent to (node 16, its
+    // start) from 55 s on, as it drives there.
+    let faults_text = r#"
+        [[zones]]
+        name = "a blink on the rest"
+        kind = "sporadic"
+        nodes = [23]
+        windows = [[40.0, 40.8]]
+
+        [[zones]]
+        name = "the recovery station"
+        kind = "sporadic"
+        nodes = [16]
+        windows = [[55.0, 400.0]]
+    "#;
+    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
+    let map = read_map(&file.map_path).unwrap();
+    let mission = file.resolve(&map).unwrap();
+    let faults = parse_faults(faults_text, Path::new("inline-faults.toml"), &map).unwrap();
+    let config = WorldConfig {
+        faults: Some(faults),
+        ..WorldConfig::new(&mission, &map, 5)
+    };
+    let (s, _, _) = run(&mission, &map, config);
+    assert!(
+        s.recovery_activations >= 2 && s.robot_recoveries >= 1,
+        "{s:?}"
+    );
+    assert_eq!(s.recovery_mismatches, 0, "{s:?}");
+    assert!(s.finished && s.tasks_completed == 1.0, "{s:?}");
+}

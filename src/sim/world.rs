@@ -472,7 +472,8 @@ impl World {
 
     /// Thesis 5.1 as the thesis calls ideal: each path a silent robot plans for itself must be
     /// the path the central predicted for it. Predictions are queued from the central's events;
-    /// each new entry of a robot's own log is compared with its oldest open prediction.
+    /// each new entry of a robot's own log is compared with its oldest open prediction, and a
+    /// robot's open predictions close once the central hears it again.
     fn check_recoveries(&mut self, events: &[CentralEvent]) {
         for event in events {
             if let CentralEvent::RecoveryActivated { robot, steps, .. } = event {
@@ -504,6 +505,18 @@ impl World {
                 }
             }
         }
+        // A robot the central hears again no longer needs to plan the predicted path by
+        // itself: it follows the central's list (the predicted path, if it got it while the
+        // central still had it silent). Only a path it plans while the central hears it, or
+        // plans by itself later, is compared against the central's later predictions.
+        let central = &self.central;
+        self.predicted_recoveries.retain(|(id, _)| {
+            central
+                .robots()
+                .iter()
+                .find(|t| t.id == *id)
+                .is_some_and(|t| t.silent)
+        });
     }
 
     /// Runs to the end (every robot done, a deadlock, or the time limit).
