@@ -416,6 +416,72 @@ fn a_blink_of_the_zone_does_not_pull_a_recovering_robot_back_into_it() {
     }
 }
 
+/// Seeded fault-safety case 58: robot 4 is silent in a fault for longer than the deadlock rule's
+/// 12 steps while the others wait at rest. Its steps are seen only once it is heard again, but
+/// the central has it on its schedule (its last list, then its Recovery Mode path) all along:
+/// that is no deadlock.
+#[test]
+fn a_robot_silent_on_its_schedule_is_no_deadlock() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mission_text = r#"
+        name = "fault-safety case 58"
+        map = "../maps/shopfloor.xml"
+        [[robots]]
+        id = 1
+        start = 3
+        heading_deg = -90
+        rest = 7
+        [[robots]]
+        id = 2
+        start = 6
+        heading_deg = 90
+        rest = 4
+        [[robots]]
+        id = 3
+        start = 10
+        heading_deg = 180
+        rest = 6
+        [[robots]]
+        id = 4
+        start = 2
+        heading_deg = 90
+        workstations = [3, 3]
+        rest = 9
+    "#;
+    let faults_text = r#"
+        [[zones]]
+        name = "zone 0"
+        kind = "persistent"
+        nodes = [15]
+
+        [[zones]]
+        name = "zone 1"
+        kind = "persistent"
+        nodes = [5, 29]
+    "#;
+    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
+    let map = read_map(&file.map_path).unwrap();
+    let mission = file.resolve(&map).unwrap();
+    let faults = parse_faults(faults_text, Path::new("inline-faults.toml"), &map).unwrap();
+    let config = WorldConfig {
+        faults: Some(faults),
+        ..WorldConfig::new(&mission, &map, 58)
+    };
+    let (s, _, _) = run(&mission, &map, config);
+    assert!(s.recovery_activations >= 1, "{s:?}");
+    assert!(s.finished && s.tasks_completed == 1.0, "{s:?}");
+    assert_eq!(
+        (
+            s.collisions,
+            s.deadlocks,
+            s.silent_at_end,
+            s.recovery_mismatches
+        ),
+        (0, 0, 0, 0),
+        "{s:?}"
+    );
+}
+
 /// Recovery Mode sends robot 2, silent at rest, to a station at once; the zone goes off before
 /// the robot's own timer runs out, so the robot follows the central's list there instead of
 /// planning the path itself. That prediction is closed when the central hears the robot: the

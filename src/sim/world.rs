@@ -385,11 +385,18 @@ impl World {
 
         // Deadlock rule: no robot completes a plan step for `deadlock_after_s` while some mission
         // is unfinished. Replans restart every plan at k = 0, so step indices alone cannot tell
-        // progress; completed steps can.
-        if outcome
-            .events
-            .iter()
-            .any(|e| matches!(e, CentralEvent::StepDone { .. }))
+        // progress; completed steps can. A silent robot's steps are seen only once it is heard
+        // again, so while the central still has it on its schedule (its last list or its
+        // Recovery Mode path, one step per step time, thesis 3.4.3 and 5.1) it counts as moving.
+        let step_time_s = self.config.executor.step_time_s;
+        let silent_on_schedule = self.central.robots().iter().any(|t| {
+            t.silent && now_s < t.schedule_start_s + t.remaining_steps() as f64 * step_time_s
+        });
+        if silent_on_schedule
+            || outcome
+                .events
+                .iter()
+                .any(|e| matches!(e, CentralEvent::StepDone { .. }))
         {
             self.progress_s = now_s;
         } else if !self.central.all_done() && now_s - self.progress_s > self.config.deadlock_after_s
