@@ -14,7 +14,7 @@
 
 use super::params::VelocityParams;
 use super::recovery::{RobotRecovery, RECOVERY_MARGIN_S};
-use super::velocity::{MotionState, VelocityCommand, VelocityControl};
+use super::velocity::{MotionState, TargetErrors, VelocityCommand, VelocityControl};
 use crate::geometry::{Heading, Pose};
 
 /// One control cycle of the thesis's robots, in seconds (thesis 3.4.2, 3.4.3).
@@ -40,6 +40,11 @@ pub const STEP_TIME_S: f64 = 5.0;
 /// show where it saw the robot.
 pub const RELINK_GRACE_S: f64 = 0.51;
 
+/// The end of the mission (S0 T1) lets the robot finish driving to its last target only this
+/// close: the central's arrival tolerance (4 cm) plus camera jitter. Farther, the central's
+/// view and the robot's disagree, and the robot stops where it is.
+pub const FINISH_WITHIN_M: f64 = 0.05;
+
 /// One step of a command list (one `I..X..Y..D..` group of the thesis Fig. 3.10 packet), as a
 /// domain value; `proto::command` owns the wire form.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,7 +65,8 @@ impl TargetStep {
 }
 
 /// What the central sends one robot every cycle (thesis 3.4.2, Fig. 3.10): the step the robot is
-/// on first, then the rest of its plan. An empty list means the mission is over: hold still.
+/// on first, then the rest of its plan. An empty list means the mission is over: hold still
+/// (once the final approach of the last step is done, see [`RobotController::cycle`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CommandList {
     pub steps: Vec<TargetStep>,
@@ -258,7 +264,18 @@ impl RobotController {
         };
         let Some(step) = target else {
             // Nothing to do: drop the target so the state reads Stop and the speeds are zero.
-            self.velocity.clear();
+            // Except that the end of the mission (S0 T1) lets the robot finish its approach to
+            // the last step: the central takes a step for done within its arrival tolerance
+            // (4 cm), wider than the robot's own, and Fig. 3.9 leaves a target only for Stop or
+            // a new one. Stopped at once, the robot would rest up to 4 cm off its station, a
+            // hazard to a neighbour turning on the next node of a 16 cm link.
+            let finishing = self.list.as_ref().is_some_and(|l| l.at_destination)
+                && self.velocity.target().is_some_and(|target| {
+                    TargetErrors::between(pose, target).distance_m <= FINISH_WITHIN_M
+                });
+            if !finishing {
+                self.velocity.clear();
+            }
             let command = self.velocity.update(pose, velocity);
             return self.output(command, None);
         };

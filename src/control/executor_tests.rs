@@ -433,3 +433,39 @@ fn the_centrals_frozen_copy_neither_stops_nor_restarts_the_recovery_timer() {
     cycles_until(&mut robot, latest_s + 0.1, None);
     assert!(planned_at_s(&robot).is_some_and(|t| (t - latest_s).abs() < 0.09));
 }
+
+#[test]
+fn the_end_of_the_mission_finishes_the_final_approach() {
+    // The central takes the last step for done within 4 cm of its node and sends S0 T1; the
+    // robot finishes Decelerate and Final_Rot (Fig. 3.9 leaves them only for Stop or a new
+    // target) instead of resting where the packet found it.
+    let done = CommandList {
+        steps: Vec::new(),
+        at_destination: true,
+    };
+    let l = list(&[step(1, 0.2, 0.0)]);
+    let mut robot = Robot::at(Pose::new(0.0, 0.0, 0.0));
+    // 4 cm short: the central takes the step for done.
+    while robot.pose.x_m < 0.16 {
+        robot.cycle(Some(&l));
+    }
+    let mut out = robot.cycle(Some(&done));
+    assert!(
+        out.linear_mps > 0.0 && out.target_index.is_none(),
+        "{out:?}"
+    );
+    for _ in 0..100 {
+        out = robot.cycle(Some(&done));
+    }
+    assert!(
+        zero_speeds(&out) && out.state == MotionState::Stop,
+        "{out:?}"
+    );
+    assert!((0.2 - robot.pose.x_m).abs() <= VelocityParams::default().tol_findist_m);
+    // Farther from its target than the central's tolerance, S0 stops the robot at once.
+    let mut robot = Robot::at(Pose::new(0.0, 0.0, 0.0));
+    for _ in 0..5 {
+        robot.cycle(Some(&l));
+    }
+    assert!(zero_speeds(&robot.cycle(Some(&done))));
+}
