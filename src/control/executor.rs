@@ -6,14 +6,15 @@
 //! done it, and a wait step is simply a step at the pose already reached. When no list arrives for
 //! a few cycles in a row the executor goes Offline and runs the last list on its own, each step
 //! held to its time slot so the silent robot keeps the plan's timing, waits included. A fresh
-//! list brings it back Online.
+//! list brings it back Online; a list that only repeats the schedule from the step being driven
+//! or an earlier one, heard just as the link comes back, does not (see [`RELINK_GRACE_S`]).
 //!
 //! Pure: the caller passes the time `now_s` (seconds on any monotonic clock) and the pose
 //! estimate; nothing here reads a clock or does I/O.
 
 use super::params::VelocityParams;
 use super::recovery::{RobotRecovery, RECOVERY_MARGIN_S};
-use super::velocity::{MotionState, VelocityCommand, VelocityControl};
+use super::velocity::{MotionState, TargetErrors, VelocityCommand, VelocityControl};
 use crate::geometry::{Heading, Pose};
 
 /// One control cycle of the thesis's robots, in seconds (thesis 3.4.2, 3.4.3).
@@ -25,6 +26,24 @@ pub const OFFLINE_AFTER_CYCLES: u32 = 4;
 /// The time slot of one plan step in the offline timer, in seconds: the measured step times of
 /// thesis 3.4.4 (about 5.0 s per link, 4.3 s per quarter turn) rounded up to 5000 ms.
 pub const STEP_TIME_S: f64 = 5.0;
+
+/// How long after the link comes back a list that merely repeats the offline schedule, from the
+/// step being driven or an earlier one, is taken for the central's frozen copy of it: three
+/// camera frames (3 x 170 ms, thesis 3.3), the central's own silence threshold. The central
+/// advances a robot's list only on a fresh localisation, so while it has not localised the
+/// robot again it keeps sending the list as it was when it lost the robot (or the Recovery Mode
+/// path as it predicted it, thesis 5.1). Obeyed, that list would pull the robot back along its
+/// path to where it went silent and restart its offline timer and its Recovery Mode timer
+/// there, late against the central's, which run on (seeded fault-safety case 88: a zone that
+/// blinked off for 30 ms kept a recovering robot in the fault). Within three frames of being
+/// heard the central has localised the robot if the radio lets it, and from then on its lists
+/// show where it saw the robot.
+pub const RELINK_GRACE_S: f64 = 0.51;
+
+/// The end of the mission (S0 T1) lets the robot finish driving to its last target only this
+/// close: the central's arrival tolerance (4 cm) plus camera jitter. Farther, the central's
+/// view and the robot's disagree, and the robot stops where it is.
+pub const FINISH_WITHIN_M: f64 = 0.05;
 
 /// One step of a command list (one `I..X..Y..D..` group of the thesis Fig. 3.10 packet), as a
 /// domain value; `proto::command` owns the wire form.
@@ -46,7 +65,8 @@ impl TargetStep {
 }
 
 /// What the central sends one robot every cycle (thesis 3.4.2, Fig. 3.10): the step the robot is
-/// on first, then the rest of its plan. An empty list means the mission is over: hold still.
+/// on first, then the rest of its plan. An empty list means the mission is over: hold still
+/// (once the final approach of the last step is done, see [`RobotController::cycle`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CommandList {
     pub steps: Vec<TargetStep>,
@@ -125,6 +145,11 @@ pub struct RobotController {
     recovery: Option<Box<RobotRecovery>>,
     /// Offline: when the robot plans its shift of rest station if still silent.
     recovery_due_s: Option<f64>,
+    /// Offline: when the robot first heard a packet again after its last silence.
+    relinked_s: Option<f64>,
+    /// That first packet is yet to push back the Recovery Mode timer (done in `cycle`, which
+    /// has the step time).
+    relink_pending: bool,
 }
 
 impl RobotController {
@@ -164,16 +189,56 @@ impl RobotController {
         self.missed_cycles
     }
 
-    /// A fresh list from the central. It is always Online: a list that reaches the robot was
-    /// planned from where the central sees the robot now, so any offline schedule is dropped.
+    /// A list from the central. A fresh one is always Online: it was planned from where the
+    /// central sees the robot now, so any offline schedule is dropped. Offline, a stale copy of
+    /// the schedule (see [`RELINK_GRACE_S`]) only counts as heard: the schedule, its slots and
+    /// the Recovery Mode timer stand, as the central's own timer does.
     pub fn receive(&mut self, list: CommandList, now_s: f64) {
-        self.list = Some(list);
         self.heard_at_s = Some(now_s);
         self.heard_since_cycle = true;
         self.missed_cycles = 0;
+        if matches!(self.mode, LinkMode::Offline { .. }) {
+            let relinked_s = self.relink(now_s);
+            if now_s - relinked_s < RELINK_GRACE_S && self.is_stale_copy(&list) {
+                return;
+            }
+        }
+        self.list = Some(list);
         self.mode = LinkMode::Online;
         self.offline_step = 0;
         self.recovery_due_s = None;
+        self.relinked_s = None;
+        self.relink_pending = false;
+    }
+
+    /// The camera's pose, relayed to the robot by radio (thesis 3.3), arrived: it carries no
+    /// command, but the central may have localised the robot from the same frame (see
+    /// [`RobotController::cycle`] for what that does to the Recovery Mode timer).
+    pub fn receive_pose(&mut self, now_s: f64) {
+        if matches!(self.mode, LinkMode::Offline { .. }) {
+            self.relink(now_s);
+        }
+    }
+
+    /// Offline: the first packet since the last silence opens the grace period of a stale copy
+    /// and pushes back the Recovery Mode timer. Returns when the link came back.
+    fn relink(&mut self, now_s: f64) -> f64 {
+        *self.relinked_s.get_or_insert_with(|| {
+            self.relink_pending = true;
+            now_s
+        })
+    }
+
+    /// Offline: `list` is the tail of the schedule being run, from the step the robot drives to
+    /// or an earlier one. The central's list after a loss is such a tail (it has dropped at most
+    /// the steps it saw done before it noticed the loss), and so is its Recovery Mode path
+    /// against the robot's own, which also has the start step.
+    fn is_stale_copy(&self, list: &CommandList) -> bool {
+        let steps = self.steps();
+        let Some(start) = steps.len().checked_sub(list.steps.len()) else {
+            return false;
+        };
+        !list.steps.is_empty() && start <= self.offline_step && steps[start..] == list.steps[..]
     }
 
     /// One control cycle at the best pose estimate `pose`, at time `now_s`.
@@ -184,6 +249,10 @@ impl RobotController {
         velocity: &VelocityParams,
         params: &ExecutorParams,
     ) -> ControlOutput {
+        // Before the link watch, which forgets a relink it does not count (a pose is no list).
+        if std::mem::take(&mut self.relink_pending) {
+            self.extend_recovery(params);
+        }
         self.watch_link(now_s, params);
         // Armed only while Offline; may hand the robot its own recovery list (thesis 5.1).
         self.recover_if_due(pose, now_s, params);
@@ -195,7 +264,18 @@ impl RobotController {
         };
         let Some(step) = target else {
             // Nothing to do: drop the target so the state reads Stop and the speeds are zero.
-            self.velocity.clear();
+            // Except that the end of the mission (S0 T1) lets the robot finish its approach to
+            // the last step: the central takes a step for done within its arrival tolerance
+            // (4 cm), wider than the robot's own, and Fig. 3.9 leaves a target only for Stop or
+            // a new one. Stopped at once, the robot would rest up to 4 cm off its station, a
+            // hazard to a neighbour turning on the next node of a 16 cm link.
+            let finishing = self.list.as_ref().is_some_and(|l| l.at_destination)
+                && self.velocity.target().is_some_and(|target| {
+                    TargetErrors::between(pose, target).distance_m <= FINISH_WITHIN_M
+                });
+            if !finishing {
+                self.velocity.clear();
+            }
             let command = self.velocity.update(pose, velocity);
             return self.output(command, None);
         };
@@ -217,8 +297,12 @@ impl RobotController {
             return;
         }
         self.missed_cycles = self.missed_cycles.saturating_add(1);
-        if self.mode == LinkMode::Online && self.missed_cycles >= params.offline_after_cycles.max(1)
-        {
+        let silent = self.missed_cycles >= params.offline_after_cycles.max(1);
+        if silent {
+            // The next list heard opens a new grace period.
+            self.relinked_s = None;
+        }
+        if self.mode == LinkMode::Online && silent {
             self.mode = LinkMode::Offline { since_s: now_s };
             // The head of the last list, which the robot was already driving to, is step 0 of
             // the offline schedule.
@@ -233,6 +317,42 @@ impl RobotController {
             let slots = self.steps().len() as f64 * params.step_time_s;
             self.recovery_due_s = Some(now_s + slots + RECOVERY_MARGIN_S);
         }
+    }
+
+    /// Offline, heard again at `relinked_s`: the central may have localised the robot then, and
+    /// a central that hears a silent robot clears its Recovery Mode timer and, if it loses the
+    /// robot again (three frames later), starts a new one of the robot's remaining steps (thesis
+    /// 5.1). The robot cannot tell whether it was heard, so its own timer runs out no earlier
+    /// than that new one could: the slots of the steps the central can still count, from the
+    /// end of the grace period, plus the margin. Otherwise a robot the central found and lost
+    /// again would plan its path before the central has predicted and locked it (seeded
+    /// fault-safety case 43).
+    fn extend_recovery(&mut self, params: &ExecutorParams) {
+        let (Some(due_s), Some(relinked_s)) = (self.recovery_due_s, self.relinked_s) else {
+            return;
+        };
+        let slots = self.steps_the_central_may_count() as f64 * params.step_time_s;
+        let latest_s = relinked_s + RELINK_GRACE_S + slots + RECOVERY_MARGIN_S;
+        self.recovery_due_s = Some(due_s.max(latest_s));
+    }
+
+    /// Offline: the steps left counted from the first one on the node the robot is leaving (or
+    /// turning on). A central that localises the robot drops the steps before the first one on
+    /// the node it sees the robot on, and the robot belongs to the node it leaves until past the
+    /// middle of the link.
+    fn steps_the_central_may_count(&self) -> usize {
+        let steps = self.steps();
+        let Some(previous) = self.offline_step.checked_sub(1) else {
+            return steps.len();
+        };
+        let on =
+            |i: usize| (steps[i].x_m, steps[i].y_m) == (steps[previous].x_m, steps[previous].y_m);
+        let first = (0..=previous)
+            .rev()
+            .take_while(|&i| on(i))
+            .last()
+            .unwrap_or(previous);
+        steps.len() - first
     }
 
     /// Still silent when the timer runs out: plan the shift of rest station and run it offline.

@@ -291,3 +291,181 @@ fn the_step_pose_turns_d_into_radians() {
     assert_eq!((p.x_m, p.y_m), (0.2, 0.5));
     assert!((p.theta_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
 }
+
+/// Cycles (each hearing `received`, if any) until the time of the next cycle is `t_s` or
+/// later; the output of the last one.
+fn cycles_until(robot: &mut Robot, t_s: f64, received: Option<&CommandList>) -> ControlOutput {
+    let mut out = robot.cycle(received);
+    while robot.now_s() < t_s {
+        out = robot.cycle(received);
+    }
+    out
+}
+
+#[test]
+fn the_centrals_frozen_copy_does_not_pull_an_offline_robot_back() {
+    // Seeded fault-safety case 88: a robot silent in a fault ran its schedule three steps on
+    // when the zone blinked off for 30 ms and one list got through: the central's list as it was
+    // when it lost the robot (the central advances a list only on a localisation). Obeyed, it
+    // sent the robot back to where it went silent, restarted its offline timer there, and kept
+    // it in the fault while the central predicted it at its recovery station.
+    let l = list(&[step(1, 0.1, 0.0), step(2, 0.3, 0.0), step(3, 0.5, 0.0)]);
+    let (mut robot, since_s) = Robot::silent_after(&l, ExecutorParams::default());
+    let out = cycles_until(&mut robot, since_s + 12.0, None);
+    assert_eq!(out.target_index, Some(3));
+    // The copy, less the first step the central saw done before it noticed the loss.
+    let copy = list(&l.steps[1..]);
+    let out = robot.cycle(Some(&copy));
+    assert_eq!(out.mode, LinkMode::Offline { since_s });
+    assert_eq!(out.target_index, Some(3), "pulled back: {out:?}");
+    assert_eq!(
+        robot.controller.missed_cycles(),
+        0,
+        "it still counts as heard"
+    );
+    // Silent again: the same schedule, to its end.
+    let out = cycles_until(&mut robot, since_s + 20.0, None);
+    assert_eq!(
+        (out.target_index, out.mode),
+        (Some(3), LinkMode::Offline { since_s })
+    );
+    let tol = VelocityParams::default().tol_findist_m;
+    assert!((robot.pose.x_m - 0.5).abs() <= tol, "{:?}", robot.pose);
+}
+
+#[test]
+fn the_same_list_heard_for_long_is_the_centrals_view_again() {
+    // Past the grace period the central has localised the robot if the radio lets it, so the
+    // list says where it saw the robot (a replan that failed keeps the old plan, caught up to
+    // the node the robot was seen on): the robot follows it Online.
+    let l = list(&[step(1, 0.1, 0.0), step(2, 0.3, 0.0), step(3, 0.5, 0.0)]);
+    let (mut robot, since_s) = Robot::silent_after(&l, ExecutorParams::default());
+    cycles_until(&mut robot, since_s + 12.0, None);
+    let copy = list(&l.steps[1..]);
+    let first_s = robot.now_s();
+    let out = cycles_until(&mut robot, first_s + RELINK_GRACE_S - 0.01, Some(&copy));
+    assert_eq!(out.mode, LinkMode::Offline { since_s });
+    let out = cycles_until(&mut robot, first_s + RELINK_GRACE_S + 0.01, Some(&copy));
+    assert_eq!((out.mode, out.target_index), (LinkMode::Online, Some(2)));
+}
+
+/// A robot of thesis Test H (mission `test-h.toml`) that plans its own Recovery Mode path.
+fn test_h_robot() -> Robot {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-h.toml");
+    let (mission, map) = crate::mission::load_mission(&path, None).expect("test-h loads");
+    let rules = crate::supervise::recovery::RecoveryRules::for_robot(
+        &mission,
+        &map,
+        crate::mission::RobotId(3),
+    );
+    let mut robot = Robot::at(Pose::new(0.0, 0.0, 0.0));
+    robot.controller = RobotController::with_recovery(RobotRecovery::new(map, rules));
+    robot
+}
+
+/// When the robot planned its own path, if it did.
+fn planned_at_s(robot: &Robot) -> Option<f64> {
+    robot.controller.recovery()?.log.first().map(|r| r.t_s)
+}
+
+#[test]
+fn a_recovery_timer_runs_out_no_earlier_than_the_centrals_could() {
+    // Seeded fault-safety case 43: silent since 164.6 s with three steps, the robot was due to
+    // plan its path at 180.6 s. At 177.1 s the central localised it for one frame (found), lost
+    // it again and started a new timer of its remaining steps, due at 182.7 s; the robot, which
+    // heard nothing but that frame's pose, planned its path 2 s before the central locked it.
+    let l = list(&[step(1, 0.0, 0.0), step(2, 0.0, 0.0), step(3, 0.2, 0.0)]);
+    let mut robot = test_h_robot();
+    robot.cycle(Some(&l));
+    let out = cycles_until(&mut robot, 0.4, None);
+    let LinkMode::Offline { since_s } = out.mode else {
+        panic!("{out:?}");
+    };
+    let step_s = robot.params.step_time_s;
+    // On its own the timer runs out after the list's three slots and the margin.
+    let mut alone = test_h_robot();
+    alone.cycle(Some(&l));
+    cycles_until(
+        &mut alone,
+        since_s + 3.0 * step_s + RECOVERY_MARGIN_S + 0.1,
+        None,
+    );
+    let due_s = since_s + 3.0 * step_s + RECOVERY_MARGIN_S;
+    assert!(planned_at_s(&alone).is_some_and(|t| (t - due_s).abs() < 0.09));
+    // Driving step 3, off the node of steps 1 and 2 but maybe not yet past the middle of the
+    // link, when the camera's pose gets through: the central, if it saw the robot on that
+    // node, still counts all three steps.
+    cycles_until(&mut robot, since_s + 11.0, None);
+    let heard_s = robot.now_s();
+    robot.controller.receive_pose(heard_s);
+    let latest_s = heard_s + RELINK_GRACE_S + 3.0 * step_s + RECOVERY_MARGIN_S;
+    cycles_until(&mut robot, latest_s - 0.1, None);
+    assert_eq!(
+        planned_at_s(&robot),
+        None,
+        "planned before the central could"
+    );
+    cycles_until(&mut robot, latest_s + 0.1, None);
+    assert!(
+        planned_at_s(&robot).is_some_and(|t| (t - latest_s).abs() < 0.09),
+        "{:?}",
+        robot.controller.recovery()
+    );
+}
+
+#[test]
+fn the_centrals_frozen_copy_neither_stops_nor_restarts_the_recovery_timer() {
+    // Heard for a moment, the copy of its last list only pushes the timer back as a pose does.
+    let l = list(&[step(1, 0.0, 0.0), step(2, 0.2, 0.0)]);
+    let mut robot = test_h_robot();
+    robot.cycle(Some(&l));
+    let out = cycles_until(&mut robot, 0.4, None);
+    let LinkMode::Offline { since_s } = out.mode else {
+        panic!("{out:?}");
+    };
+    cycles_until(&mut robot, since_s + 5.5, None);
+    let heard_s = robot.now_s();
+    let out = robot.cycle(Some(&list(&l.steps[1..])));
+    assert_eq!(out.mode, LinkMode::Offline { since_s });
+    let latest_s = heard_s + RELINK_GRACE_S + 2.0 * robot.params.step_time_s + RECOVERY_MARGIN_S;
+    cycles_until(&mut robot, latest_s - 0.1, None);
+    assert_eq!(planned_at_s(&robot), None);
+    cycles_until(&mut robot, latest_s + 0.1, None);
+    assert!(planned_at_s(&robot).is_some_and(|t| (t - latest_s).abs() < 0.09));
+}
+
+#[test]
+fn the_end_of_the_mission_finishes_the_final_approach() {
+    // The central takes the last step for done within 4 cm of its node and sends S0 T1; the
+    // robot finishes Decelerate and Final_Rot (Fig. 3.9 leaves them only for Stop or a new
+    // target) instead of resting where the packet found it.
+    let done = CommandList {
+        steps: Vec::new(),
+        at_destination: true,
+    };
+    let l = list(&[step(1, 0.2, 0.0)]);
+    let mut robot = Robot::at(Pose::new(0.0, 0.0, 0.0));
+    // 4 cm short: the central takes the step for done.
+    while robot.pose.x_m < 0.16 {
+        robot.cycle(Some(&l));
+    }
+    let mut out = robot.cycle(Some(&done));
+    assert!(
+        out.linear_mps > 0.0 && out.target_index.is_none(),
+        "{out:?}"
+    );
+    for _ in 0..100 {
+        out = robot.cycle(Some(&done));
+    }
+    assert!(
+        zero_speeds(&out) && out.state == MotionState::Stop,
+        "{out:?}"
+    );
+    assert!((0.2 - robot.pose.x_m).abs() <= VelocityParams::default().tol_findist_m);
+    // Farther from its target than the central's tolerance, S0 stops the robot at once.
+    let mut robot = Robot::at(Pose::new(0.0, 0.0, 0.0));
+    for _ in 0..5 {
+        robot.cycle(Some(&l));
+    }
+    assert!(zero_speeds(&robot.cycle(Some(&done))));
+}

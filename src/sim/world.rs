@@ -394,13 +394,20 @@ impl World {
         // Deadlock rule: no robot completes a plan step for `deadlock_after_s` while some mission
         // is unfinished. Replans restart every plan at k = 0, so step indices alone cannot tell
         // progress; completed steps can. The central sees no step of a silent robot, so a body
-        // that moved (2 cm, or turned 10 degrees) since the last progress counts too.
+        // that moved (2 cm, or turned 10 degrees) since the last progress counts too, and so
+        // does a silent robot the central still has on its schedule (its last list or its
+        // Recovery Mode path, one step per step time, thesis 3.4.3 and 5.1).
         let moved = self.robots.iter().zip(&self.progress_poses).any(|(r, p)| {
             let pose = r.body.pose;
             pose.position().distance_m(p.position()) >= DEADLOCK_MOVE_M
                 || wrap_angle_rad(pose.theta_rad - p.theta_rad).abs() >= DEADLOCK_TURN_RAD
         });
+        let step_time_s = self.config.executor.step_time_s;
+        let silent_on_schedule = self.central.robots().iter().any(|t| {
+            t.silent && now_s < t.schedule_start_s + t.remaining_steps() as f64 * step_time_s
+        });
         if moved
+            || silent_on_schedule
             || outcome
                 .events
                 .iter()
@@ -448,7 +455,10 @@ impl World {
                     continue;
                 }
                 match packet {
-                    Downlink::Pose(pose) => robot.estimate = pose,
+                    Downlink::Pose(pose) => {
+                        robot.estimate = pose;
+                        robot.controller.receive_pose(now_s);
+                    }
                     Downlink::Commands(list) => robot.controller.receive(list, now_s),
                 }
             }
@@ -487,7 +497,8 @@ impl World {
 
     /// Thesis 5.1 as the thesis calls ideal: each path a silent robot plans for itself must be
     /// the path the central predicted for it. Predictions are queued from the central's events;
-    /// each new entry of a robot's own log is compared with its oldest open prediction.
+    /// each new entry of a robot's own log is compared with its oldest open prediction, and a
+    /// robot's open predictions close once the central hears it again.
     fn check_recoveries(&mut self, events: &[CentralEvent]) {
         for event in events {
             if let CentralEvent::RecoveryActivated { robot, steps, .. } = event {
@@ -519,6 +530,18 @@ impl World {
                 }
             }
         }
+        // A robot the central hears again no longer needs to plan the predicted path by
+        // itself: it follows the central's list (the predicted path, if it got it while the
+        // central still had it silent). Only a path it plans while the central hears it, or
+        // plans by itself later, is compared against the central's later predictions.
+        let central = &self.central;
+        self.predicted_recoveries.retain(|(id, _)| {
+            central
+                .robots()
+                .iter()
+                .find(|t| t.id == *id)
+                .is_some_and(|t| t.silent)
+        });
     }
 
     /// Runs to the end (every robot done, a deadlock, or the time limit).
