@@ -34,6 +34,15 @@ fn run(mission: &Mission, map: &Map, config: WorldConfig) -> (RunSummary, usize,
     (world.summary(), heard, zone_log)
 }
 
+/// A mission given as text, as if it were a file in `missions/` (its map path is relative to
+/// that folder).
+fn inline_mission(root: &Path, text: &str) -> (Mission, Map) {
+    let file = parse_mission(text, &root.join("missions/inline.toml")).unwrap();
+    let map = read_map(&file.map_path).unwrap();
+    let mission = file.resolve(&map).unwrap();
+    (mission, map)
+}
+
 /// Runs `mission` with `faults` on `seed` to the end: the world as it ended, and its summary.
 fn run_with(mission: &Mission, map: &Map, faults: &FaultSet, seed: u64) -> (World, RunSummary) {
     let config = WorldConfig {
@@ -328,9 +337,7 @@ fn a_robot_silent_from_the_start_recovers_again_from_where_its_path_ended() {
         kind = "persistent"
         nodes = [18, 12, 11]
     "#;
-    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
-    let map = read_map(&file.map_path).unwrap();
-    let mission = file.resolve(&map).unwrap();
+    let (mission, map) = inline_mission(root, mission_text);
     let faults = parse_faults(faults_text, Path::new("inline-faults.toml"), &map).unwrap();
     for seed in 1..=3 {
         let config = WorldConfig {
@@ -388,9 +395,7 @@ fn a_blink_of_the_zone_does_not_pull_a_recovering_robot_back_into_it() {
         heading_deg = 0
         rest = 7
     "#;
-    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
-    let map = read_map(&file.map_path).unwrap();
-    let mission = file.resolve(&map).unwrap();
+    let (mission, map) = inline_mission(root, mission_text);
     // On at 40 s, with robot 2 long at rest; the blink comes as it drives from 23 to 22, between
     // two camera frames (every 170 ms), so only a list gets through: the central does not
     // localise the robot.
@@ -468,9 +473,7 @@ fn a_robot_silent_on_its_schedule_is_no_deadlock() {
         kind = "persistent"
         nodes = [5, 29]
     "#;
-    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
-    let map = read_map(&file.map_path).unwrap();
-    let mission = file.resolve(&map).unwrap();
+    let (mission, map) = inline_mission(root, mission_text);
     let faults = parse_faults(faults_text, Path::new("inline-faults.toml"), &map).unwrap();
     let config = WorldConfig {
         faults: Some(faults),
@@ -528,9 +531,7 @@ fn a_prediction_closes_when_the_robot_is_heard_again() {
         nodes = [16]
         windows = [[55.0, 400.0]]
     "#;
-    let file = parse_mission(mission_text, &root.join("missions/inline.toml")).unwrap();
-    let map = read_map(&file.map_path).unwrap();
-    let mission = file.resolve(&map).unwrap();
+    let (mission, map) = inline_mission(root, mission_text);
     let faults = parse_faults(faults_text, Path::new("inline-faults.toml"), &map).unwrap();
     let config = WorldConfig {
         faults: Some(faults),
