@@ -84,6 +84,9 @@ struct Tally {
     failed: u32,
     /// Runs where a robot stayed silent because the mission left no station to recover to.
     stranded: u32,
+    /// Runs where a safety scanner cut a robot's drives, and how many times in all.
+    runs_safety_stopped: u32,
+    safety_stops: u32,
 }
 
 impl Tally {
@@ -100,6 +103,8 @@ impl Tally {
         self.recoveries += s.recovery_activations;
         self.robot_recoveries += s.robot_recoveries;
         self.stranded += u32::from(stranded(o));
+        self.runs_safety_stopped += u32::from(s.safety_stops > 0);
+        self.safety_stops += s.safety_stops;
     }
 
     /// Whether at least `share` of the runs that ran counted `runs`.
@@ -116,7 +121,8 @@ impl fmt::Display for Tally {
             "{} ran, {} skipped (no plan), {} failed; runs with fault crossings {} \
              (persistent {}, sporadic {}; {:.2} crossings a run), with losses {} ({:.2} a run), \
              with Recovery Mode {} ({:.2} activations a run), with a robot's own recovery path {} \
-             ({:.2} a run); {} stranded (no station to recover to)",
+             ({:.2} a run); {} stranded (no station to recover to); safety stops in {} runs \
+             ({} in all)",
             self.ran,
             self.skipped,
             self.failed,
@@ -131,6 +137,8 @@ impl fmt::Display for Tally {
             self.runs_robot_recovering,
             per_run(self.robot_recoveries),
             self.stranded,
+            self.runs_safety_stopped,
+            self.safety_stops,
         )
     }
 }
@@ -524,7 +532,7 @@ fn run_cases(map_name: &'static str, cases: u64, max_robots: usize) -> Outcome {
 
 /// Shop-floor runs that still break an invariant, the open part of the fault-safety work: to be
 /// brought to 0, never raised.
-const KNOWN_FAILING_RUNS: usize = 4;
+const KNOWN_FAILING_RUNS: usize = 1;
 
 #[test]
 fn random_faults_on_the_shop_floor_keep_the_fleet_safe() {

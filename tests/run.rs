@@ -51,7 +51,7 @@ fn agv_run_recorded(args: &[&str]) -> (Value, Vec<Value>) {
     (report, events)
 }
 
-const KEYS: [&str; 12] = [
+const KEYS: [&str; 13] = [
     "collisions",
     "deadlocks",
     "exec_time_s",
@@ -62,6 +62,7 @@ const KEYS: [&str; 12] = [
     "recovered_robots",
     "recovery_activations",
     "replan_us_max",
+    "safety_stops",
     "seed",
     "tasks_completed",
 ];
@@ -179,6 +180,9 @@ fn the_planning_supervision_prevents_the_collisions_of_plain_tea_star() {
             "0",
             "--supervisor",
             supervisor,
+            // The plans and the supervisor alone, as on the thesis's robots.
+            "--scanner",
+            "off",
             "--format",
             "json",
         ]);

@@ -65,6 +65,10 @@ enum Command {
         /// it the run goes as fast as the CPU allows.
         #[arg(long, value_parser = parse_speed)]
         speed: Option<f64>,
+        /// Each robot's safety scanner: on (default) or off, as on the thesis's robots (to see
+        /// what the plans and the supervisors do alone).
+        #[arg(long, value_enum, default_value_t = Switch::On)]
+        scanner: Switch,
     },
     /// Work with map files.
     Map {
@@ -91,6 +95,13 @@ enum MapCommand {
         /// The map to check.
         input: PathBuf,
     },
+}
+
+/// On or off.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Switch {
+    On,
+    Off,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -151,6 +162,7 @@ pub fn run() -> ExitCode {
             record,
             robustness,
             speed,
+            scanner,
         } => run::run(run::RunArgs {
             mission: &mission,
             map: map.as_deref(),
@@ -162,6 +174,7 @@ pub fn run() -> ExitCode {
             record: record.as_deref(),
             one_step_robust: robustness == 1,
             speed,
+            scanner: scanner == Switch::On,
         }),
         Command::Map {
             command:

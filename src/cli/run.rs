@@ -7,6 +7,7 @@ use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::mission::{load_mission, SupervisorMode};
+use crate::sim::scanner::ScannerParams;
 use crate::sim::{load_faults, World, WorldConfig};
 use crate::supervise::communication::{CommEvent, NodeState};
 use crate::supervise::planning::Trigger;
@@ -30,6 +31,8 @@ struct Figures {
     fault_crossings: f64,
     recovery_activations: f64,
     recovered_robots: f64,
+    /// Times a robot's safety scanner cut its drives.
+    safety_stops: f64,
     replan_us_max: f64,
 }
 
@@ -80,6 +83,8 @@ pub struct RunArgs<'a> {
     pub one_step_robust: bool,
     /// Simulated seconds per wall second, or `None` to run as fast as the CPU allows.
     pub speed: Option<f64>,
+    /// Whether the robots carry their safety scanner.
+    pub scanner: bool,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
@@ -105,6 +110,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         let config = WorldConfig {
             one_step_robust: args.one_step_robust,
             faults: faults.clone(),
+            scanner: args.scanner.then(ScannerParams::default),
             ..WorldConfig::new(&mission, &map, seed)
         };
         let mut world = World::new(map.clone(), &mission, config)
@@ -236,6 +242,7 @@ pub fn run(args: RunArgs) -> Result<()> {
                 fault_crossings: f64::from(s.fault_crossings),
                 recovery_activations: f64::from(s.recovery_activations),
                 recovered_robots: f64::from(s.recovered_robots),
+                safety_stops: f64::from(s.safety_stops),
                 replan_us_max: replan_us_max as f64,
             },
         });
@@ -278,6 +285,7 @@ fn summarise(runs: &[RunReport]) -> Summary {
             fault_crossings: mean(|f| f.fault_crossings),
             recovery_activations: mean(|f| f.recovery_activations),
             recovered_robots: mean(|f| f.recovered_robots),
+            safety_stops: mean(|f| f.safety_stops),
             // The worst replan of all runs, not a mean.
             replan_us_max: runs
                 .iter()

@@ -10,6 +10,7 @@ pub mod faults;
 pub mod footprint;
 pub mod kinematics;
 pub mod noise;
+pub mod scanner;
 pub mod world;
 
 pub use clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_MS, TICK_S};

@@ -24,6 +24,7 @@ use super::faults::{FaultInjector, FaultSet, PacketShim};
 use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
+use super::scanner::{field_blocked, ScannerParams};
 use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::control::recovery::RobotRecovery;
 use crate::control::wheels::wheel_speeds;
@@ -54,6 +55,8 @@ pub struct WorldConfig {
     pub one_step_robust: bool,
     /// Injected communication faults; `None` (the default) is a perfect radio.
     pub faults: Option<FaultSet>,
+    /// Each robot's safety scanner (`sim::scanner`), or none, as on the thesis's robots.
+    pub scanner: Option<ScannerParams>,
 }
 
 impl WorldConfig {
@@ -76,6 +79,7 @@ impl WorldConfig {
             max_time_s: 3600.0,
             one_step_robust: true,
             faults: None,
+            scanner: Some(ScannerParams::default()),
         }
     }
 }
@@ -88,6 +92,8 @@ struct SimRobot {
     /// The robot control's pose estimate: the last camera pose plus odometry since.
     estimate: Pose,
     wheels: WheelCommand,
+    /// Whether the safety scanner held the drives on the last tick.
+    held: bool,
 }
 
 /// What travels on a robot's downlink.
@@ -174,6 +180,8 @@ pub struct RunSummary {
     pub silent_at_end: u32,
     /// Recovery paths the robots planned by themselves (thesis 5.1).
     pub robot_recoveries: u32,
+    /// Times a robot's safety scanner cut its drives (`WorldConfig::scanner`).
+    pub safety_stops: u32,
 }
 
 pub struct World {
@@ -197,6 +205,7 @@ pub struct World {
     /// Per robot, how many entries of its own recovery log were compared.
     recoveries_checked: Vec<usize>,
     recovery_mismatches: u32,
+    safety_stops: u32,
 }
 
 impl World {
@@ -220,6 +229,7 @@ impl World {
                     )),
                     estimate: pose,
                     wheels: WheelCommand::STOP,
+                    held: false,
                 }
             })
             .collect::<Vec<_>>();
@@ -259,6 +269,7 @@ impl World {
             predicted_recoveries: Vec::new(),
             recoveries_checked: vec![0; mission.robots.len()],
             recovery_mismatches: 0,
+            safety_stops: 0,
             faults,
             fault_crossings: 0,
         })
@@ -367,15 +378,43 @@ impl World {
             outcome.events = self.central.drain_events();
             self.check_recoveries(&outcome.events);
         }
-        for robot in &mut self.robots {
-            let disturbance = robot.noise.wheel_disturbance(now_s);
-            robot
-                .body
-                .step(robot.wheels, TICK_S, &self.config.body, &disturbance);
-            // Odometry counts commanded wheel travel, not the slip (the steppers do not know).
+        let body_params = self.config.body;
+        let bodies: Vec<_> = self
+            .robots
+            .iter()
+            .map(|r| footprint(r.body.pose, body_params.length_m, body_params.width_m))
+            .collect();
+        for (i, robot) in self.robots.iter_mut().enumerate() {
             let v = (robot.wheels.left_mps + robot.wheels.right_mps) / 2.0;
-            let w =
-                (robot.wheels.right_mps - robot.wheels.left_mps) / self.config.body.wheel_base_m;
+            let w = (robot.wheels.right_mps - robot.wheels.left_mps) / body_params.wheel_base_m;
+            // The scanner acts below the control module, every tick, on the true bodies.
+            let held = self.config.scanner.as_ref().is_some_and(|scanner| {
+                let others: Vec<_> = (0..bodies.len())
+                    .filter(|&j| j != i)
+                    .map(|j| bodies[j])
+                    .collect();
+                field_blocked(
+                    robot.body.pose,
+                    v,
+                    w,
+                    body_params.length_m,
+                    body_params.width_m,
+                    &others,
+                    scanner,
+                )
+            });
+            if held && !robot.held {
+                self.safety_stops += 1;
+            }
+            robot.held = held;
+            let (wheels, v, w) = if held {
+                (WheelCommand::STOP, 0.0, 0.0)
+            } else {
+                (robot.wheels, v, w)
+            };
+            let disturbance = robot.noise.wheel_disturbance(now_s);
+            robot.body.step(wheels, TICK_S, &body_params, &disturbance);
+            // Odometry counts commanded wheel travel, not the slip (the steppers do not know).
             robot.estimate = integrate_arc(robot.estimate, v * TICK_S, w * TICK_S);
         }
         let shapes: Vec<_> = self
@@ -572,6 +611,7 @@ impl World {
             recovery_mismatches: self.recovery_mismatches,
             silent_at_end: self.central.robots().iter().filter(|r| r.silent).count() as u32,
             robot_recoveries: self.recoveries_checked.iter().sum::<usize>() as u32,
+            safety_stops: self.safety_stops,
             fault_crossings: self.fault_crossings,
         }
     }
