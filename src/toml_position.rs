@@ -3,6 +3,26 @@
 
 use std::collections::BTreeMap;
 
+/// Where a TOML syntax or type error is: its line, its dotted field (`"toml"` when the TOML
+/// layer gives no position) and the TOML layer's message.
+pub struct TomlErrorAt {
+    pub line: Option<u32>,
+    pub field: String,
+    pub message: String,
+}
+
+/// Locates `error`, raised while reading `text`.
+pub fn locate(text: &str, error: &toml::de::Error) -> TomlErrorAt {
+    let start = error.span().map(|s| s.start);
+    TomlErrorAt {
+        line: start.map(|o| line_at(text, o)),
+        field: start
+            .map(|o| field_at(text, o))
+            .unwrap_or_else(|| "toml".into()),
+        message: error.message().to_owned(),
+    }
+}
+
 /// The 1-based line of a byte offset.
 pub fn line_at(text: &str, offset: usize) -> u32 {
     let end = offset.min(text.len());

@@ -8,7 +8,7 @@ use super::{
 };
 use crate::geometry::Heading;
 use crate::map::{read_map, Map, MapError, MapErrorKind, NodeId, NodeIdx, StationId};
-use crate::toml_position::{field_at, line_at};
+use crate::toml_position::{line_at, locate};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -142,14 +142,12 @@ pub struct MissionFile {
 /// Parses mission TOML; `path` labels errors and anchors relative paths.
 pub fn parse_mission(text: &str, path: &Path) -> Result<MissionFile, MissionError> {
     let raw: RawMission = toml::from_str(text).map_err(|e| {
-        let start = e.span().map(|s| s.start);
+        let at = locate(text, &e);
         MissionError {
             path: path.to_owned(),
-            line: start.map(|o| line_at(text, o)),
-            field: start
-                .map(|o| field_at(text, o))
-                .unwrap_or_else(|| "toml".into()),
-            message: e.message().to_owned(),
+            line: at.line,
+            field: at.field,
+            message: at.message,
         }
     })?;
     let base = path.parent().unwrap_or(Path::new(""));

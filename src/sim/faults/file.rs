@@ -5,7 +5,7 @@
 use super::{Activity, FaultSet, FaultZone, PacketFaults, ZoneArea, ZoneKind};
 use crate::geometry::Point;
 use crate::map::{Map, NodeId};
-use crate::toml_position::{field_at, line_at};
+use crate::toml_position::{line_at, locate};
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -65,14 +65,12 @@ pub fn load_faults(path: &Path, map: &Map) -> Result<FaultSet, FaultFileError> {
 pub fn parse_faults(text: &str, path: &Path, map: &Map) -> Result<FaultSet, FaultFileError> {
     let checker = Checker { text, path };
     let raw: RawFaults = toml::from_str(text).map_err(|e| {
-        let start = e.span().map(|s| s.start);
+        let at = locate(text, &e);
         FaultFileError {
             path: path.to_owned(),
-            line: start.map(|o| line_at(text, o)),
-            field: start
-                .map(|o| field_at(text, o))
-                .unwrap_or_else(|| "toml".into()),
-            message: e.message().to_owned(),
+            line: at.line,
+            field: at.field,
+            message: at.message,
         }
     })?;
     let mut zones = Vec::new();
