@@ -37,15 +37,23 @@ impl Default for ScannerParams {
 /// the footprint stretched by `field_m` in the direction of travel; turning in place, it is the
 /// circle the footprint sweeps plus `turn_margin_m`. A body already touching this one does not
 /// hold a move that leads away from it.
-pub fn field_blocked(
+pub fn field_blocked<'a>(
     pose: Pose,
     v_mps: f64,
     w_radps: f64,
     length_m: f64,
     width_m: f64,
-    others: &[[Point; 4]],
+    others: impl Iterator<Item = &'a [Point; 4]>,
     params: &ScannerParams,
 ) -> bool {
+    // Farther than this, centre to centre, no body can reach the field: a cheap test first.
+    let reach_m = length_m + width_m + params.field_m + params.turn_margin_m;
+    let mut others = others
+        .filter(|o| centre(o).distance_m(pose.position()) < reach_m)
+        .peekable();
+    if others.peek().is_none() {
+        return false;
+    }
     if v_mps.abs() > MOVING_MPS {
         let ahead = params.field_m.copysign(v_mps);
         let (sin, cos) = pose.theta_rad.sin_cos();
@@ -54,7 +62,7 @@ pub fn field_blocked(
         let field = footprint(shifted(ahead / 2.0), length_m + params.field_m, width_m);
         let body = footprint(pose, length_m, width_m);
         let front = footprint(shifted(ahead), length_m, width_m);
-        return others.iter().any(|o| {
+        return others.any(|o| {
             footprints_intersect(&field, o)
                 // Touching already: only a move that brings the bodies closer is held.
                 && (!footprints_intersect(&body, o) || closer(&front, &body, o))
@@ -63,9 +71,7 @@ pub fn field_blocked(
     if w_radps.abs() > TURNING_RADPS {
         let radius = (length_m / 2.0).hypot(width_m / 2.0) + params.turn_margin_m;
         let centre = pose.position();
-        return others
-            .iter()
-            .any(|o| distance_to_polygon(centre, o) < radius);
+        return others.any(|o| distance_to_polygon(centre, o) < radius);
     }
     false
 }
@@ -133,7 +139,7 @@ mod tests {
     }
 
     fn blocked(pose: Pose, v: f64, w: f64, others: &[[Point; 4]]) -> bool {
-        field_blocked(pose, v, w, L, W, others, &ScannerParams::default())
+        field_blocked(pose, v, w, L, W, others.iter(), &ScannerParams::default())
     }
 
     #[test]

@@ -389,17 +389,18 @@ impl World {
             let w = (robot.wheels.right_mps - robot.wheels.left_mps) / body_params.wheel_base_m;
             // The scanner acts below the control module, every tick, on the true bodies.
             let held = self.config.scanner.as_ref().is_some_and(|scanner| {
-                let others: Vec<_> = (0..bodies.len())
-                    .filter(|&j| j != i)
-                    .map(|j| bodies[j])
-                    .collect();
+                let others = bodies
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, body)| body);
                 field_blocked(
                     robot.body.pose,
                     v,
                     w,
                     body_params.length_m,
                     body_params.width_m,
-                    &others,
+                    others,
                     scanner,
                 )
             });
