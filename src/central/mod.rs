@@ -555,12 +555,8 @@ impl Central {
         self.send_off_locked_nodes(&mut request);
         let mut result = self.planner.plan(&request);
         // With nodes locked, a robot the planner cannot route now (its goal cut off or held)
-        // waits where it is while the others are planned around it. One standing on a locked
-        // node first leaves the locked area for the nearest free node and waits there: locked
-        // nodes are obstacles for every plan but a recovery's (thesis 4.2.1), and the silent
-        // robot drives its old list on its own time slots, so an old plan that follows it
-        // closely is not safe. At most two retries per robot.
-        for _ in 0..2 * request.robots.len() {
+        // waits where it is while the others are planned around it. One retry per robot.
+        for _ in 0..request.robots.len() {
             let Err(error) = &result else { break };
             if request.locked.is_empty() {
                 // Nothing is locked: the old plans, made together, stay and the next cycle
@@ -571,32 +567,22 @@ impl Central {
             let Some(at) = request.robots.iter().position(|r| r.id == blocked) else {
                 break;
             };
-            let from = request.robots[at].node;
-            let on_locked = request.locked.contains(&from);
-            let escape = if on_locked {
-                self.nearest_free_node(from, &request, blocked)
+            if request.locked.contains(&request.robots[at].node) {
+                // Still on a locked node: `send_off_locked_nodes` found no way out, or the way
+                // out failed. It keeps the plan it has, made together with the silent robot's
+                // (held still it would be in that robot's way); the others are planned around
+                // that plan's nodes.
+                request.robots.remove(at);
+                if let Some(track) = self.robots.iter().find(|t| t.id == blocked) {
+                    let mut locked: BTreeSet<NodeIdx> = request.locked.iter().copied().collect();
+                    locked.insert(track.node);
+                    locked.extend(track.remaining_nodes());
+                    request.locked = locked.into_iter().collect();
+                }
+            } else if request.robots[at].goals.is_empty() {
+                break;
             } else {
-                None
-            };
-            match escape {
-                Some(exit) if request.robots[at].goals != [exit] => {
-                    request.robots[at].goals = vec![exit];
-                }
-                _ if on_locked => {
-                    // Walled in by locked nodes: it keeps the plan it has, which was made
-                    // together with the silent robot's (held still it would be in that robot's
-                    // way); the others are planned around that plan's nodes.
-                    request.robots.remove(at);
-                    if let Some(track) = self.robots.iter().find(|t| t.id == blocked) {
-                        let mut locked: BTreeSet<NodeIdx> =
-                            request.locked.iter().copied().collect();
-                        locked.insert(track.node);
-                        locked.extend(track.remaining_nodes());
-                        request.locked = locked.into_iter().collect();
-                    }
-                }
-                _ if request.robots[at].goals.is_empty() => break,
-                _ => request.robots[at].goals.clear(),
+                request.robots[at].goals.clear();
             }
             result = self.planner.plan(&request);
         }
@@ -638,9 +624,7 @@ impl Central {
             };
             if let Some(track) = self.robots.iter_mut().find(|t| t.id == id) {
                 if track.done {
-                    track.goals = vec![node];
-                    track.done = false;
-                    track.done_at_s = None;
+                    track.reopen(vec![node]);
                 }
             }
             request.robots[at].goals = vec![exit];
@@ -746,17 +730,19 @@ impl Central {
         // mission began; the connected one can be told, so it is the one that moves.
         self.move_rests_off(station, robot, now_s);
         let track = &mut self.robots[i];
-        if track.heard {
+        let goals = if track.heard {
             // Its timer ran out: it has run its whole list, so its sub-missions count as done
             // and the shift of rest station is its new one (thesis 5.1).
             track.goals_reached += track.goals.len() as u32;
-            track.goals = vec![station];
+            vec![station]
         } else {
             // Silent from the start: it never had a list, so it has done nothing yet; it goes
             // where it can be heard, then on with its mission.
-            track.goals.insert(0, station);
-        }
-        track.done = false;
+            std::iter::once(station)
+                .chain(track.goals.drain(..))
+                .collect()
+        };
+        track.reopen(goals);
         track.install(&plan, now_s);
         track.reserve_remaining(now_s);
         let path = track.remaining_nodes();
@@ -789,28 +775,16 @@ impl Central {
             let Some(to) = self.free_station_near(station, i, &[station]) else {
                 continue;
             };
-            if resting_there {
-                let track = &mut self.robots[i];
-                track.goals = vec![to];
-                track.done = false;
-                track.done_at_s = None;
-                self.events.push(CentralEvent::RestReassigned {
-                    t_s: now_s,
-                    robot: track.id,
-                    from: station,
-                    to,
-                });
-            } else {
-                self.move_rest(i, station, to, now_s);
-            }
+            self.move_rest(i, station, to, now_s);
         }
     }
 
-    /// Robot `i`'s rest station (its last goal) becomes `to`.
+    /// Robot `i`'s rest station (its last goal) becomes `to`; one resting already drives there.
     fn move_rest(&mut self, i: usize, from: NodeIdx, to: NodeIdx, now_s: f64) {
         let track = &mut self.robots[i];
-        if let Some(last) = track.goals.last_mut() {
-            *last = to;
+        match track.goals.last_mut() {
+            Some(last) => *last = to,
+            None => track.reopen(vec![to]),
         }
         self.events.push(CentralEvent::RestReassigned {
             t_s: now_s,

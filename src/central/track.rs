@@ -237,6 +237,14 @@ impl RobotTrack {
         }
     }
 
+    /// Gives the robot `goals` to reach from where it stands, whether or not it had finished
+    /// its mission.
+    pub fn reopen(&mut self, goals: Vec<NodeIdx>) {
+        self.goals = goals;
+        self.done = false;
+        self.done_at_s = None;
+    }
+
     /// The node a move the robot has not begun yet would take it to: its current step is a
     /// move and it still stands at the node of the step before.
     pub fn move_not_begun(&self, map: &Map, within_m: f64) -> Option<NodeIdx> {
