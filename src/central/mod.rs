@@ -56,7 +56,6 @@ pub struct CentralConfig {
     /// A robot not localised for this long is inside a communication fault (thesis 4.2: three
     /// localisation cycles, 3 x 170 ms).
     pub lost_after_s: f64,
-    pub lock_mode: LockMode,
 }
 
 impl CentralConfig {
@@ -70,7 +69,6 @@ impl CentralConfig {
             association_jump_m: 0.3,
             one_step_robust: true,
             lost_after_s: LOST_AFTER_S,
-            lock_mode: mission.supervisor.lock_mode,
         }
     }
 }
@@ -400,7 +398,7 @@ impl Central {
         if let Some(robot) = self.recover_due(now_s) {
             communication_cause = Some(ReplanCause::Recovery(robot));
         }
-        if communication_cause.is_none() && self.config.lock_mode == LockMode::Window {
+        if communication_cause.is_none() && self.config.supervisor.lock_mode == LockMode::Window {
             let window = self.window_entries(now_s);
             if window != self.window_locks {
                 communication_cause = Some(ReplanCause::LockWindow);
@@ -511,7 +509,7 @@ impl Central {
                 locked.extend(track.reserved_nodes());
             }
         }
-        match self.config.lock_mode {
+        match self.config.supervisor.lock_mode {
             LockMode::Area => locked.extend(self.comm.locked_entries()),
             LockMode::Window => {
                 self.window_locks = self.window_entries(now_s);

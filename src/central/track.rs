@@ -282,7 +282,7 @@ mod tests {
     use super::*;
     use crate::geometry::Point;
     use crate::map::{MapBuilder, NodeId};
-    use crate::mission::{LockMode, SupervisorConfig};
+    use crate::mission::SupervisorConfig;
 
     /// 1 (0, 0) - 2 (0.2, 0) - 3 (0.4, 0).
     fn row() -> Map {
@@ -305,7 +305,6 @@ mod tests {
             association_jump_m: 0.3,
             one_step_robust: true,
             lost_after_s: 0.51,
-            lock_mode: LockMode::Area,
         }
     }
 
