@@ -828,14 +828,28 @@ impl Central {
                 continue;
             };
             let id = self.robots[i].id;
-            let concerned = every_robot || found.is_some_and(|f| f.contains(&id));
-            if self.robots[i].silent || !faulted.contains(&rest) || !concerned {
+            let just_found = found.is_some_and(|f| f.contains(&id));
+            // A silent robot's own recovery took this station while this one was silent too
+            // (`move_rests_off` skips silent robots): the silent one cannot be told, so the
+            // one heard again gives way.
+            let claimed = just_found && self.claimed_by_silent_robot(rest, i);
+            let concerned = every_robot || just_found;
+            if self.robots[i].silent || !((faulted.contains(&rest) && concerned) || claimed) {
                 continue;
             }
             if let Some(to) = self.free_station_near(rest, i, &[rest]) {
                 self.move_rest(i, rest, to, now_s);
             }
         }
+    }
+
+    /// Whether a silent robot other than `i` is bound for `station`: it is the last goal of its
+    /// mission or of its recovery path.
+    fn claimed_by_silent_robot(&self, station: NodeIdx, i: usize) -> bool {
+        self.robots
+            .iter()
+            .enumerate()
+            .any(|(j, r)| j != i && r.silent && r.goals.last() == Some(&station))
     }
 
     /// The entry/exit nodes the window lock holds now: those within one link of where a
