@@ -19,6 +19,7 @@
 //! overrules the Planning Supervision until every robot is heard again. A silent robot whose
 //! timer (its remaining steps x the step time) runs out gets Recovery Mode.
 
+pub mod operator;
 mod track;
 
 pub use track::{RobotTrack, StepDone};
@@ -114,6 +115,8 @@ pub enum ReplanCause {
     Recovery(RobotId),
     /// The time-window lock freed or took entry/exit nodes.
     LockWindow,
+    /// An operator asked for it at the console.
+    Operator,
 }
 
 /// What the central did, for reports, recordings and the console.

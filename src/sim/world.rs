@@ -20,15 +20,16 @@
 //! A run is a function of the mission, the map and the seed: nothing here reads a clock.
 
 use super::clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_S};
-use super::faults::{FaultInjector, FaultSet, PacketShim};
+use super::faults::{FaultInjector, FaultSet, FaultZone, PacketShim};
 use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
 use super::scanner::{field_blocked, ScannerParams};
 use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::control::recovery::RobotRecovery;
+use crate::control::velocity::MotionState;
 use crate::control::wheels::wheel_speeds;
-use crate::control::{CommandList, ExecutorParams, RobotController, VelocityParams};
+use crate::control::{CommandList, ExecutorParams, LinkMode, RobotController, VelocityParams};
 use crate::geometry::{wrap_angle_rad, Heading, Pose};
 use crate::map::{Map, NodeIdx};
 use crate::mission::{Mission, RobotId};
@@ -94,6 +95,26 @@ struct SimRobot {
     wheels: WheelCommand,
     /// Whether the safety scanner held the drives on the last tick.
     held: bool,
+    /// The Velocity Control Function's state (Fig. 3.9) after the last control cycle.
+    motion: MotionState,
+}
+
+/// One simulated robot as the console shows it: the true body and what its Robot Control
+/// Module is doing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotView {
+    pub id: RobotId,
+    /// The true body pose (not the camera's measurement).
+    pub pose: Pose,
+    pub wheels: WheelCommand,
+    /// The Velocity Control Function's state (thesis Fig. 3.9).
+    pub motion: MotionState,
+    /// Whether the robot hears the central (thesis 3.4.2) or runs its last list alone (3.4.3).
+    pub link: LinkMode,
+    /// The safety scanner holds its drives.
+    pub held: bool,
+    /// The command list it executes (the last one it received).
+    pub list: Option<CommandList>,
 }
 
 /// What travels on a robot's downlink.
@@ -129,6 +150,22 @@ struct FaultModel {
     injector: FaultInjector,
     /// One per robot, in mission order.
     radios: Vec<Radio>,
+}
+
+impl FaultModel {
+    fn new(set: &FaultSet, map: &Map, seed: u64, robots: usize) -> Self {
+        Self {
+            injector: FaultInjector::new(set, map, seed),
+            radios: (0..robots as u64)
+                .map(|i| Radio {
+                    up: PacketShim::new(set.packets, seed, PACKET_STREAM | (2 * i)),
+                    down: PacketShim::new(set.packets, seed, PACKET_STREAM | (2 * i + 1)),
+                    zone: None,
+                    left: None,
+                })
+                .collect(),
+        }
+    }
 }
 
 /// Robot `i`'s uplink is stream `PACKET_STREAM | 2i`, its downlink `PACKET_STREAM | 2i + 1`,
@@ -206,6 +243,8 @@ pub struct World {
     recoveries_checked: Vec<usize>,
     recovery_mismatches: u32,
     safety_stops: u32,
+    /// Zones of the fault file; those after them in the fault set were injected at run time.
+    file_zones: usize,
 }
 
 impl World {
@@ -230,6 +269,7 @@ impl World {
                     estimate: pose,
                     wheels: WheelCommand::STOP,
                     held: false,
+                    motion: MotionState::Stop,
                 }
             })
             .collect::<Vec<_>>();
@@ -242,17 +282,11 @@ impl World {
             one_step_robust: config.one_step_robust,
             ..CentralConfig::from_mission(mission, &map)
         };
-        let faults = config.faults.as_ref().map(|set| FaultModel {
-            injector: FaultInjector::new(set, &map, config.seed),
-            radios: (0..robots.len() as u64)
-                .map(|i| Radio {
-                    up: PacketShim::new(set.packets, config.seed, PACKET_STREAM | (2 * i)),
-                    down: PacketShim::new(set.packets, config.seed, PACKET_STREAM | (2 * i + 1)),
-                    zone: None,
-                    left: None,
-                })
-                .collect(),
-        });
+        let faults = config
+            .faults
+            .as_ref()
+            .map(|set| FaultModel::new(set, &map, config.seed, robots.len()));
+        let file_zones = config.faults.as_ref().map_or(0, |set| set.zones.len());
         let central = Central::with_config(map, mission, central_config, 0.0)?;
         let progress_poses = robots.iter().map(|r| r.body.pose).collect();
         Ok(Self {
@@ -272,6 +306,68 @@ impl World {
             safety_stops: 0,
             faults,
             fault_crossings: 0,
+            file_zones,
+        })
+    }
+
+    /// Adds a communication dead spot from now on (the console's operator-injected zones),
+    /// after every zone of the fault file; returns its index in [`World::fault_set`]. A world
+    /// that ran with a perfect radio gets the fault model from here on, with no packet faults.
+    pub fn inject_zone(&mut self, zone: FaultZone) -> usize {
+        let seed = self.config.seed;
+        let robots = self.robots.len();
+        let set = self.config.faults.get_or_insert_with(FaultSet::default);
+        set.zones.push(zone);
+        let z = set.zones.len() - 1;
+        match self.faults.as_mut() {
+            Some(model) => model.injector.push_zone(&set.zones[z], seed),
+            None => self.faults = Some(FaultModel::new(set, self.central.map(), seed, robots)),
+        }
+        z
+    }
+
+    /// Removes every zone [`World::inject_zone`] added (the fault file's stay); returns how
+    /// many. A robot inside one leaves it on the next tick.
+    pub fn clear_injected_zones(&mut self) -> usize {
+        let Some(set) = self.config.faults.as_mut() else {
+            return 0;
+        };
+        let removed = set.zones.len().saturating_sub(self.file_zones);
+        set.zones.truncate(self.file_zones);
+        if let Some(model) = self.faults.as_mut() {
+            model.injector.truncate_zones(self.file_zones);
+        }
+        removed
+    }
+
+    /// How many zones came from the fault file (the rest of [`World::fault_set`] are injected).
+    pub fn file_zone_count(&self) -> usize {
+        self.file_zones
+    }
+
+    /// Whether zone `z` of [`World::fault_set`] is active now.
+    pub fn zone_active(&mut self, z: usize) -> bool {
+        let now_s = self.time_s();
+        self.faults
+            .as_mut()
+            .is_some_and(|model| model.injector.is_active(z, now_s))
+    }
+
+    /// The central, for an operator's commands (the console's forced replans and new goals).
+    pub fn central_mut(&mut self) -> &mut Central {
+        &mut self.central
+    }
+
+    /// Each robot's body and Robot Control Module, in mission order.
+    pub fn robot_views(&self) -> impl Iterator<Item = RobotView> + '_ {
+        self.robots.iter().map(|r| RobotView {
+            id: r.id,
+            pose: r.body.pose,
+            wheels: r.wheels,
+            motion: r.motion,
+            link: r.controller.mode(),
+            held: r.held,
+            list: r.controller.list().cloned(),
         })
     }
 
@@ -374,6 +470,7 @@ impl World {
                     left_mps: w.left_mps,
                     right_mps: w.right_mps,
                 };
+                robot.motion = out.state;
             }
             outcome.events = self.central.drain_events();
             self.check_recoveries(&outcome.events);

@@ -15,6 +15,7 @@ pub(super) enum Schedule {
     Always,
     Windows(Vec<(f64, f64)>),
     Random(Box<RandomSchedule>),
+    Periodic { start_s: f64, period_s: f64 },
 }
 
 impl Schedule {
@@ -28,6 +29,7 @@ impl Schedule {
             } => Self::Random(Box::new(RandomSchedule::new(
                 seed, stream, mean_on_s, mean_off_s,
             ))),
+            &Activity::Periodic { start_s, period_s } => Self::Periodic { start_s, period_s },
         }
     }
 
@@ -36,6 +38,13 @@ impl Schedule {
             Self::Always => true,
             Self::Windows(windows) => windows.iter().any(|&(a, b)| a <= t_s && t_s < b),
             Self::Random(r) => r.is_active(t_s),
+            Self::Periodic { start_s, period_s } => {
+                if !(t_s >= *start_s && *period_s > 0.0) {
+                    return false;
+                }
+                // Even periods since the start are on, odd ones off.
+                ((t_s - *start_s) / *period_s).floor() as u64 % 2 == 0
+            }
         }
     }
 }

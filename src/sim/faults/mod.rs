@@ -92,6 +92,9 @@ pub enum Activity {
     Windows(Vec<(f64, f64)>),
     /// Seeded alternating off/on periods with these exponential means (both > 0), starting off.
     Random { mean_on_s: f64, mean_off_s: f64 },
+    /// Active for `period_s`, then inactive for `period_s`, and so on, from `start_s` on (a
+    /// sporadic zone the operator injects at run time; `period_s` > 0).
+    Periodic { start_s: f64, period_s: f64 },
 }
 
 /// Faults of every packet outside zones, either direction.
@@ -152,32 +155,7 @@ impl FaultInjector {
             .zones
             .iter()
             .enumerate()
-            .map(|(z, zone)| {
-                let (shape, points): (Shape, Vec<(Point, f64)>) = match &zone.area {
-                    ZoneArea::Nodes(nodes) => {
-                        let mut member = vec![false; positions.len()];
-                        for n in nodes {
-                            member[n.index()] = true;
-                        }
-                        let circles = nodes
-                            .iter()
-                            .map(|n| (positions[n.index()], radii_m[n.index()]))
-                            .collect();
-                        (Shape::Nodes(member), circles)
-                    }
-                    ZoneArea::Polygon(corners) => (
-                        Shape::Polygon(corners.clone()),
-                        corners.iter().map(|&p| (p, 0.0)).collect(),
-                    ),
-                };
-                let (min, max) = bounding_box(&points);
-                PreparedZone {
-                    shape,
-                    min,
-                    max,
-                    schedule: Schedule::new(&zone.activity, seed, ZONE_STREAM | z as u64),
-                }
-            })
+            .map(|(z, zone)| prepare_zone(zone, z, &positions, &radii_m, seed))
             .collect();
         Self {
             zones,
@@ -212,11 +190,58 @@ impl FaultInjector {
         None
     }
 
+    /// Prepares one more zone, after those it has (an operator's zone injected at run time);
+    /// `z` is its index in the fault set, which names its activity stream.
+    pub fn push_zone(&mut self, zone: &FaultZone, seed: u64) {
+        let z = self.zones.len();
+        self.zones
+            .push(prepare_zone(zone, z, &self.positions, &self.radii_m, seed));
+    }
+
+    /// Keeps only the first `count` zones (drops the operator's zones again).
+    pub fn truncate_zones(&mut self, count: usize) {
+        self.zones.truncate(count);
+    }
+
     /// Whether zone `z` is active at `t_s` (false for an unknown zone).
     pub fn is_active(&mut self, z: usize, t_s: f64) -> bool {
         self.zones
             .get_mut(z)
             .is_some_and(|zone| zone.schedule.is_active(t_s))
+    }
+}
+
+/// Zone `z` of a fault set, prepared for queries.
+fn prepare_zone(
+    zone: &FaultZone,
+    z: usize,
+    positions: &[Point],
+    radii_m: &[f64],
+    seed: u64,
+) -> PreparedZone {
+    let (shape, points): (Shape, Vec<(Point, f64)>) = match &zone.area {
+        ZoneArea::Nodes(nodes) => {
+            let mut member = vec![false; positions.len()];
+            for n in nodes {
+                member[n.index()] = true;
+            }
+            let circles = nodes
+                .iter()
+                .map(|n| (positions[n.index()], radii_m[n.index()]))
+                .collect();
+            (Shape::Nodes(member), circles)
+        }
+        ZoneArea::Polygon(corners) => (
+            Shape::Polygon(corners.clone()),
+            corners.iter().map(|&p| (p, 0.0)).collect(),
+        ),
+    };
+    let (min, max) = bounding_box(&points);
+    PreparedZone {
+        shape,
+        min,
+        max,
+        schedule: Schedule::new(&zone.activity, seed, ZONE_STREAM | z as u64),
     }
 }
 
