@@ -17,3 +17,4 @@ pub mod proto;
 pub mod sim;
 pub mod supervise;
 pub mod toml_position;
+pub mod tui;

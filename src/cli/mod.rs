@@ -1,6 +1,7 @@
 //! The command line: clap definitions and dispatch. This is the imperative shell: it reads
 //! files, reads the clock and writes to the terminal; everything it calls is pure.
 
+mod console;
 mod map;
 mod plan;
 mod run;
@@ -16,8 +17,9 @@ use std::process::ExitCode;
     about = "Supervise a fleet of AGVs that stays safe when the radio fails"
 )]
 struct Cli {
+    /// Without a command: the console on the thesis shop floor running Test A.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
@@ -69,6 +71,30 @@ enum Command {
         /// what the plans and the supervisors do alone).
         #[arg(long, value_enum, default_value_t = Switch::On)]
         scanner: Switch,
+    },
+    /// The operator console: the simulated fleet in the terminal, with fault injection and
+    /// the replan history (also what `agv` alone opens).
+    Console {
+        /// The mission file (TOML); default: missions/test-a.toml.
+        #[arg(long)]
+        mission: Option<PathBuf>,
+        /// Inject the faults of this file (TOML) instead of the ones the mission names.
+        #[arg(long)]
+        faults: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Simulated seconds per wall second (0.01 to 1000), or "max".
+        #[arg(long, default_value = "1", value_parser = parse_console_speed)]
+        speed: crate::tui::snapshot::Speed,
+        /// Start paused (space resumes).
+        #[arg(long)]
+        paused: bool,
+    },
+    /// The console on a recording made by `agv run --record`: its poses and events, stepped
+    /// through by time and by replan.
+    Replay {
+        /// The JSON lines file.
+        file: PathBuf,
     },
     /// Work with map files.
     Map {
@@ -145,7 +171,22 @@ fn emit(text: &str) -> anyhow::Result<()> {
 /// Runs the command line; exit code 2 on bad input or an infeasible mission.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let command = cli.command.unwrap_or(Command::Console {
+        mission: None,
+        faults: None,
+        seed: 1,
+        speed: crate::tui::snapshot::Speed::Factor(1.0),
+        paused: false,
+    });
+    let result = match command {
+        Command::Console {
+            mission,
+            faults,
+            seed,
+            speed,
+            paused,
+        } => console::console(mission, faults, seed, speed, paused),
+        Command::Replay { file } => console::replay(&file),
         Command::Plan {
             mission,
             map,
@@ -202,6 +243,15 @@ pub fn run() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// The console's `--speed`: a factor (as `agv run --speed`) or "max".
+fn parse_console_speed(text: &str) -> Result<crate::tui::snapshot::Speed, String> {
+    use crate::tui::snapshot::Speed;
+    if text.eq_ignore_ascii_case("max") {
+        return Ok(Speed::Max);
+    }
+    parse_speed(text).map(Speed::Factor)
 }
 
 /// A speed factor for `--speed`: a finite number from 0.01 to 1000.

@@ -450,6 +450,7 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
         ReplanCause::LockWindow => serde_json::json!({
             "kind": "communication", "what": "lock_window",
         }),
+        ReplanCause::Operator => serde_json::json!({"kind": "operator"}),
     };
     let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     let value = match event {

@@ -1,0 +1,43 @@
+//! `agv console` (and `agv` alone) and `agv replay`: find the files, build the engine, hand
+//! the terminal to the console.
+
+use crate::tui::replay::Replay;
+use crate::tui::snapshot::Speed;
+use crate::tui::{run_console, Engine, Setup};
+use anyhow::Result;
+use std::path::{Path, PathBuf};
+
+/// The default mission: Test A (thesis Table 4.1) beside the working directory, as in a clone
+/// of the repository, or else where this binary was built from.
+fn default_mission() -> PathBuf {
+    let here = Path::new("missions/test-a.toml");
+    if here.exists() {
+        here.to_path_buf()
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-a.toml")
+    }
+}
+
+pub fn console(
+    mission: Option<PathBuf>,
+    faults: Option<PathBuf>,
+    seed: u64,
+    speed: Speed,
+    paused: bool,
+) -> Result<()> {
+    let setup = Setup {
+        mission: mission.unwrap_or_else(default_mission),
+        faults,
+        seed,
+        speed,
+        paused,
+    };
+    // Loaded before the terminal is taken, so a bad file is reported on a normal screen.
+    let engine = Engine::new(&setup)?;
+    run_console(engine)
+}
+
+pub fn replay(file: &Path) -> Result<()> {
+    let replay = Replay::load(file)?;
+    run_console(replay)
+}

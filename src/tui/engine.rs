@@ -1,0 +1,671 @@
+//! The console's engine: the simulated floor (`sim::World`, with the Central Control Module
+//! inside) and everything the console keeps about the run besides it: the operator's commands,
+//! the supervisor event log and the replan history. The engine is driven tick by tick; the
+//! wall clock only decides how many ticks to run (see `run_engine` in `tui::shell`), so a run
+//! with the same seed and the same commands at the same simulated times is the same run.
+
+use super::events::{cause_text, describe};
+use super::snapshot::{
+    EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
+    Snapshot, Speed, ZoneSnapshot,
+};
+use crate::central::{Central, CentralEvent, ReplanCause};
+use crate::control::LinkMode;
+use crate::map::{Map, NodeIdx, StationId};
+use crate::mission::{load_mission, Mission, RobotId};
+use crate::proto::command::CommandPacket;
+use crate::sim::{load_faults, Activity, FaultSet, FaultZone, World, WorldConfig, ZoneArea};
+use crate::sim::{ZoneKind, CONTROL_PERIOD_MS, TICK_MS};
+use anyhow::{Context, Result};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The event log keeps this many lines.
+pub const MAX_EVENTS: usize = 500;
+/// The replan history keeps this many replans.
+pub const MAX_HISTORY: usize = 500;
+/// `s` (run to the next plan step) gives up after this much simulated time.
+const STEP_SEARCH_LIMIT_S: f64 = 120.0;
+/// Ticks per control cycle (80 ms / 10 ms).
+const TICKS_PER_CYCLE: u64 = CONTROL_PERIOD_MS / TICK_MS;
+
+/// What the console starts with.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    pub mission: PathBuf,
+    /// Replaces the mission's fault file.
+    pub faults: Option<PathBuf>,
+    pub seed: u64,
+    pub speed: Speed,
+    pub paused: bool,
+}
+
+/// What one tick did, as far as stepping and breaking care.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TickReport {
+    /// The supervision replanned (not the mission's first plan, not an operator's replan).
+    pub replanned: bool,
+    pub step_done: bool,
+    pub central_cycle: bool,
+}
+
+/// What the UI asks of the engine.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EngineCommand {
+    TogglePause,
+    /// One control cycle (80 ms), then paused.
+    StepCycle,
+    /// Run until some robot completes a plan step, then paused.
+    StepToNextPlanStep,
+    SetSpeed(Speed),
+    /// A persistent zone over these nodes, or a sporadic one switching every `period_s`.
+    InjectZone {
+        nodes: Vec<NodeIdx>,
+        period_s: Option<f64>,
+    },
+    ClearInjectedZones,
+    ForceReplan,
+    SetBreakOnReplan(bool),
+    SendToStation {
+        robot: RobotId,
+        station: u32,
+    },
+    /// Load this mission (with its own fault file) and start it over.
+    LoadMission(PathBuf),
+    Restart,
+}
+
+/// One loaded mission and what it needs to start over.
+struct Loaded {
+    mission: Mission,
+    map: Arc<Map>,
+    faults: Option<FaultSet>,
+    faults_path: Option<PathBuf>,
+}
+
+fn load(mission_path: &Path, faults_override: Option<&Path>) -> Result<Loaded> {
+    let (mission, map) = load_mission(mission_path, None)?;
+    let faults_path = faults_override
+        .map(Path::to_path_buf)
+        .or_else(|| mission.faults_path.clone());
+    let faults = match &faults_path {
+        Some(path) => Some(load_faults(path, &map)?),
+        None => None,
+    };
+    Ok(Loaded {
+        mission,
+        map: Arc::new(map),
+        faults,
+        faults_path,
+    })
+}
+
+pub struct Engine {
+    loaded: Loaded,
+    world: World,
+    seed: u64,
+    paused: bool,
+    speed: Speed,
+    break_on_replan: bool,
+    /// Replans are timed on the wall clock (off in tests, so snapshots are reproducible).
+    time_replans: bool,
+    events: VecDeque<EventLine>,
+    history: VecDeque<Arc<ReplanRecord>>,
+    replans: u32,
+    /// Each robot's path as of the last control cycle (the "before" of the next replan).
+    paths_before: Vec<PlannedPath>,
+    /// Numbers of operator replans recorded already, whose events are still to come.
+    operator_replans: VecDeque<u32>,
+    collisions: u64,
+    injected: u32,
+    message: Option<String>,
+    /// Bumped on every change, so the shell publishes only new snapshots.
+    version: u64,
+    events_cache: Option<Arc<Vec<EventLine>>>,
+    history_cache: Option<Arc<Vec<Arc<ReplanRecord>>>>,
+}
+
+impl Engine {
+    pub fn new(setup: &Setup) -> Result<Self> {
+        let loaded = load(&setup.mission, setup.faults.as_deref())?;
+        let mut engine = Self::with_loaded(loaded, setup.seed)?;
+        engine.speed = setup.speed;
+        engine.paused = setup.paused;
+        Ok(engine)
+    }
+
+    fn with_loaded(loaded: Loaded, seed: u64) -> Result<Self> {
+        let world = new_world(&loaded, seed)?;
+        let paths_before = planned_paths(world.central());
+        Ok(Self {
+            loaded,
+            world,
+            seed,
+            paused: false,
+            speed: Speed::Factor(1.0),
+            break_on_replan: false,
+            time_replans: true,
+            events: VecDeque::new(),
+            history: VecDeque::new(),
+            replans: 0,
+            paths_before,
+            operator_replans: VecDeque::new(),
+            collisions: 0,
+            injected: 0,
+            message: None,
+            version: 0,
+            events_cache: None,
+            history_cache: None,
+        })
+    }
+
+    /// Leaves the wall clock out of event texts (for reproducible tests).
+    pub fn without_wall_clock(mut self) -> Self {
+        self.time_replans = false;
+        self
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.world.time_s()
+    }
+
+    pub fn speed(&self) -> Speed {
+        self.speed
+    }
+
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    /// Ticks run while this holds; the shell paces them.
+    pub fn running(&self) -> bool {
+        !self.paused && !self.world.is_over()
+    }
+
+    /// One 10 ms tick of the floor, with its events logged and its replans recorded.
+    pub fn tick(&mut self) -> TickReport {
+        let started = self.time_replans.then(Instant::now);
+        let outcome = self.world.tick();
+        let elapsed_us = started.map(|s| s.elapsed().as_micros());
+        self.version += 1;
+        self.collisions += outcome.new_contacts.len() as u64;
+        let t_s = outcome.t_s;
+        for &(a, b) in &outcome.new_contacts {
+            let ids: Vec<RobotId> = self.world.poses().map(|(id, _)| id).collect();
+            let name = |i: usize| ids.get(i).map_or(0, |id| id.0);
+            self.log(
+                t_s,
+                Module::Sim,
+                format!("R{} and R{} touched", name(a), name(b)),
+            );
+        }
+        for &(robot, zone) in &outcome.zone_entries {
+            let name = self.zone_name(zone);
+            self.log(t_s, Module::Sim, format!("{robot} entered zone {name}"));
+        }
+        for &(robot, zone) in &outcome.zone_exits {
+            let name = self.zone_name(zone);
+            self.log(t_s, Module::Sim, format!("{robot} left zone {name}"));
+        }
+        let mut replanned = false;
+        let mut step_done = false;
+        let mut after = None;
+        for event in &outcome.events {
+            match event {
+                CentralEvent::Replanned { cause, .. } => {
+                    let number = if *cause == ReplanCause::Operator {
+                        self.operator_replans.pop_front()
+                    } else if *cause == ReplanCause::Initial {
+                        None
+                    } else {
+                        replanned = true;
+                        let after = after
+                            .get_or_insert_with(|| planned_paths(self.world.central()))
+                            .clone();
+                        Some(self.record_replan(t_s, cause, after))
+                    };
+                    let (module, why) = cause_text(self.world.central().map(), cause);
+                    let mut text = describe(self.world.central().map(), event);
+                    if number.is_none() {
+                        text = format!("{why}: {text}");
+                    }
+                    if let Some(n) = number {
+                        text = format!("replan #{n} ({why}): {text}");
+                        if let (Some(us), false) = (elapsed_us, *cause == ReplanCause::Operator) {
+                            text.push_str(&format!(", {us} us"));
+                        }
+                        if let Some(record) = self.history.back() {
+                            if record.number == n && !record.changed.is_empty() {
+                                let changed: Vec<String> =
+                                    record.changed.iter().map(|r| format!("{r}")).collect();
+                                text.push_str(&format!("; changed {}", changed.join(", ")));
+                            }
+                        }
+                    }
+                    self.log(t_s, module, text);
+                }
+                CentralEvent::StepDone { .. } => step_done = true,
+                _ => {
+                    let central = self.world.central();
+                    let last_seen = |robot: RobotId| {
+                        central
+                            .robots()
+                            .iter()
+                            .find(|t| t.id == robot)
+                            .map(|t| t.node)
+                    };
+                    let (module, text) =
+                        super::events::module_and_text(central.map(), event, &last_seen);
+                    self.log(t_s, module, text);
+                }
+            }
+        }
+        if outcome.central_cycle {
+            self.paths_before = after.unwrap_or_else(|| planned_paths(self.world.central()));
+        }
+        if replanned && self.break_on_replan {
+            self.paused = true;
+            self.message = Some(format!(
+                "paused on replan #{} (break on replan; [ to inspect)",
+                self.replans
+            ));
+        }
+        if self.world.is_over() && !self.paused {
+            self.paused = true;
+            let why = if self.world.central().all_done() {
+                "every robot finished its mission"
+            } else {
+                "the run stopped (deadlock or time limit)"
+            };
+            self.log(t_s, Module::Mission, format!("run over: {why}"));
+        }
+        TickReport {
+            replanned,
+            step_done,
+            central_cycle: outcome.central_cycle,
+        }
+    }
+
+    /// Runs `ticks` ticks, or fewer if the run pauses itself (break on replan, end of run).
+    pub fn advance(&mut self, ticks: u64) {
+        for _ in 0..ticks {
+            if !self.running() {
+                break;
+            }
+            self.tick();
+        }
+    }
+
+    /// Runs, paused or not, until simulated time `t_s` (for tests and replays of a scenario).
+    pub fn run_until(&mut self, t_s: f64) {
+        while self.world.time_s() < t_s - 1e-9 && !self.world.is_over() {
+            self.tick();
+        }
+    }
+
+    fn zone_name(&self, zone: usize) -> String {
+        self.world
+            .fault_set()
+            .and_then(|f| f.zones.get(zone))
+            .map_or_else(|| format!("#{zone}"), |z| z.name.clone())
+    }
+
+    fn log(&mut self, t_s: f64, module: Module, text: String) {
+        if self.events.len() >= MAX_EVENTS {
+            self.events.pop_front();
+        }
+        self.events.push_back(EventLine { t_s, module, text });
+        self.events_cache = None;
+        self.version += 1;
+    }
+
+    fn record_replan(&mut self, t_s: f64, cause: &ReplanCause, after: Vec<PlannedPath>) -> u32 {
+        self.replans += 1;
+        let central = self.world.central();
+        let (module, why) = cause_text(central.map(), cause);
+        let changed = after
+            .iter()
+            .filter(|a| {
+                self.paths_before
+                    .iter()
+                    .find(|b| b.robot == a.robot)
+                    .is_none_or(|b| b.nodes != a.nodes)
+            })
+            .map(|a| a.robot)
+            .collect();
+        let record = ReplanRecord {
+            number: self.replans,
+            t_s,
+            module,
+            cause: why,
+            before: self.paths_before.clone(),
+            after,
+            changed,
+            poses: self.world.poses().collect(),
+            node_states: central.communication().node_states(central.map()),
+            locked: central.locked_nodes().to_vec(),
+        };
+        if self.history.len() >= MAX_HISTORY {
+            self.history.pop_front();
+        }
+        self.history.push_back(Arc::new(record));
+        self.history_cache = None;
+        self.replans
+    }
+
+    /// Carries out one command between ticks.
+    pub fn apply(&mut self, command: EngineCommand) {
+        self.version += 1;
+        self.message = None;
+        let t_s = self.world.time_s();
+        match command {
+            EngineCommand::TogglePause => {
+                if self.world.is_over() {
+                    self.message = Some("the run is over: R restarts it".into());
+                } else {
+                    self.paused = !self.paused;
+                }
+            }
+            EngineCommand::StepCycle => {
+                self.paused = true;
+                // Up to and including the next tick on which the central runs its cycle.
+                for _ in 0..TICKS_PER_CYCLE {
+                    if self.world.is_over() || self.tick().central_cycle {
+                        break;
+                    }
+                }
+            }
+            EngineCommand::StepToNextPlanStep => {
+                self.paused = true;
+                let limit_s = t_s + STEP_SEARCH_LIMIT_S;
+                loop {
+                    if self.world.is_over() || self.world.time_s() >= limit_s {
+                        self.message = Some("no robot completed a step".into());
+                        break;
+                    }
+                    if self.tick().step_done {
+                        break;
+                    }
+                }
+            }
+            EngineCommand::SetSpeed(speed) => self.speed = speed,
+            EngineCommand::InjectZone { nodes, period_s } => self.inject(nodes, period_s),
+            EngineCommand::ClearInjectedZones => {
+                let removed = self.world.clear_injected_zones();
+                let text = match removed {
+                    0 => "no injected zone to clear".to_string(),
+                    n => format!("cleared {n} injected zone(s)"),
+                };
+                self.log(t_s, Module::Operator, text);
+            }
+            EngineCommand::ForceReplan => {
+                let before = planned_paths(self.world.central());
+                self.paths_before = before;
+                match self.world.central_mut().force_replan(t_s) {
+                    Ok(()) => self.after_operator_replan(t_s),
+                    Err(e) => self.message = Some(format!("replan failed: {e}")),
+                }
+            }
+            EngineCommand::SetBreakOnReplan(on) => self.break_on_replan = on,
+            EngineCommand::SendToStation { robot, station } => self.send(robot, station),
+            EngineCommand::LoadMission(path) => match load(&path, None) {
+                Ok(loaded) => self.start_over(loaded),
+                Err(e) => {
+                    let text = format!("could not load {}: {e:#}", path.display());
+                    self.message = Some(text.clone());
+                    self.log(t_s, Module::Operator, text);
+                }
+            },
+            EngineCommand::Restart => match load(
+                &self.loaded.mission.source.clone(),
+                self.loaded.faults_path.clone().as_deref(),
+            ) {
+                Ok(loaded) => self.start_over(loaded),
+                Err(e) => self.message = Some(format!("could not restart: {e:#}")),
+            },
+        }
+    }
+
+    fn after_operator_replan(&mut self, t_s: f64) {
+        let after = planned_paths(self.world.central());
+        let n = self.record_replan(t_s, &ReplanCause::Operator, after.clone());
+        self.operator_replans.push_back(n);
+        self.paths_before = after;
+    }
+
+    fn inject(&mut self, nodes: Vec<NodeIdx>, period_s: Option<f64>) {
+        let t_s = self.world.time_s();
+        if nodes.is_empty() {
+            self.message = Some("select nodes first (space adds the node under the cursor)".into());
+            return;
+        }
+        if let Some(p) = period_s {
+            if !(p.is_finite() && p > 0.0) {
+                self.message = Some(format!("a period must be more than 0 s, not {p}"));
+                return;
+            }
+        }
+        self.injected += 1;
+        let name = format!("Z{}", self.injected);
+        let (kind, activity) = match period_s {
+            None => (ZoneKind::Persistent, Activity::Always),
+            Some(period_s) => (
+                ZoneKind::Sporadic,
+                Activity::Periodic {
+                    start_s: t_s,
+                    period_s,
+                },
+            ),
+        };
+        let map = self.world.central().map();
+        let ids: Vec<String> = nodes.iter().map(|n| map.id(*n).to_string()).collect();
+        let what = match period_s {
+            None => "persistent".to_string(),
+            Some(p) => format!("sporadic, {p} s on / {p} s off"),
+        };
+        let text = format!("injected zone {name} = {{{}}} ({what})", ids.join(", "));
+        self.world.inject_zone(FaultZone {
+            name,
+            kind,
+            area: ZoneArea::Nodes(nodes),
+            activity,
+        });
+        self.log(t_s, Module::Operator, text);
+    }
+
+    fn send(&mut self, robot: RobotId, station: u32) {
+        let t_s = self.world.time_s();
+        let map = self.world.central().map();
+        let Some(node) = map.station_node(StationId(station)) else {
+            let known: Vec<String> = map.stations().keys().map(|s| s.0.to_string()).collect();
+            self.message = Some(format!(
+                "no station {station} on this map (stations: {})",
+                known.join(", ")
+            ));
+            return;
+        };
+        self.paths_before = planned_paths(self.world.central());
+        match self.world.central_mut().send_to_station(robot, node, t_s) {
+            Ok(()) => {
+                self.log(
+                    t_s,
+                    Module::Operator,
+                    format!("{robot} sent to station {station}"),
+                );
+                self.after_operator_replan(t_s);
+            }
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
+    fn start_over(&mut self, loaded: Loaded) {
+        match Self::with_loaded(loaded, self.seed) {
+            Ok(mut fresh) => {
+                fresh.speed = self.speed;
+                fresh.paused = self.paused;
+                fresh.break_on_replan = self.break_on_replan;
+                fresh.time_replans = self.time_replans;
+                fresh.version = self.version + 1;
+                let name = fresh.loaded.mission.name.clone();
+                fresh.log(0.0, Module::Operator, format!("started {name}"));
+                *self = fresh;
+            }
+            Err(e) => self.message = Some(format!("could not start: {e:#}")),
+        }
+    }
+
+    /// What the console draws now.
+    pub fn snapshot(&mut self) -> Snapshot {
+        let central = self.world.central();
+        let map = central.map();
+        let lost = central.communication().lost();
+        let views: Vec<_> = self.world.robot_views().collect();
+        let robots = central
+            .robots()
+            .iter()
+            .enumerate()
+            .map(|(i, track)| {
+                let view = views.iter().find(|v| v.id == track.id);
+                let timer = central.recovery_timer(track.id);
+                let recovering = timer.is_some_and(|t| t.active);
+                let offline_since_s = match view.map(|v| v.link) {
+                    Some(LinkMode::Offline { since_s }) => Some(since_s),
+                    _ => None,
+                };
+                let status = if recovering {
+                    RobotStatus::Recovering
+                } else if track.silent {
+                    RobotStatus::Lost
+                } else if offline_since_s.is_some() {
+                    RobotStatus::Offline
+                } else {
+                    RobotStatus::Online
+                };
+                let association =
+                    lost.iter()
+                        .find(|l| l.robot == track.id)
+                        .map(|l| FaultAssociation {
+                            fault: l.fault,
+                            entry: l.entry,
+                            path: l.path.clone(),
+                            estimated_exit: l.estimated_exit,
+                        });
+                let packet =
+                    CommandPacket::from_list(track.id.0, i as u32 + 1, &track.command_list(map));
+                RobotSnapshot {
+                    id: track.id,
+                    status,
+                    done: track.done,
+                    step: (track.current + 1).min(track.steps.len()),
+                    steps: track.steps.len(),
+                    node: track.node,
+                    next_goal: track.goals.first().copied(),
+                    goals: track.goals.clone(),
+                    motion: view.map(|v| v.motion).unwrap_or_default(),
+                    wheel_left_mps: view.map_or(0.0, |v| v.wheels.left_mps),
+                    wheel_right_mps: view.map_or(0.0, |v| v.wheels.right_mps),
+                    pose: view.map_or(track.pose, |v| v.pose),
+                    path: path_of(track),
+                    packet: packet.to_string(),
+                    association,
+                    seen_s: track.seen_s,
+                    recovery_deadline_s: timer.and_then(|t| t.deadline_s),
+                    offline_since_s,
+                }
+            })
+            .collect();
+        let node_states = central.communication().node_states(map);
+        let locked = central.locked_nodes().to_vec();
+        let file_zones = self.world.file_zone_count();
+        let zone_list: Vec<FaultZone> = self
+            .world
+            .fault_set()
+            .map(|f| f.zones.clone())
+            .unwrap_or_default();
+        let map = Arc::clone(&self.loaded.map);
+        let zones = zone_list
+            .into_iter()
+            .enumerate()
+            .map(|(z, zone)| ZoneSnapshot {
+                nodes: match &zone.area {
+                    ZoneArea::Nodes(nodes) => nodes.clone(),
+                    // A polygon zone is drawn by the nodes inside it.
+                    ZoneArea::Polygon(_) => Vec::new(),
+                },
+                name: zone.name,
+                kind: zone.kind,
+                active: self.world.zone_active(z),
+                injected: z >= file_zones,
+            })
+            .collect();
+        let events = self
+            .events_cache
+            .get_or_insert_with(|| Arc::new(self.events.iter().cloned().collect()))
+            .clone();
+        let history = self
+            .history_cache
+            .get_or_insert_with(|| Arc::new(self.history.iter().cloned().collect()))
+            .clone();
+        Snapshot {
+            map,
+            mission_name: self.loaded.mission.name.clone(),
+            mission_path: self.loaded.mission.source.clone(),
+            seed: self.seed,
+            t_s: self.world.time_s(),
+            paused: self.paused,
+            speed: self.speed,
+            over: self.world.is_over(),
+            break_on_replan: self.break_on_replan,
+            robots,
+            node_states,
+            locked,
+            zones,
+            events,
+            history,
+            replans: self.replans,
+            collisions: self.collisions,
+            message: self.message.clone(),
+            replay: false,
+        }
+    }
+}
+
+fn new_world(loaded: &Loaded, seed: u64) -> Result<World> {
+    let config = WorldConfig {
+        faults: loaded.faults.clone(),
+        ..WorldConfig::new(&loaded.mission, &loaded.map, seed)
+    };
+    World::new((*loaded.map).clone(), &loaded.mission, config)
+        .with_context(|| format!("{}: no initial plan", loaded.mission.source.display()))
+}
+
+/// The nodes still ahead of a robot on its plan, from the node it is on.
+fn path_of(track: &crate::central::RobotTrack) -> Vec<NodeIdx> {
+    let mut nodes = vec![track.node];
+    if track.done {
+        return nodes;
+    }
+    for step in track.steps.iter().skip(track.current) {
+        if nodes.last() != Some(&step.node) {
+            nodes.push(step.node);
+        }
+    }
+    nodes
+}
+
+fn planned_paths(central: &Central) -> Vec<PlannedPath> {
+    central
+        .robots()
+        .iter()
+        .map(|t| PlannedPath {
+            robot: t.id,
+            nodes: path_of(t),
+        })
+        .collect()
+}

@@ -1,0 +1,237 @@
+//! The supervisor event log's sentences: each central event said in words, with the
+//! sub-module that produced it (thesis 4.1 Planning Supervision, 4.2 Communication Supervision,
+//! 5.1 Recovery Mode, the TEA* planner) and node and station numbers as the map names them.
+
+use super::snapshot::Module;
+use crate::central::{CentralEvent, ReplanCause};
+use crate::map::{Map, NodeIdx};
+use crate::mission::RobotId;
+use crate::supervise::communication::CommEvent;
+use crate::supervise::planning::Trigger;
+
+/// Node indices as the map's ids: `{14, 15, 42}`.
+pub fn node_set(map: &Map, nodes: &[NodeIdx]) -> String {
+    let ids: Vec<String> = nodes.iter().map(|n| map.id(*n).to_string()).collect();
+    format!("{{{}}}", ids.join(", "))
+}
+
+fn robots(ids: &[RobotId]) -> String {
+    let names: Vec<String> = ids.iter().map(|r| format!("{r}")).collect();
+    names.join(", ")
+}
+
+/// A node as the operator reads it: its id, and its station number if it has one.
+pub fn node_name(map: &Map, node: NodeIdx) -> String {
+    match map.station_at(node) {
+        Some(station) => format!("node {} (station {station})", map.id(node)),
+        None => format!("node {}", map.id(node)),
+    }
+}
+
+fn trigger_text(map: &Map, trigger: &Trigger) -> String {
+    match *trigger {
+        Trigger::AheadOfFleet {
+            robot,
+            distance_m,
+            lowest_step,
+        } => format!(
+            "condition 1: {robot} {:.1} cm ahead of where step k{} puts it",
+            distance_m * 100.0,
+            lowest_step.0
+        ),
+        Trigger::StepDifference {
+            ahead,
+            behind,
+            difference,
+        } => format!("condition 2: {ahead} {difference} steps ahead of {behind}"),
+        Trigger::NodeOccupied { robot, other, node } => format!(
+            "condition 3: {robot}'s next node {} is taken by {other}",
+            map.id(node)
+        ),
+        Trigger::OutOfSync { ahead, behind } => {
+            format!("strict: {ahead} and {behind} at different steps")
+        }
+    }
+}
+
+/// Why a plan was made, and which sub-module asked for it.
+pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
+    match cause {
+        ReplanCause::Initial => (Module::Planner, "the mission's first plan".into()),
+        ReplanCause::Planning(triggers) => {
+            let texts: Vec<String> = triggers.iter().map(|t| trigger_text(map, t)).collect();
+            (Module::Planning, texts.join("; "))
+        }
+        ReplanCause::RobotsLost(ids) => (Module::Communication, format!("{} lost", robots(ids))),
+        ReplanCause::RobotsFound(ids) => (
+            Module::Communication,
+            format!("{} heard again", robots(ids)),
+        ),
+        ReplanCause::Recovery(robot) => (Module::Recovery, format!("{robot}'s Recovery Mode")),
+        ReplanCause::LockWindow => (
+            Module::Communication,
+            "the window lock freed or took entry nodes".into(),
+        ),
+        ReplanCause::Operator => (Module::Operator, "asked by the operator".into()),
+    }
+}
+
+/// The figures of a plan event (its cause is told separately).
+pub fn describe(map: &Map, event: &CentralEvent) -> String {
+    match event {
+        CentralEvent::Replanned {
+            makespan,
+            priority_raises,
+            expansions,
+            ..
+        } => {
+            let raises = match priority_raises {
+                0 => String::new(),
+                n => format!(", {n} priority raises"),
+            };
+            format!("makespan {makespan} steps, {expansions} expansions{raises}")
+        }
+        other => module_and_text(map, other, &|_| None).1,
+    }
+}
+
+/// Any central event in words, with the sub-module it came from. `last_seen` is the node the
+/// central last placed a robot on (where a lost robot went silent).
+pub fn module_and_text(
+    map: &Map,
+    event: &CentralEvent,
+    last_seen: &dyn Fn(RobotId) -> Option<NodeIdx>,
+) -> (Module, String) {
+    match event {
+        CentralEvent::Replanned { cause, .. } => {
+            let (module, why) = cause_text(map, cause);
+            (
+                module,
+                format!("replanned ({why}): {}", describe(map, event)),
+            )
+        }
+        CentralEvent::ReplanFailed { cause, error, .. } => {
+            let (_, why) = cause_text(map, cause);
+            (Module::Planner, format!("no plan ({why}): {error}"))
+        }
+        CentralEvent::StepDone { robot, done, .. } => {
+            (Module::Mission, format!("{robot} did step k{}", done.k.0))
+        }
+        CentralEvent::GoalReached { robot, node, .. } => (
+            Module::Mission,
+            format!("{robot} reached {}", node_name(map, *node)),
+        ),
+        CentralEvent::MissionDone { robot, .. } => {
+            (Module::Mission, format!("{robot} finished its mission"))
+        }
+        CentralEvent::Communication { event, .. } => {
+            (Module::Communication, comm_text(map, event, last_seen))
+        }
+        CentralEvent::RecoveryActivated {
+            robot,
+            from,
+            station,
+            steps,
+            ..
+        } => (
+            Module::Recovery,
+            format!(
+                "{robot}'s timer ran out: Recovery Mode from node {} to {}, {} steps",
+                map.id(*from),
+                node_name(map, *station),
+                steps.len()
+            ),
+        ),
+        CentralEvent::Locks { nodes, .. } => (
+            Module::Communication,
+            if nodes.is_empty() {
+                "every node unlocked".into()
+            } else {
+                format!("locked {}", node_set(map, nodes))
+            },
+        ),
+        CentralEvent::RecoveryImpossible { robot, .. } => (
+            Module::Recovery,
+            format!("no station to send {robot} to: it waits"),
+        ),
+        CentralEvent::RestReassigned {
+            robot, from, to, ..
+        } => (
+            Module::Recovery,
+            format!(
+                "{robot}'s rest moved from {} to {} (out of the fault)",
+                node_name(map, *from),
+                node_name(map, *to)
+            ),
+        ),
+    }
+}
+
+/// A Communication Supervision event (thesis 4.2) in words.
+pub fn comm_text(
+    map: &Map,
+    event: &CommEvent,
+    last_seen: &dyn Fn(RobotId) -> Option<NodeIdx>,
+) -> String {
+    match event {
+        CommEvent::Detected {
+            robot,
+            fault,
+            nodes,
+            entry_exit,
+        } => {
+            let at =
+                last_seen(*robot).map_or_else(String::new, |n| format!(" at node {}", map.id(n)));
+            format!(
+                "{robot} lost{at}: fault F{fault} = {}, entry {}",
+                node_set(map, nodes),
+                node_set(map, entry_exit)
+            )
+        }
+        CommEvent::Extended {
+            robot,
+            fault,
+            added,
+        } => format!(
+            "{robot} lost at an entry of F{fault}: fault grows by {}",
+            node_set(map, added)
+        ),
+        CommEvent::Merged {
+            robot,
+            into,
+            from,
+            added,
+        } => {
+            let from = from.map_or_else(String::new, |f| format!(" F{f} merged into it,"));
+            format!(
+                "{robot} lost mostly inside F{into}:{from} adds {}",
+                node_set(map, added)
+            )
+        }
+        CommEvent::Corrected {
+            robot,
+            fault,
+            exit,
+            removed,
+        } => format!(
+            "{robot} heard again at node {}: F{fault} corrected, {} back to not mapped",
+            map.id(*exit),
+            node_set(map, removed)
+        ),
+        CommEvent::Removed { fault, by, node } => format!(
+            "{by} heard on node {} of F{fault}: fault removed",
+            map.id(*node)
+        ),
+        CommEvent::Cleared { fault, by, node } => {
+            format!("{by} heard on node {}: it leaves F{fault}", map.id(*node))
+        }
+        CommEvent::RecoveryPathAdded {
+            robot,
+            fault,
+            added,
+        } => format!(
+            "{robot}'s recovery path joins F{fault}: {}",
+            node_set(map, added)
+        ),
+    }
+}

@@ -1,0 +1,255 @@
+//! What the console draws, copied out of the engine: the fleet, the fault map, the events and
+//! the replan history at one simulated instant. The UI never touches the `World`; it reads the
+//! latest `Snapshot` the engine published, so drawing can never hold up the control loop.
+
+use crate::control::velocity::MotionState;
+use crate::geometry::Pose;
+use crate::map::{Map, NodeIdx};
+use crate::mission::RobotId;
+use crate::sim::ZoneKind;
+use crate::supervise::communication::NodeState;
+use std::fmt;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// How fast simulated time runs against wall time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Speed {
+    /// Simulated seconds per wall second.
+    Factor(f64),
+    /// As fast as the CPU allows.
+    Max,
+}
+
+/// The speeds `+` and `-` step through.
+pub const SPEED_LADDER: [Speed; 10] = [
+    Speed::Factor(0.25),
+    Speed::Factor(0.5),
+    Speed::Factor(1.0),
+    Speed::Factor(2.0),
+    Speed::Factor(4.0),
+    Speed::Factor(8.0),
+    Speed::Factor(16.0),
+    Speed::Factor(32.0),
+    Speed::Factor(64.0),
+    Speed::Max,
+];
+
+impl Speed {
+    fn rung(self) -> usize {
+        match self {
+            Speed::Max => SPEED_LADDER.len() - 1,
+            Speed::Factor(x) => SPEED_LADDER
+                .iter()
+                .position(|s| matches!(s, Speed::Factor(y) if *y >= x))
+                .unwrap_or(SPEED_LADDER.len() - 2),
+        }
+    }
+
+    pub fn faster(self) -> Self {
+        SPEED_LADDER[(self.rung() + 1).min(SPEED_LADDER.len() - 1)]
+    }
+
+    pub fn slower(self) -> Self {
+        SPEED_LADDER[self.rung().saturating_sub(1)]
+    }
+}
+
+impl fmt::Display for Speed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Speed::Factor(x) => write!(f, "{x}x"),
+            Speed::Max => f.write_str("max"),
+        }
+    }
+}
+
+/// A robot's link as the console names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotStatus {
+    /// The central hears it and it hears the central.
+    Online,
+    /// The central hears it, but it missed enough lists to run its last one alone (thesis 3.4.3).
+    Offline,
+    /// The central has not localised it for 3 camera frames (thesis 4.2).
+    Lost,
+    /// On a Recovery Mode path or resting at its end (thesis 5.1).
+    Recovering,
+}
+
+impl RobotStatus {
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotStatus::Online => "online",
+            RobotStatus::Offline => "offline",
+            RobotStatus::Lost => "lost",
+            RobotStatus::Recovering => "recovering",
+        }
+    }
+}
+
+/// Where a silent robot is in the fault map (thesis 4.2.1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FaultAssociation {
+    pub fault: u32,
+    pub entry: NodeIdx,
+    pub path: Vec<NodeIdx>,
+    pub estimated_exit: Option<NodeIdx>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotSnapshot {
+    pub id: RobotId,
+    pub status: RobotStatus,
+    pub done: bool,
+    /// The step being executed (1-based) and the plan's step count.
+    pub step: usize,
+    pub steps: usize,
+    /// The node the central places it on.
+    pub node: NodeIdx,
+    pub next_goal: Option<NodeIdx>,
+    /// Remaining goals, in order (the last is the rest station).
+    pub goals: Vec<NodeIdx>,
+    pub motion: MotionState,
+    pub wheel_left_mps: f64,
+    pub wheel_right_mps: f64,
+    /// The true body pose.
+    pub pose: Pose,
+    /// The nodes still ahead on its plan, from the node it is on.
+    pub path: Vec<NodeIdx>,
+    /// The central's command list for it, as the thesis Fig. 3.10 packet.
+    pub packet: String,
+    pub association: Option<FaultAssociation>,
+    pub seen_s: f64,
+    pub recovery_deadline_s: Option<f64>,
+    /// When its own executor went offline (robot side, thesis 3.4.3).
+    pub offline_since_s: Option<f64>,
+}
+
+/// A communication dead spot of the simulated floor (from the fault file or injected).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ZoneSnapshot {
+    pub name: String,
+    pub kind: ZoneKind,
+    pub nodes: Vec<NodeIdx>,
+    pub active: bool,
+    pub injected: bool,
+}
+
+/// Which part of the supervisory system an event came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Module {
+    /// Planning Supervision Sub-Module (thesis 4.1).
+    Planning,
+    /// Communication Supervision Sub-Module (thesis 4.2).
+    Communication,
+    /// Recovery Mode (thesis 5.1).
+    Recovery,
+    /// Path Planning Sub-Module (TEA*).
+    Planner,
+    /// Goals and missions.
+    Mission,
+    /// The simulated floor itself (zone entries: ground truth the central does not see).
+    Sim,
+    /// The operator's own actions and their errors.
+    Operator,
+}
+
+impl Module {
+    pub fn name(self) -> &'static str {
+        match self {
+            Module::Planning => "Planning",
+            Module::Communication => "Communication",
+            Module::Recovery => "Recovery",
+            Module::Planner => "Planner",
+            Module::Mission => "Mission",
+            Module::Sim => "Sim",
+            Module::Operator => "Operator",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventLine {
+    pub t_s: f64,
+    pub module: Module,
+    pub text: String,
+}
+
+/// One robot's plan as a node sequence, from where it stood.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedPath {
+    pub robot: RobotId,
+    pub nodes: Vec<NodeIdx>,
+}
+
+/// One replan of the run: the fleet's plans before and after it and what caused it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplanRecord {
+    /// 1 for the first replan after the mission's first plan.
+    pub number: u32,
+    pub t_s: f64,
+    pub module: Module,
+    pub cause: String,
+    pub before: Vec<PlannedPath>,
+    pub after: Vec<PlannedPath>,
+    /// Robots whose path changed.
+    pub changed: Vec<RobotId>,
+    pub poses: Vec<(RobotId, Pose)>,
+    pub node_states: Vec<NodeState>,
+    pub locked: Vec<NodeIdx>,
+}
+
+/// Everything the console draws.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    pub map: Arc<Map>,
+    pub mission_name: String,
+    pub mission_path: PathBuf,
+    pub seed: u64,
+    pub t_s: f64,
+    pub paused: bool,
+    pub speed: Speed,
+    /// Every robot done, a deadlock or the time limit.
+    pub over: bool,
+    pub break_on_replan: bool,
+    pub robots: Vec<RobotSnapshot>,
+    pub node_states: Vec<NodeState>,
+    pub locked: Vec<NodeIdx>,
+    pub zones: Vec<ZoneSnapshot>,
+    /// The newest last.
+    pub events: Arc<Vec<EventLine>>,
+    /// The last replans of the run, oldest first (bounded).
+    pub history: Arc<Vec<Arc<ReplanRecord>>>,
+    /// Replans so far (the history may hold fewer).
+    pub replans: u32,
+    pub collisions: u64,
+    /// The engine's answer to the last command that went wrong.
+    pub message: Option<String>,
+    /// A recording being replayed rather than a live run (`agv replay`).
+    pub replay: bool,
+}
+
+impl Snapshot {
+    pub fn robot(&self, id: RobotId) -> Option<&RobotSnapshot> {
+        self.robots.iter().find(|r| r.id == id)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speed_steps_along_the_ladder_and_stops_at_its_ends() {
+        let one = Speed::Factor(1.0);
+        assert_eq!(one.faster(), Speed::Factor(2.0));
+        assert_eq!(one.slower(), Speed::Factor(0.5));
+        assert_eq!(Speed::Factor(0.25).slower(), Speed::Factor(0.25));
+        assert_eq!(Speed::Factor(64.0).faster(), Speed::Max);
+        assert_eq!(Speed::Max.faster(), Speed::Max);
+        assert_eq!(Speed::Max.slower(), Speed::Factor(64.0));
+        // An odd speed from the command line joins the ladder at the next rung.
+        assert_eq!(Speed::Factor(3.0).faster(), Speed::Factor(8.0));
+    }
+}

@@ -1,0 +1,228 @@
+//! `view(&app, frame)`: draws the console and nothing else (no state changes, no I/O). The
+//! layout follows the terminal: from 80x24 (the map, a compact robot list, one line for
+//! messages, the status bar; events, robot details, help and the mission picker on keys) up
+//! to wide screens (map left; robots, the selected robot and the events on the right).
+
+mod map;
+mod panes;
+
+pub use map::{heading_arrow, MapView, PathLayer, Projection, RobotMark, ZoneLayer};
+pub use map::{LOCKED_GLYPH, NODE_GLYPH, ZONE_GLYPH};
+
+use super::app::{App, Mode};
+use crate::supervise::communication::NodeState;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Widget};
+use ratatui::Frame;
+
+/// The colours a terminal can show: 16 (any terminal, over SSH) or 24-bit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Palette {
+    Ansi16,
+    TrueColor,
+}
+
+impl Palette {
+    /// Truecolour when `COLORTERM` says so (`truecolor` or `24bit`), 16 colours otherwise.
+    pub fn from_colorterm(colorterm: Option<&str>) -> Self {
+        match colorterm {
+            Some(v) if v.eq_ignore_ascii_case("truecolor") || v.eq_ignore_ascii_case("24bit") => {
+                Palette::TrueColor
+            }
+            _ => Palette::Ansi16,
+        }
+    }
+
+    /// Node states as the thesis colours them (Figs. 4.5-4.10): unfaulted green, faulted red,
+    /// entry/exit yellow; and ours: frontier magenta, not mapped blue.
+    pub fn node(self, state: NodeState) -> Color {
+        match (self, state) {
+            (Palette::Ansi16, NodeState::Unfaulted) => Color::Green,
+            (Palette::Ansi16, NodeState::Faulted) => Color::Red,
+            (Palette::Ansi16, NodeState::EntryExit) => Color::Yellow,
+            (Palette::Ansi16, NodeState::Frontier) => Color::Magenta,
+            (Palette::Ansi16, NodeState::NotMapped) => Color::Blue,
+            (Palette::TrueColor, NodeState::Unfaulted) => Color::Rgb(60, 200, 90),
+            (Palette::TrueColor, NodeState::Faulted) => Color::Rgb(235, 50, 50),
+            (Palette::TrueColor, NodeState::EntryExit) => Color::Rgb(245, 205, 40),
+            (Palette::TrueColor, NodeState::Frontier) => Color::Rgb(205, 80, 225),
+            (Palette::TrueColor, NodeState::NotMapped) => Color::Rgb(80, 125, 245),
+        }
+    }
+
+    /// Robot `index`'s colour (mission order); drawn as a background behind its number, so it
+    /// never reads as a node state.
+    pub fn robot(self, index: usize) -> Color {
+        const ANSI: [Color; 6] = [
+            Color::Cyan,
+            Color::White,
+            Color::LightBlue,
+            Color::LightGreen,
+            Color::LightYellow,
+            Color::LightMagenta,
+        ];
+        const RGB: [Color; 6] = [
+            Color::Rgb(0, 215, 255),
+            Color::Rgb(250, 250, 250),
+            Color::Rgb(170, 150, 255),
+            Color::Rgb(170, 255, 140),
+            Color::Rgb(255, 170, 215),
+            Color::Rgb(255, 230, 140),
+        ];
+        match self {
+            Palette::Ansi16 => ANSI[index % ANSI.len()],
+            Palette::TrueColor => RGB[index % RGB.len()],
+        }
+    }
+
+    /// Fault zone outlines: orange in truecolour; on 16 colours, whose only orange-ish colour is
+    /// the entry nodes' yellow, a white shade pattern.
+    pub fn zone(self) -> Style {
+        match self {
+            Palette::Ansi16 => Style::new().fg(Color::White),
+            Palette::TrueColor => Style::new().fg(Color::Rgb(255, 140, 0)),
+        }
+    }
+
+    pub fn link(self) -> Color {
+        match self {
+            Palette::Ansi16 => Color::DarkGray,
+            Palette::TrueColor => Color::Rgb(110, 110, 110),
+        }
+    }
+
+    pub fn label(self) -> Color {
+        match self {
+            Palette::Ansi16 => Color::Gray,
+            Palette::TrueColor => Color::Rgb(170, 170, 170),
+        }
+    }
+
+    pub fn station(self) -> Color {
+        Color::White
+    }
+
+    pub fn cursor(self) -> Color {
+        Color::White
+    }
+}
+
+/// Below this the layout is the compact one.
+const WIDE_MIN_WIDTH: u16 = 120;
+const WIDE_MIN_HEIGHT: u16 = 30;
+
+/// Draws the whole console.
+pub fn view(app: &App, frame: &mut Frame) {
+    let area = frame.area();
+    let buf = frame.buffer_mut();
+    draw(app, area, buf);
+}
+
+/// The console into any buffer (the benchmark and the tests draw without a terminal).
+pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
+    let [body, message, status] = Layout::vertical([
+        Constraint::Min(3),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    let wide = area.width >= WIDE_MIN_WIDTH && area.height >= WIDE_MIN_HEIGHT;
+    if wide {
+        let [left, right] =
+            Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)])
+                .areas(body);
+        panes::map_pane(app, left, buf);
+        let robots_height = app.snapshot.robots.len() as u16 * 2 + 3;
+        let detail_height = if app.selected_robot.is_some() || matches!(app.mode, Mode::History(_))
+        {
+            12
+        } else {
+            0
+        };
+        let [robots, detail, events] = Layout::vertical([
+            Constraint::Length(robots_height),
+            Constraint::Length(detail_height),
+            Constraint::Min(3),
+        ])
+        .areas(right);
+        panes::robots_pane(app, robots, buf, false);
+        if detail_height > 0 {
+            panes::detail_pane(app, detail, buf);
+        }
+        panes::events_pane(app, events, buf);
+    } else {
+        let list_height = if app.show_events {
+            8
+        } else {
+            app.snapshot.robots.len().min(5) as u16 + 1
+        };
+        let [map_area, bottom] =
+            Layout::vertical([Constraint::Min(6), Constraint::Length(list_height)]).areas(body);
+        panes::map_pane(app, map_area, buf);
+        if app.show_events {
+            panes::events_pane(app, bottom, buf);
+        } else {
+            panes::robots_pane(app, bottom, buf, true);
+        }
+        // The replan under inspection is told on the message line: the map stays in view.
+        if app.selected_robot.is_some() && !matches!(app.mode, Mode::History(_)) {
+            let height = 8.min(map_area.height);
+            let popup = Rect {
+                y: map_area.bottom() - height,
+                height,
+                ..map_area
+            };
+            ratatui::widgets::Clear.render(popup, buf);
+            panes::detail_pane(app, popup, buf);
+        }
+    }
+    panes::message_line(app, wide, message, buf);
+    panes::status_bar(app, status, buf);
+    if matches!(app.mode, Mode::Picker) {
+        panes::picker(app, centred(area, 60, 20), buf);
+    }
+    if app.help {
+        panes::help(app, centred(area, 76, 40), buf);
+    }
+}
+
+/// A box of at most `width` x `height` in the middle of `area`.
+fn centred(area: Rect, width: u16, height: u16) -> Rect {
+    let (w, h) = (width.min(area.width), height.min(area.height));
+    Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    }
+}
+
+/// The legend: each node state in words, in its colour.
+pub fn legend(palette: Palette) -> Line<'static> {
+    let mut spans = Vec::new();
+    for (state, name) in [
+        (NodeState::Unfaulted, "unfaulted"),
+        (NodeState::Faulted, "faulted"),
+        (NodeState::EntryExit, "entry/exit"),
+        (NodeState::Frontier, "frontier"),
+        (NodeState::NotMapped, "not mapped"),
+    ] {
+        spans.push(Span::styled(
+            NODE_GLYPH,
+            Style::new()
+                .fg(palette.node(state))
+                .add_modifier(Modifier::BOLD),
+        ));
+        spans.push(Span::raw(format!("{name} ")));
+    }
+    spans.push(Span::raw(format!("{LOCKED_GLYPH}locked ")));
+    spans.push(Span::styled(ZONE_GLYPH, palette.zone()));
+    spans.push(Span::raw("zone"));
+    Line::from(spans)
+}
+
+fn titled(title: impl Into<Line<'static>>) -> Block<'static> {
+    Block::bordered().title(title)
+}
