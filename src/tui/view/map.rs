@@ -15,8 +15,19 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::widgets::Widget;
 use std::collections::BTreeSet;
 
-pub const NODE_GLYPH: &str = "●";
 pub const LOCKED_GLYPH: &str = "■";
+
+/// Each node state's glyph: the colour says it (thesis Figs. 4.5-4.10), and the shape says it
+/// again on a monochrome terminal and in text captures.
+pub fn node_glyph(state: NodeState) -> &'static str {
+    match state {
+        NodeState::Unfaulted => "●",
+        NodeState::Faulted => "✕",
+        NodeState::EntryExit => "◆",
+        NodeState::Frontier => "◇",
+        NodeState::NotMapped => "○",
+    }
+}
 pub const ZONE_GLYPH: &str = "░";
 
 /// A robot's plan to draw, and how: bright (now, or after a replan) or dim (before it).
@@ -167,13 +178,12 @@ fn blank(buf: &Buffer, (x, y): (u16, u16)) -> bool {
         .is_some_and(|c| c.symbol() == " " || c.symbol() == ZONE_GLYPH)
 }
 
-impl MapView<'_> {
-    pub fn label_room(&self) -> u16 {
-        if self.show_ids {
-            5
-        } else {
-            3
-        }
+/// Columns kept free right of the easternmost nodes for their labels.
+pub fn label_room(show_ids: bool) -> u16 {
+    if show_ids {
+        5
+    } else {
+        3
     }
 }
 
@@ -183,7 +193,7 @@ impl Widget for MapView<'_> {
             return;
         }
         let map = self.map;
-        let projection = Projection::new(map, area, self.label_room());
+        let projection = Projection::new(map, area, label_room(self.show_ids));
         let cells: Vec<(u16, u16)> = map
             .nodes()
             .iter()
@@ -229,7 +239,7 @@ impl Widget for MapView<'_> {
             let glyph = if self.locked.contains(&node) {
                 LOCKED_GLYPH
             } else {
-                NODE_GLYPH
+                node_glyph(state)
             };
             set(buf, cell, glyph, style);
         }

@@ -6,8 +6,8 @@
 mod map;
 mod panes;
 
-pub use map::{heading_arrow, MapView, PathLayer, Projection, RobotMark, ZoneLayer};
-pub use map::{LOCKED_GLYPH, NODE_GLYPH, ZONE_GLYPH};
+pub use map::{heading_arrow, label_room, MapView, PathLayer, Projection, RobotMark, ZoneLayer};
+pub use map::{node_glyph, LOCKED_GLYPH, ZONE_GLYPH};
 
 use super::app::{App, Mode};
 use crate::supervise::communication::NodeState;
@@ -184,8 +184,35 @@ pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
         panes::picker(app, centred(area, 60, 20), buf);
     }
     if app.help {
-        panes::help(app, centred(area, 76, 40), buf);
+        panes::help(app, centred(area, 150, 44), buf);
     }
+}
+
+/// Where the map's cells are on a screen of `area` (the map pane inside its border), so tests
+/// and tools can find a node's cell with a [`Projection`].
+pub fn map_inner_area(app: &App, area: Rect) -> Rect {
+    let [body, _, _] = Layout::vertical([
+        Constraint::Min(3),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    let map_area = if area.width >= WIDE_MIN_WIDTH && area.height >= WIDE_MIN_HEIGHT {
+        let [left, _] =
+            Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)])
+                .areas(body);
+        left
+    } else {
+        let list_height = if app.show_events {
+            8
+        } else {
+            app.snapshot.robots.len().min(5) as u16 + 1
+        };
+        let [map_area, _] =
+            Layout::vertical([Constraint::Min(6), Constraint::Length(list_height)]).areas(body);
+        map_area
+    };
+    Block::bordered().inner(map_area)
 }
 
 /// A box of at most `width` x `height` in the middle of `area`.
@@ -210,7 +237,7 @@ pub fn legend(palette: Palette) -> Line<'static> {
         (NodeState::NotMapped, "not mapped"),
     ] {
         spans.push(Span::styled(
-            NODE_GLYPH,
+            node_glyph(state),
             Style::new()
                 .fg(palette.node(state))
                 .add_modifier(Modifier::BOLD),

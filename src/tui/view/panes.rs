@@ -510,7 +510,7 @@ pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
             ]));
         }
     }
-    let columns = if inner.width >= 100 || lines.len() > usize::from(inner.height) {
+    let columns = if lines.len() > usize::from(inner.height) {
         2
     } else {
         1
