@@ -292,11 +292,24 @@ impl MapView<'_> {
             }
         }
         let (w, h) = (usize::from(area.width), usize::from(area.height));
+        // Only cells near some zone node can be inside a zone: the box around their circles.
+        let (mut lo, mut hi) = ((u16::MAX, u16::MAX), (0, 0));
+        for &n in self.zones.iter().flat_map(|z| z.nodes) {
+            let (c, r) = (map.position(n), radii_m[n.index()]);
+            for corner in [
+                Point::new(c.x_m - r, c.y_m - r),
+                Point::new(c.x_m + r, c.y_m + r),
+            ] {
+                let (x, y) = projection.cell(corner);
+                lo = (lo.0.min(x), lo.1.min(y));
+                hi = (hi.0.max(x), hi.1.max(y));
+            }
+        }
         // Per cell, the node whose circle holds it (nearest node, ties to the lowest index).
         let owner: Vec<Option<NodeIdx>> = (0..w * h)
             .map(|i| {
                 let (x, y) = (area.x + (i % w) as u16, area.y + (i / w) as u16);
-                if x >= area.x + projection.cols {
+                if x >= area.x + projection.cols || x < lo.0 || x > hi.0 || y < lo.1 || y > hi.1 {
                     return None;
                 }
                 let p = projection.point(x, y);
