@@ -524,3 +524,49 @@ fn node_and_robot_cells_carry_their_colours() {
         }
     }
 }
+
+#[test]
+fn the_readme_key_table_is_the_key_table() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README");
+    let table = agv_supervisor::tui::keymap::markdown_table();
+    assert!(
+        readme.contains(&table),
+        "README's key table differs; it should read:\n{table}"
+    );
+}
+
+#[test]
+fn a_recording_replays_and_scrubs() {
+    use agv_supervisor::tui::replay::Replay;
+    use agv_supervisor::tui::shell::Driven;
+    let dir = std::env::temp_dir().join(format!("agv-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let record = dir.join("test-g.jsonl");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_agv"))
+        .args(["run", "--mission"])
+        .arg(mission("test-g.toml"))
+        .arg("--record")
+        .arg(&record)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("agv runs");
+    assert!(status.success());
+    let mut replay = Replay::load(&record, None).expect("loads");
+    let start = replay.snapshot();
+    assert!(start.replay && start.robots.len() == 3);
+    replay.apply(EngineCommand::Scrub { by_s: 30.0 });
+    let later = replay.snapshot();
+    assert!((later.t_s - 30.0).abs() < 1e-9);
+    assert!(later
+        .events
+        .iter()
+        .any(|e| e.text.starts_with("fault_detected")));
+    assert!(later.replans >= 2, "{} replans", later.replans);
+    assert_ne!(start.robots[0].pose, later.robots[0].pose, "R1 moved");
+    replay.apply(EngineCommand::Scrub { by_s: -100.0 });
+    assert_eq!(replay.snapshot().t_s, 0.0);
+    replay.apply(EngineCommand::ForceReplan);
+    assert!(replay.snapshot().message.is_some(), "refused, not ignored");
+    let _ = std::fs::remove_dir_all(&dir);
+}

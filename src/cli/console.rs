@@ -37,7 +37,7 @@ pub fn console(
     run_console(engine)
 }
 
-pub fn replay(file: &Path) -> Result<()> {
-    let replay = Replay::load(file)?;
+pub fn replay(file: &Path, map: Option<&Path>) -> Result<()> {
+    let replay = Replay::load(file, map)?;
     run_console(replay)
 }

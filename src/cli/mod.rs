@@ -95,6 +95,9 @@ enum Command {
     Replay {
         /// The JSON lines file.
         file: PathBuf,
+        /// The map the recorded mission ran on (default: maps/shopfloor.xml).
+        #[arg(long)]
+        map: Option<PathBuf>,
     },
     /// Work with map files.
     Map {
@@ -186,7 +189,7 @@ pub fn run() -> ExitCode {
             speed,
             paused,
         } => console::console(mission, faults, seed, speed, paused),
-        Command::Replay { file } => console::replay(&file),
+        Command::Replay { file, map } => console::replay(&file, map.as_deref()),
         Command::Plan {
             mission,
             map,

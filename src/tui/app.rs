@@ -305,9 +305,15 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             }
         }
         Action::ScrubBack | Action::ScrubForward => {
-            if !app.snapshot.replay {
-                app.say("time scrubbing works in a replay (agv replay FILE.jsonl)");
+            if app.snapshot.replay {
+                let by_s = if action == Action::ScrubBack {
+                    -super::replay::SCRUB_S
+                } else {
+                    super::replay::SCRUB_S
+                };
+                return engine(EngineCommand::Scrub { by_s });
             }
+            app.say("time scrubbing works in a replay (agv replay FILE.jsonl)");
         }
     }
     effects

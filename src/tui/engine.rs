@@ -75,6 +75,10 @@ pub enum EngineCommand {
     /// Load this mission (with its own fault file) and start it over.
     LoadMission(PathBuf),
     Restart,
+    /// Move the time shown by this much (replays only).
+    Scrub {
+        by_s: f64,
+    },
 }
 
 /// One loaded mission and what it needs to start over.
@@ -395,6 +399,10 @@ impl Engine {
                 }
             }
             EngineCommand::SetSpeed(speed) => self.speed = speed,
+            EngineCommand::Scrub { .. } => {
+                self.message =
+                    Some("time scrubbing works in a replay (agv replay FILE.jsonl)".into());
+            }
             EngineCommand::InjectZone { nodes, period_s } => self.inject(nodes, period_s),
             EngineCommand::ClearInjectedZones => {
                 let removed = self.world.clear_injected_zones();

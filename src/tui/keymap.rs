@@ -230,6 +230,20 @@ pub fn hints(context: Context) -> Vec<(&'static str, &'static str, bool)> {
     hints
 }
 
+/// The key table as Markdown, for the README (a test checks the README holds it verbatim).
+pub fn markdown_table() -> String {
+    let mut out = String::from("| where | keys | what it does |\n|---|---|---|\n");
+    for b in BINDINGS {
+        out.push_str(&format!(
+            "| {} | `{}` | {} |\n",
+            b.context.title(),
+            b.label,
+            b.help
+        ));
+    }
+    out
+}
+
 /// The first words of a help text, up to its first colon or parenthesis.
 fn short(help: &'static str) -> &'static str {
     let end = help.find([':', '(']).unwrap_or(help.len());
