@@ -130,6 +130,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_periodic_zone_is_on_for_a_period_then_off_for_one_from_its_start() {
+        let mut s = Schedule::new(
+            &Activity::Periodic {
+                start_s: 10.0,
+                period_s: 2.0,
+            },
+            1,
+            1,
+        );
+        for (t, want) in [
+            (9.99, false),
+            (10.0, true),
+            (11.99, true),
+            (12.0, false),
+            (13.99, false),
+            (14.0, true),
+            (f64::NAN, false),
+        ] {
+            assert_eq!(s.is_active(t), want, "t = {t}");
+        }
+    }
+
+    #[test]
     fn a_long_schedule_stays_bounded_and_still_answers_the_past() {
         let mut s = RandomSchedule::new(4, 1, 0.01, 0.01);
         let early: Vec<bool> = (0..100)
