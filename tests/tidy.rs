@@ -80,3 +80,43 @@ fn the_core_does_no_io_and_reads_no_clock() {
         breaches.join("\n")
     );
 }
+
+/// The console's state, update, key table and drawing are pure too (ARCHITECTURE.md,
+/// invariant 10): only `tui::shell`, `tui::replay` and `tui::engine` (which times replans)
+/// touch the clock, files or threads.
+#[test]
+fn the_console_core_does_no_io() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for file in [
+        "src/tui/app.rs",
+        "src/tui/action.rs",
+        "src/tui/keymap.rs",
+        "src/tui/events.rs",
+        "src/tui/snapshot.rs",
+        "src/tui/view",
+    ] {
+        rust_files(&root.join(file), &mut files);
+    }
+    assert!(files.len() >= 7, "the console moved? found {files:?}");
+    let mut breaches = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            for word in [
+                "std::fs",
+                "Instant",
+                "SystemTime",
+                "tokio",
+                "std::thread",
+                "std::env",
+            ] {
+                if code.contains(word) {
+                    breaches.push(format!("{}:{}: {word}", file.display(), i + 1));
+                }
+            }
+        }
+    }
+    assert!(breaches.is_empty(), "{}", breaches.join("\n"));
+}
