@@ -14,48 +14,79 @@ use crate::map::{Map, NodeIdx};
 use crate::mission::{Mission, RobotId};
 use crate::plan::{PlanError, PlanRequest, Planner, RobotPlan, RobotRequest};
 
-/// The stations a robot may retreat to, from the mission alone: every station that is no
-/// workstation of any robot and not another robot's rest station (thesis 5.1, 5.2.2).
+/// The stations a robot may retreat to, from the mission alone, in tiers tried in order.
+///
+/// Tier 1 is the thesis's rule (5.1, 5.2.2): every station that is no workstation of any robot
+/// and not another robot's rest station. Beyond the thesis, when tier 1 is used up (every one
+/// of its stations was tried and was silent too) or empty (the mission uses every station), the
+/// robot goes on to the mission's workstations (tier 2), then to the other robots' rest
+/// stations (tier 3): a robot left silent for want of a free station holds its last list's
+/// nodes for good (nothing is freed without a fresh pose) and can block the whole fleet, while
+/// a robot heard again on a busy station is simply told to move (the central predicts the
+/// retreat, moves connected robots out of its way, and sends the robot on once heard).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RecoveryRules {
     robot: RobotId,
+    /// Tier 1, the thesis's candidates.
     candidates: Vec<NodeIdx>,
+    /// Tiers 2 and 3, in order.
+    fallbacks: [Vec<NodeIdx>; 2],
 }
 
 impl RecoveryRules {
     pub fn for_robot(mission: &Mission, map: &Map, robot: RobotId) -> Self {
-        let mut excluded: Vec<NodeIdx> = Vec::new();
+        let mut workstations: Vec<NodeIdx> = Vec::new();
+        let mut other_rests: Vec<NodeIdx> = Vec::new();
         for task in &mission.robots {
-            excluded.extend(
+            workstations.extend(
                 task.workstations
                     .iter()
                     .filter_map(|s| map.station_node(*s)),
             );
             if task.id != robot {
-                excluded.extend(map.station_node(task.rest));
+                other_rests.extend(map.station_node(task.rest));
             }
         }
-        let candidates = map
-            .stations()
-            .values()
-            .copied()
-            .filter(|n| !excluded.contains(n))
-            .collect();
-        Self { robot, candidates }
-    }
-
-    /// The nearest candidate station to `from` by path length, skipping the stations in `tried`
-    /// (the ones the robot already sat silent at); ties go to the lower station number. `None`
-    /// when no candidate is left or reachable.
-    pub fn choose_station(&self, map: &Map, from: NodeIdx, tried: &[NodeIdx]) -> Option<NodeIdx> {
-        let distances = map.distances_m(from);
-        self.candidates
+        // Stations are listed by number, so every tier is too (ties go to the lower number).
+        let stations: Vec<NodeIdx> = map.stations().values().copied().collect();
+        let candidates = stations
             .iter()
             .copied()
-            .filter(|n| !tried.contains(n) && *n != from)
-            .filter(|n| distances.get(n.index()).is_some_and(|d| d.is_finite()))
-            // Stations are listed by number, and min_by keeps the first of equal distances.
-            .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]))
+            .filter(|n| !workstations.contains(n) && !other_rests.contains(n))
+            .collect();
+        let tier_2 = stations
+            .iter()
+            .copied()
+            .filter(|n| workstations.contains(n) && !other_rests.contains(n))
+            .collect();
+        let tier_3 = stations
+            .iter()
+            .copied()
+            .filter(|n| other_rests.contains(n))
+            .collect();
+        Self {
+            robot,
+            candidates,
+            fallbacks: [tier_2, tier_3],
+        }
+    }
+
+    /// The nearest station to `from` by path length in the first tier that has one left,
+    /// skipping the stations in `tried` (the ones the robot already sat silent at) and `from`
+    /// itself; ties go to the lower station number. `None` when no station is left or
+    /// reachable in any tier.
+    pub fn choose_station(&self, map: &Map, from: NodeIdx, tried: &[NodeIdx]) -> Option<NodeIdx> {
+        let distances = map.distances_m(from);
+        std::iter::once(&self.candidates)
+            .chain(&self.fallbacks)
+            .find_map(|tier| {
+                tier.iter()
+                    .copied()
+                    .filter(|n| !tried.contains(n) && *n != from)
+                    .filter(|n| distances.get(n.index()).is_some_and(|d| d.is_finite()))
+                    // min_by keeps the first of equal distances.
+                    .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]))
+            })
     }
 }
 
@@ -160,12 +191,30 @@ mod tests {
     }
 
     #[test]
-    fn no_candidate_means_none() {
+    fn when_the_thesis_rule_leaves_no_station_workstations_come_next_then_other_rests() {
         let (mut mission, map) = test_h();
-        // Every station a workstation of robot 1: nothing is left to retreat to.
+        // Every station a workstation of robot 1: the thesis's rule leaves nothing.
         mission.robots[0].workstations = map.stations().keys().copied().collect();
         let rules = RecoveryRules::for_robot(&mission, &map, RobotId(3));
+        assert!(rules.candidates.is_empty());
         let from = map.station_node(StationId(2)).unwrap();
-        assert_eq!(rules.choose_station(&map, from, &[]), None);
+        let rests: Vec<NodeIdx> = mission
+            .robots
+            .iter()
+            .filter(|t| t.id != RobotId(3))
+            .filter_map(|t| map.station_node(t.rest))
+            .collect();
+        let first = rules.choose_station(&map, from, &[from]).unwrap();
+        assert!(
+            !rests.contains(&first),
+            "a workstation before a rest station"
+        );
+        // With every workstation tried, the other robots' rest stations.
+        let mut tried = vec![from];
+        tried.extend(rules.fallbacks[0].iter().copied());
+        let last = rules.choose_station(&map, from, &tried).unwrap();
+        assert!(rests.contains(&last));
+        tried.extend(rests.iter().copied());
+        assert_eq!(rules.choose_station(&map, from, &tried), None);
     }
 }
