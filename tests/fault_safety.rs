@@ -14,7 +14,10 @@
 //!   `recovery_mismatches`).
 //!
 //! A run in which Recovery Mode tried every station it may retreat to and found none with radio
-//! ("stranded": the mission leaves none) is asked only for no collision, and counted.
+//! ("stranded") is counted, and held to every invariant all the same: a robot left silent
+//! holds its last list's nodes for good and can block the fleet, so Recovery Mode goes on to
+//! the mission's workstations and then the other robots' rest stations when the thesis's rule
+//! leaves none (`supervise::recovery`), and the count should stay 0.
 //!
 //! The zones are centred on the robots' planned routes and rest stations, so they are crossed,
 //! robots are lost in them and Recovery Mode runs. The test counts that and fails if the faults
@@ -398,10 +401,7 @@ fn run_case(case: &Case, map: &Map) -> (RunSummary, Observed) {
     (summary, observed)
 }
 
-/// A run where a robot stayed silent because Recovery Mode had tried every station it may
-/// retreat to (thesis 5.1: no workstation of the mission, no other robot's rest) and each was
-/// silent too, or there was none: no system could bring it back by that rule, and the central
-/// said so. Only safety is asked of such a run.
+/// A run where the central said Recovery Mode had no station left to try for a robot.
 fn stranded(observed: &Observed) -> bool {
     observed.recovery_impossible
 }
@@ -411,9 +411,6 @@ fn violations(s: &RunSummary, observed: &Observed) -> Vec<String> {
     let mut out = Vec::new();
     if s.collisions != 0 {
         out.push(format!("{} collisions", s.collisions));
-    }
-    if stranded(observed) {
-        return out;
     }
     if s.deadlocks != 0 {
         out.push("deadlock".into());

@@ -339,9 +339,15 @@ impl Central {
         track.heard = true;
         let node = track.node;
         let events = if track.silent {
-            // Heard again: positive evidence of where it is (thesis 4.2.1 correction).
+            // Heard again: positive evidence of where it is (thesis 4.2.1 correction), and it
+            // is planned again at once. One frame heard through a flickering link says where
+            // the robot is, not that the new list will reach it: until it has stayed heard for
+            // as long as a loss takes, the nodes it held are remembered, and held again if it
+            // falls silent (it may still be driving its old list).
             track.silent = false;
-            track.reserved.clear();
+            track.relink_reserved = std::mem::take(&mut track.reserved);
+            track.relink_confirm_at_s = Some(now_s + config.lost_after_s);
+            self.found.push(robot);
             let caught_up = track.catch_up(node, now_s);
             for done in caught_up {
                 self.events.push(CentralEvent::StepDone {
@@ -366,7 +372,6 @@ impl Central {
             if recovery.active {
                 self.recovered_robots.insert(robot);
             }
-            self.found.push(robot);
             self.comm.robot_found(robot, node)
         } else {
             self.comm.observe_connected(robot, node)
@@ -382,6 +387,7 @@ impl Central {
     pub fn cycle(&mut self, now_s: f64) -> Vec<(RobotId, CommandList)> {
         let mut communication_cause = None;
         let lost = self.detect_losses(now_s);
+        self.confirm_relinks(now_s);
         if !lost.is_empty() {
             communication_cause = Some(ReplanCause::RobotsLost(lost));
         }
@@ -669,6 +675,21 @@ impl Central {
         }
     }
 
+    /// A robot heard again for `lost_after_s` (as long as a silence takes to count as a loss)
+    /// has its link back: the nodes it held while silent are forgotten.
+    /// Recovery Mode forgets the stations it tried, as the robot's own does when Online as
+    /// long (`control::recovery::RobotRecovery::link_back`).
+    fn confirm_relinks(&mut self, now_s: f64) {
+        for (track, recovery) in self.robots.iter_mut().zip(&mut self.recovery) {
+            if track.silent || track.relink_confirm_at_s.is_none_or(|at| now_s < at) {
+                continue;
+            }
+            track.relink_confirm_at_s = None;
+            track.relink_reserved.clear();
+            recovery.tried.clear();
+        }
+    }
+
     /// Robots unheard for `lost_after_s` go silent: the sub-module estimates their fault and
     /// their Recovery Mode timer starts (thesis 4.2.1, 5.1).
     fn detect_losses(&mut self, now_s: f64) -> Vec<RobotId> {
@@ -678,6 +699,9 @@ impl Central {
                 continue;
             }
             track.silent = true;
+            // Lost again before the link was trusted: the old list's nodes are held again.
+            track.relink_confirm_at_s = None;
+            track.reserved = std::mem::take(&mut track.relink_reserved);
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
@@ -804,12 +828,26 @@ impl Central {
             .flat_map(|(_, r)| r.goals.last().copied().into_iter().chain([r.node]))
             .collect();
         let distances = self.map.distances_m(from);
+        // A station where robots were lost before (eq. 4.2's estimate, which outlives the
+        // fault's removal) comes after every station never lost at: a sporadic fault that is
+        // off now is no place to rest (a robot sent back and forth between two such stations
+        // went silent at each, for ever, in seeded fault-safety case 91).
+        let lost_at = self.comm.fault_probability();
+        let rank = |n: &NodeIdx| {
+            (
+                lost_at.get(n.index()).is_some_and(|p| *p > 0.0),
+                distances[n.index()],
+            )
+        };
         self.free_stations
             .iter()
             .copied()
             .filter(|n| !faulted.contains(n) && !taken.contains(n) && !avoid.contains(n))
             .filter(|n| distances[n.index()].is_finite())
-            .min_by(|a, b| distances[a.index()].total_cmp(&distances[b.index()]))
+            .min_by(|a, b| {
+                let (ra, rb) = (rank(a), rank(b));
+                ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+            })
     }
 
     /// Thesis 5.1: after a robot exits a fault, its rest station, if inside a mapped fault,
@@ -832,7 +870,8 @@ impl Central {
             // A silent robot's own recovery took this station while this one was silent too
             // (`move_rests_off` skips silent robots): the silent one cannot be told, so the
             // one heard again gives way.
-            let claimed = just_found && self.claimed_by_silent_robot(rest, i);
+            let claimed = just_found
+                && (self.claimed_by_silent_robot(rest, i) || self.still_needed_by_other(rest, i));
             let concerned = every_robot || just_found;
             if self.robots[i].silent || !((faulted.contains(&rest) && concerned) || claimed) {
                 continue;
@@ -841,6 +880,19 @@ impl Central {
                 self.move_rest(i, rest, to, now_s);
             }
         }
+    }
+
+    /// Whether a robot other than `i` still has `station` among its goals or rests on it: a
+    /// robot that Recovery Mode sent to another's workstation or rest station (when the
+    /// thesis's rule left none, `supervise::recovery`, or the robot could not know the station
+    /// was taken since) must leave it once heard.
+    fn still_needed_by_other(&self, station: NodeIdx, i: usize) -> bool {
+        self.robots.iter().enumerate().any(|(j, r)| {
+            j != i
+                && ((!r.done && r.goals.contains(&station))
+                    || r.goals.last() == Some(&station)
+                    || (r.done && r.node == station))
+        })
     }
 
     /// Whether a silent robot other than `i` is bound for `station`: it is the last goal of its
@@ -929,5 +981,43 @@ mod tests {
             NodeId(16),
             "not 15, the neighbour of 22 nearest to it"
         );
+    }
+
+    /// A link that flickers at a fault's edge: one frame heard says where the robot is, not
+    /// that it got the new list, so if it falls silent again before the relink is confirmed
+    /// the nodes of the list it held stay held (seeded fault-safety case 3: a robot parked on
+    /// one of them stood in the silent robot's way for good).
+    #[test]
+    fn a_flicker_of_radio_frees_no_node_the_silent_robot_held() {
+        let mut central = central("missions/test-e.toml");
+        let robot = RobotId(1);
+        central.localise(robot, Pose::new(0.58, 1.0, 0.0), 0.0);
+        central.cycle(0.08);
+        central.cycle(1.0);
+        assert!(central.robots()[0].silent);
+        let held: Vec<NodeIdx> = central.robots()[0].reserved_nodes().collect();
+        assert!(held.len() > 1, "its list's nodes are held: {held:?}");
+        // Heard for one frame, then silent again.
+        central.localise(robot, Pose::new(0.58, 1.0, 0.0), 1.1);
+        central.cycle(1.12);
+        assert!(!central.robots()[0].silent);
+        central.cycle(1.7);
+        assert!(central.robots()[0].silent, "lost again");
+        let held_again: Vec<NodeIdx> = central.robots()[0].reserved_nodes().collect();
+        for n in &held {
+            assert!(
+                held_again.contains(n),
+                "node {n:?} of the old list was freed"
+            );
+        }
+        // Heard for as long as a loss takes: the link is back and the old holds are gone.
+        for k in 0..8 {
+            let t = 2.0 + 0.1 * f64::from(k);
+            central.localise(robot, Pose::new(0.58, 1.0, 0.0), t);
+            central.cycle(t);
+        }
+        let track = &central.robots()[0];
+        assert!(!track.silent && track.relink_confirm_at_s.is_none());
+        assert!(track.relink_reserved.is_empty());
     }
 }

@@ -46,6 +46,10 @@ pub struct RobotTrack {
     /// Nodes held for a silent robot until a fresh pose shows it has left them: every node of
     /// its last command list and the node it was last seen on.
     pub reserved: Vec<NodeIdx>,
+    /// Heard again after a silence, but not yet for long enough to trust that the link is
+    /// back: until then the nodes it held while silent are kept here (see `Central::localise`).
+    pub relink_confirm_at_s: Option<f64>,
+    pub relink_reserved: Vec<NodeIdx>,
 }
 
 impl RobotTrack {
@@ -67,6 +71,8 @@ impl RobotTrack {
             heard: false,
             schedule_start_s: 0.0,
             reserved: Vec::new(),
+            relink_confirm_at_s: None,
+            relink_reserved: Vec::new(),
         }
     }
 

@@ -150,6 +150,9 @@ pub struct RobotController {
     /// That first packet is yet to push back the Recovery Mode timer (done in `cycle`, which
     /// has the step time).
     relink_pending: bool,
+    /// Online since this time, after a silence: once that has lasted `RELINK_GRACE_S` the
+    /// robot's Recovery Mode forgets the stations it tried.
+    online_again_s: Option<f64>,
 }
 
 impl RobotController {
@@ -203,6 +206,9 @@ impl RobotController {
                 return;
             }
         }
+        if matches!(self.mode, LinkMode::Offline { .. }) {
+            self.online_again_s = Some(now_s);
+        }
         self.list = Some(list);
         self.mode = LinkMode::Online;
         self.offline_step = 0;
@@ -254,6 +260,16 @@ impl RobotController {
             self.extend_recovery(params);
         }
         self.watch_link(now_s, params);
+        if self.mode == LinkMode::Online
+            && self
+                .online_again_s
+                .is_some_and(|t| now_s - t >= RELINK_GRACE_S)
+        {
+            self.online_again_s = None;
+            if let Some(recovery) = self.recovery.as_mut() {
+                recovery.link_back();
+            }
+        }
         // Armed only while Offline; may hand the robot its own recovery list (thesis 5.1).
         self.recover_if_due(pose, now_s, params);
         let target = match self.mode {
@@ -304,6 +320,7 @@ impl RobotController {
         }
         if self.mode == LinkMode::Online && silent {
             self.mode = LinkMode::Offline { since_s: now_s };
+            self.online_again_s = None;
             // The head of the last list, which the robot was already driving to, is step 0 of
             // the offline schedule.
             self.offline_step = 0;

@@ -57,6 +57,14 @@ impl RobotRecovery {
         }
     }
 
+    /// The link is back for good (Online for `RELINK_GRACE_S`, as the central counts a relink
+    /// confirmed after as long as a loss takes): the stations sat at silent are forgotten, on
+    /// both sides at about the same moment, so a later silence starts from the nearest station
+    /// again and the central's prediction still matches.
+    pub fn link_back(&mut self) {
+        self.tried.clear();
+    }
+
     /// Plans the shift of rest station from where the last list ends, or from where the robot
     /// stands when it has no list (it never heard the central, or its mission was over).
     /// `None` when there is no free station or no path: the robot then holds still.
