@@ -876,7 +876,26 @@ impl Central {
             if self.robots[i].silent || !((faulted.contains(&rest) && concerned) || claimed) {
                 continue;
             }
-            if let Some(to) = self.free_station_near(rest, i, &[rest]) {
+            let lost_at = self.comm.fault_probability();
+            let lossy = |n: NodeIdx| lost_at.get(n.index()).is_some_and(|p| *p > 0.0);
+            let target = match self.free_station_near(rest, i, &[rest]) {
+                Some(to) if !lossy(to) => Some(to),
+                best => {
+                    // Only stations robots were lost at are left: a robot heard where it stands
+                    // is better parked there, if nobody needs that node, than sent back into
+                    // silence (seeded fault-safety case 91 sent one between two such stations
+                    // for an hour).
+                    let here = self.robots[i].node;
+                    let parkable =
+                        claimed && !faulted.contains(&here) && !self.still_needed_by_other(here, i);
+                    if parkable {
+                        Some(here)
+                    } else {
+                        best
+                    }
+                }
+            };
+            if let Some(to) = target {
                 self.move_rest(i, rest, to, now_s);
             }
         }
