@@ -3,8 +3,7 @@
 //! seeded random on/off periods), and sometimes a lossy radio, on the shop floor (120 cases) and
 //! in the warehouse (10).
 //!
-//! Whatever the radio does, every run should end safe and whole (on the shop floor a few runs
-//! still do not: `KNOWN_FAILING_RUNS` bounds them, and they are printed):
+//! Whatever the radio does, every run must end safe and whole:
 //! - no collision and no deadlock;
 //! - every robot ends its mission (`tasks_completed == 1.0`): it reached every goal, or Recovery
 //!   Mode moved it off a dead rest station, which counts its goals done (thesis 5.1);
@@ -14,7 +13,10 @@
 //!   `recovery_mismatches`).
 //!
 //! A run in which Recovery Mode tried every station it may retreat to and found none with radio
-//! ("stranded": the mission leaves none) is asked only for no collision, and counted.
+//! ("stranded") is counted, and held to every invariant all the same: a robot left silent
+//! holds its last list's nodes for good and can block the fleet, so Recovery Mode goes on to
+//! the mission's workstations and then the other robots' rest stations when the thesis's rule
+//! leaves none (`supervise::recovery`), and the count should stay 0.
 //!
 //! The zones are centred on the robots' planned routes and rest stations, so they are crossed,
 //! robots are lost in them and Recovery Mode runs. The test counts that and fails if the faults
@@ -398,10 +400,7 @@ fn run_case(case: &Case, map: &Map) -> (RunSummary, Observed) {
     (summary, observed)
 }
 
-/// A run where a robot stayed silent because Recovery Mode had tried every station it may
-/// retreat to (thesis 5.1: no workstation of the mission, no other robot's rest) and each was
-/// silent too, or there was none: no system could bring it back by that rule, and the central
-/// said so. Only safety is asked of such a run.
+/// A run where the central said Recovery Mode had no station left to try for a robot.
 fn stranded(observed: &Observed) -> bool {
     observed.recovery_impossible
 }
@@ -411,9 +410,6 @@ fn violations(s: &RunSummary, observed: &Observed) -> Vec<String> {
     let mut out = Vec::new();
     if s.collisions != 0 {
         out.push(format!("{} collisions", s.collisions));
-    }
-    if stranded(observed) {
-        return out;
     }
     if s.deadlocks != 0 {
         out.push("deadlock".into());
@@ -530,22 +526,24 @@ fn run_cases(map_name: &'static str, cases: u64, max_robots: usize) -> Outcome {
     }
 }
 
-/// Shop-floor runs that still break an invariant, the open part of the fault-safety work: to be
-/// brought to 0, never raised.
-const KNOWN_FAILING_RUNS: usize = 1;
+/// 120 cases, or `AGV_FAULT_CASES` for a longer look (cases 120 and on were never used to tune
+/// anything: the README reports how many of them fail).
+fn shop_floor_cases() -> u64 {
+    std::env::var("AGV_FAULT_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(120)
+}
 
 #[test]
 fn random_faults_on_the_shop_floor_keep_the_fleet_safe() {
-    let outcome = run_cases("shopfloor.xml", 120, 6);
+    let outcome = run_cases("shopfloor.xml", shop_floor_cases(), 6);
     let t = &outcome.tally;
     // The faults must bite: zones sit on the routes and rest stations, so most runs cross
     // both kinds of zone and lose a robot, and dead rest stations send robots to Recovery Mode
     // (where they plan their own way out) in a good share of the runs.
-    //
-    // Not yet the bar of zero: KNOWN_FAILING_RUNS of the 120 runs still break an invariant (see
-    // the README's Known limits). The bound only keeps the count from growing.
     outcome.assert(
-        KNOWN_FAILING_RUNS,
+        0,
         &[
             ("at most 12 of 120 missions without a plan", t.skipped <= 12),
             (
