@@ -221,6 +221,22 @@ mod tests {
     }
 
     #[test]
+    fn what_is_accepted_formats_to_what_is_accepted() {
+        // Found by `cargo fuzz run command`: a 16-character X was written back as 17 characters
+        // before decimals were capped at 10^12 (limits::MAX_DECIMAL_ABS).
+        let found = "N1P1S3I1X0.2Y0.5D2I2X9900449891850.2Y0.65D2I3X0.2Y0.8D2T0F";
+        let err = CommandPacket::parse(found).unwrap_err();
+        assert_eq!((err.offset, err.expected), (21, "a number within +-10^12"));
+        let edge = CommandPacket::parse("N1P1S1I1X999999999999.9999Y-1000000000000D0T0F");
+        assert_eq!(
+            edge.unwrap_err().expected,
+            "a number of at most 16 characters"
+        );
+        let edge = CommandPacket::parse("N1P1S1I1X999999999999.99Y-1000000000000D0T0F").unwrap();
+        assert_eq!(CommandPacket::parse(&edge.to_string()), Ok(edge));
+    }
+
+    #[test]
     fn errors_name_the_offset() {
         for (text, offset, expected) in [
             ("", 0, "'N'"),

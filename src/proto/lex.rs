@@ -5,7 +5,7 @@
 //! found. Parsing is total: no input makes it panic, and every loop is bounded by the text length
 //! or by a cap from [`super::limits`].
 
-use super::limits::{MAX_DATAGRAM_BYTES, MAX_DECIMAL_CHARS, MAX_INTEGER_CHARS};
+use super::limits::{MAX_DATAGRAM_BYTES, MAX_DECIMAL_ABS, MAX_DECIMAL_CHARS, MAX_INTEGER_CHARS};
 
 /// Why a packet was rejected: at which byte, what the grammar wanted there, what was there.
 /// Displays as "at byte 17: expected a number after 'X', found 'a'".
@@ -183,7 +183,8 @@ impl<'a> Cursor<'a> {
 
     /// A decimal number as the thesis writes them (`-76`, `0.65`): an optional `-`, one or more
     /// digits, optionally `.` and one or more digits; at most [`MAX_DECIMAL_CHARS`] characters
-    /// in all. No exponent, no `+`, no `inf` or `NaN`, so the value is always finite.
+    /// in all, and at most [`MAX_DECIMAL_ABS`] in magnitude. No exponent, no `+`, no `inf` or
+    /// `NaN`, so the value is always finite.
     pub fn decimal(&mut self, expected: &'static str) -> Result<f64, ParseError> {
         let start = self.offset;
         self.eat(b'-');
@@ -200,8 +201,8 @@ impl<'a> Cursor<'a> {
         // The grammar above is a subset of what `f64::from_str` accepts and is at most 16
         // characters long, so this parse succeeds and is finite; the check keeps it total.
         match token.parse::<f64>() {
-            Ok(value) if value.is_finite() => Ok(value),
-            _ => Err(self.token_error(start, token, "a finite number")),
+            Ok(value) if value.abs() <= MAX_DECIMAL_ABS => Ok(value),
+            _ => Err(self.token_error(start, token, "a number within +-10^12")),
         }
     }
 
@@ -242,7 +243,13 @@ mod tests {
 
     #[test]
     fn decimals_follow_the_thesis_grammar() {
-        for (text, value) in [("0", 0.0), ("-76", -76.0), ("0.65", 0.65), ("007.50", 7.5)] {
+        for (text, value) in [
+            ("0", 0.0),
+            ("-76", -76.0),
+            ("0.65", 0.65),
+            ("007.50", 7.5),
+            ("-1000000000000", -1e12),
+        ] {
             let mut c = Cursor::new(text).unwrap();
             assert_eq!(c.decimal("a number").unwrap(), value, "{text}");
             assert!(c.is_at_end());
@@ -254,6 +261,8 @@ mod tests {
             (".5", 0, "a number"),
             ("1.", 2, "a digit after the decimal point"),
             ("12345678901234567", 0, "a number of at most 16 characters"),
+            ("1000000000000.01", 0, "a number within +-10^12"),
+            ("9999999999999999", 0, "a number within +-10^12"),
         ] {
             let err = Cursor::new(text).unwrap().decimal("a number").unwrap_err();
             assert_eq!((err.offset, err.expected), (offset, expected), "{text}");

@@ -20,5 +20,14 @@ pub const MAX_STEPS: usize = 256;
 /// Characters of one decimal number, sign and point included (`-12345678901.234` is 16).
 pub const MAX_DECIMAL_CHARS: usize = 16;
 
+/// The largest magnitude of a decimal number. Below 2^40 an `f64` is finer than 0.0001, so a
+/// value parsed from at most 16 characters formats back, at any precision this module writes (3
+/// decimals at most), to at most as many characters that parse to the same value; and the bound
+/// is itself a round number, so rounding never carries a value past it. Without it the
+/// fuzzer found `X9900449891850.2` (a 16-character number) written back as
+/// `9900449891850.199`, 17 characters, which no receiver accepts. 10^12 cm or mm is more than
+/// any floor, speed or wheel will reach.
+pub const MAX_DECIMAL_ABS: f64 = 1e12;
+
 /// Digits of one unsigned integer: enough for any `u64`.
 pub const MAX_INTEGER_CHARS: usize = 20;
