@@ -1,0 +1,14 @@
+//! The localisation parser (thesis Fig. 3.8) on any bytes: it must not panic, and what it
+//! accepts must format to a packet it accepts again, stable after one rounding.
+#![no_main]
+
+use agv_supervisor::proto::localisation::LocalisationPacket;
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(packet) = LocalisationPacket::parse_bytes(data) {
+        let once = LocalisationPacket::parse(&packet.to_string()).expect("formatted packet parses");
+        let twice = LocalisationPacket::parse(&once.to_string()).expect("formatted packet parses");
+        assert_eq!(once, twice, "formatting is stable after one rounding");
+    }
+});
