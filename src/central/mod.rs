@@ -19,9 +19,11 @@
 //! overrules the Planning Supervision until every robot is heard again. A silent robot whose
 //! timer (its remaining steps x the step time) runs out gets Recovery Mode.
 
+pub mod journal;
 pub mod operator;
 mod track;
 
+pub use journal::{Journal, JournalError};
 pub use track::{RobotTrack, StepDone};
 
 use crate::control::{CommandList, TargetStep};
@@ -194,6 +196,15 @@ struct Recovery {
     active: bool,
 }
 
+/// A robot not heard since the central resumed from its journal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Hold {
+    /// When the central resumed; unheard for `lost_after_s` after, the robot counts as lost.
+    since_s: f64,
+    /// The others were planned around it since: a fresh pose asks for a replan.
+    planned_around: bool,
+}
+
 /// The Central Control Module of one mission.
 pub struct Central {
     map: Map,
@@ -216,6 +227,10 @@ pub struct Central {
     free_stations: Vec<NodeIdx>,
     /// The nodes locked in the last plan.
     locked: Vec<NodeIdx>,
+    /// Robots not heard since the central resumed from its journal (see `journal`).
+    restart_holds: std::collections::BTreeMap<RobotId, Hold>,
+    /// Which mission this is, for its journal.
+    identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
 }
 
@@ -233,6 +248,13 @@ impl Central {
         config: CentralConfig,
         now_s: f64,
     ) -> Result<Self, PlanError> {
+        let mut central = Self::unplanned(map, mission, config);
+        central.replan(ReplanCause::Initial, now_s)?;
+        Ok(central)
+    }
+
+    /// The central of `mission` before its first plan: robots at their starts, nothing learned.
+    fn unplanned(map: Map, mission: &Mission, config: CentralConfig) -> Self {
         let planner = Planner::new(&map);
         let robots = mission
             .robots
@@ -270,7 +292,8 @@ impl Central {
             .filter(|n| !workstations.contains(n))
             .collect();
         let comm = CommunicationSupervisor::new(&map);
-        let mut central = Self {
+        let identity = journal::MissionIdentity::of(mission, &map);
+        Self {
             map,
             planner,
             config,
@@ -285,10 +308,10 @@ impl Central {
             window_locks: Vec::new(),
             free_stations,
             locked: Vec::new(),
+            restart_holds: std::collections::BTreeMap::new(),
+            identity,
             events: Vec::new(),
-        };
-        central.replan(ReplanCause::Initial, now_s)?;
-        Ok(central)
+        }
     }
 
     pub fn robots(&self) -> &[RobotTrack] {
@@ -333,15 +356,45 @@ impl Central {
             return;
         };
         let track = &mut self.robots[i];
+        // Not heard since a restart of the central: its silence was the central's, not a fault's.
+        let restart_hold = if track.silent {
+            self.restart_holds.remove(&robot)
+        } else {
+            None
+        };
         // After a silence the node it was last heard on says nothing about where it is now
         // (it may be several links on), so it is placed on the nearest node of the whole map.
-        let last_node = (!track.silent).then_some(track.node);
+        // After a restart it says as much as ever: a robot farther on is placed afresh anyway.
+        let last_node = (!track.silent || restart_hold.is_some()).then_some(track.node);
         track.node = associate(map, pose.position(), last_node, config.association_jump_m);
         track.pose = pose;
         track.seen_s = now_s;
         track.heard = true;
         let node = track.node;
-        let events = if track.silent {
+        let events = if let Some(Hold { planned_around, .. }) = restart_hold {
+            // Heard after the restart: positive evidence of where it is. It kept to its list
+            // meanwhile, so the steps before this node are done. While the others still follow
+            // the plan made with it, it goes on with that plan; once they were planned around
+            // it, it is replanned as a robot heard again after a silence is, its held nodes
+            // kept until the link is confirmed.
+            track.silent = false;
+            if planned_around {
+                track.relink_reserved = std::mem::take(&mut track.reserved);
+                track.relink_confirm_at_s = Some(now_s + config.lost_after_s);
+                self.found.push(robot);
+            } else {
+                track.reserved.clear();
+            }
+            let caught_up = track.catch_up(node, now_s);
+            self.push_steps_done(robot, &caught_up, now_s);
+            let recovery = &mut self.recovery[i];
+            recovery.deadline_s = None;
+            if recovery.active {
+                self.recovered_robots.insert(robot);
+            }
+            // It was connected when the central stopped, and is now: no fault to correct.
+            self.comm.observe_connected(robot, node)
+        } else if track.silent {
             // Heard again: positive evidence of where it is (thesis 4.2.1 correction), and it
             // is planned again at once. One frame heard through a flickering link says where
             // the robot is, not that the new list will reach it: until it has stayed heard for
@@ -352,24 +405,7 @@ impl Central {
             track.relink_confirm_at_s = Some(now_s + config.lost_after_s);
             self.found.push(robot);
             let caught_up = track.catch_up(node, now_s);
-            for done in caught_up {
-                self.events.push(CentralEvent::StepDone {
-                    t_s: now_s,
-                    robot,
-                    done,
-                });
-                if let Some(goal) = done.goal {
-                    self.events.push(CentralEvent::GoalReached {
-                        t_s: now_s,
-                        robot,
-                        node: goal,
-                    });
-                }
-                if done.mission_done {
-                    self.events
-                        .push(CentralEvent::MissionDone { t_s: now_s, robot });
-                }
-            }
+            self.push_steps_done(robot, &caught_up, now_s);
             let recovery = &mut self.recovery[i];
             recovery.deadline_s = None;
             if recovery.active {
@@ -382,6 +418,28 @@ impl Central {
         for event in events {
             self.events
                 .push(CentralEvent::Communication { t_s: now_s, event });
+        }
+    }
+
+    /// Records the steps `robot` completed, with the goals and mission ends among them.
+    fn push_steps_done(&mut self, robot: RobotId, steps: &[StepDone], now_s: f64) {
+        for &done in steps {
+            self.events.push(CentralEvent::StepDone {
+                t_s: now_s,
+                robot,
+                done,
+            });
+            if let Some(node) = done.goal {
+                self.events.push(CentralEvent::GoalReached {
+                    t_s: now_s,
+                    robot,
+                    node,
+                });
+            }
+            if done.mission_done {
+                self.events
+                    .push(CentralEvent::MissionDone { t_s: now_s, robot });
+            }
         }
     }
 
@@ -489,7 +547,14 @@ impl Central {
             return false;
         }
         let track = &self.robots[i];
-        let Some(ahead) = track.move_not_begun(&self.map, self.config.arrived_within_m) else {
+        // A robot not heard since a restart is probably still listening: it is held as it
+        // would have been, from where it was last seen.
+        let ahead = if self.restart_holds.contains_key(&track.id) {
+            track.move_not_begun_if_heard(&self.map, self.config.arrived_within_m)
+        } else {
+            track.move_not_begun(&self.map, self.config.arrived_within_m)
+        };
+        let Some(ahead) = ahead else {
             return false;
         };
         let at = self.map.position(ahead);
@@ -671,10 +736,19 @@ impl Central {
     }
 
     fn install(&mut self, plan: &FleetPlan, now_s: f64) {
+        self.planned_around_restart_holds();
         for robot_plan in &plan.robots {
             if let Some(track) = self.robots.iter_mut().find(|t| t.id == robot_plan.id) {
                 track.install(robot_plan, now_s);
             }
+        }
+    }
+
+    /// New plans were made without the robots not heard since a restart: once heard, they are
+    /// replanned too.
+    fn planned_around_restart_holds(&mut self) {
+        for hold in self.restart_holds.values_mut() {
+            hold.planned_around = true;
         }
     }
 
@@ -698,13 +772,25 @@ impl Central {
     fn detect_losses(&mut self, now_s: f64) -> Vec<RobotId> {
         let mut lost = Vec::new();
         for (i, track) in self.robots.iter_mut().enumerate() {
-            if track.silent || now_s - track.seen_s <= self.config.lost_after_s {
+            // A robot held since a restart is silent already; unheard for as long after the
+            // restart, it is lost as any other (the central is back, so the silence is a fault).
+            let unheard = match self.restart_holds.get(&track.id) {
+                Some(hold) => now_s - hold.since_s > self.config.lost_after_s,
+                None => !track.silent && now_s - track.seen_s > self.config.lost_after_s,
+            };
+            if !unheard {
                 continue;
             }
+            self.restart_holds.remove(&track.id);
             track.silent = true;
-            // Lost again before the link was trusted: the old list's nodes are held again.
+            // Lost again before the link was trusted: the old list's nodes are held again (on
+            // top of those held since a restart).
             track.relink_confirm_at_s = None;
-            track.reserved = std::mem::take(&mut track.relink_reserved);
+            for n in std::mem::take(&mut track.relink_reserved) {
+                if !track.reserved.contains(&n) {
+                    track.reserved.push(n);
+                }
+            }
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
@@ -771,6 +857,7 @@ impl Central {
         track.install(&plan, now_s);
         track.reserve_remaining(now_s);
         let path = track.remaining_nodes();
+        self.planned_around_restart_holds();
         self.events.push(CentralEvent::RecoveryActivated {
             t_s: now_s,
             robot,

@@ -254,10 +254,16 @@ impl RobotTrack {
     /// The node a move the robot has not begun yet would take it to: its current step is a
     /// move and it still stands at the node of the step before.
     pub fn move_not_begun(&self, map: &Map, within_m: f64) -> Option<NodeIdx> {
+        self.move_not_begun_if_heard(map, within_m)
+            .filter(|_| !self.silent)
+    }
+
+    /// As `move_not_begun`, from the last pose even while the robot is silent.
+    pub fn move_not_begun_if_heard(&self, map: &Map, within_m: f64) -> Option<NodeIdx> {
         let step = self.steps.get(self.current)?;
         let before = self.steps.get(self.current.checked_sub(1)?)?;
         let at_start = map.position(before.node).distance_m(self.pose.position()) <= within_m;
-        (!self.done && !self.silent && step.action == Action::Move && at_start).then_some(step.node)
+        (!self.done && step.action == Action::Move && at_start).then_some(step.node)
     }
 
     /// The list that holds the robot where it stands, on the node and heading of the step

@@ -34,10 +34,52 @@ const ENTRY_EXIT_LOSS_WEIGHT: f64 = 0.5;
 /// stay that counts as heard when it leaves the node (1 from a connected arrival, half when it
 /// was heard again on this node after a silence).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Stay {
-    robot: RobotId,
-    node: NodeIdx,
-    heard_share: f64,
+pub struct Stay {
+    pub robot: RobotId,
+    pub node: NodeIdx,
+    pub heard_share: f64,
+}
+
+/// Everything the sub-module has learned, as plain data, so the central's journal
+/// (`central::journal`) can carry it across a restart: the fault map with its ids, the node
+/// states and the counts of eq. 4.2's estimator. The adjacency is the map's and is not in it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommState {
+    /// Per node, whether a connected robot was seen there.
+    pub unfaulted: Vec<bool>,
+    pub faults: Vec<Fault>,
+    /// The id the next new fault gets.
+    pub next_id: u32,
+    pub lost: Vec<LostRobot>,
+    /// Per node, the stays of robots that had no radio.
+    pub losses: Vec<f64>,
+    /// Per node, the stays of robots that had radio.
+    pub visits: Vec<f64>,
+    /// Each connected robot's current stay.
+    pub stays: Vec<Stay>,
+}
+
+/// Why a `CommState` does not fit the map it is restored on.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CommStateError {
+    #[error("`{field}` has {len} entries, the map has {nodes} nodes")]
+    Length {
+        field: &'static str,
+        len: usize,
+        nodes: usize,
+    },
+    #[error("`{field}` names node index {index}, the map has {nodes} nodes")]
+    Node {
+        field: &'static str,
+        index: u32,
+        nodes: usize,
+    },
+    #[error("`{field}` holds {value}, not a finite count of at least 0")]
+    Count { field: &'static str, value: f64 },
+    #[error("fault {id} appears twice, or is not below `next_id` {next_id}")]
+    FaultId { id: u32, next_id: u32 },
+    #[error("robot R{robot} is lost in fault {fault}, which is not mapped")]
+    UnknownFault { robot: RobotId, fault: u32 },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -175,6 +217,103 @@ impl CommunicationSupervisor {
                 .map(|i| map.neighbours(NodeIdx(i as u32)).map(|(m, _)| m).collect())
                 .collect(),
         }
+    }
+
+    /// What the sub-module has learned (see `CommState`).
+    pub fn state(&self) -> CommState {
+        CommState {
+            unfaulted: self.unfaulted.clone(),
+            faults: self.faults.clone(),
+            next_id: self.next_id,
+            lost: self.lost.clone(),
+            losses: self.losses.clone(),
+            visits: self.visits.clone(),
+            stays: self.stays.clone(),
+        }
+    }
+
+    /// The sub-module on `map` with what it had learned, checked against the map: every node
+    /// index on it, one entry per node, counts finite and not negative, fault ids unique.
+    pub fn from_state(map: &Map, state: CommState) -> Result<Self, CommStateError> {
+        let mut supervisor = Self::new(map);
+        let nodes = map.node_count();
+        for (field, len) in [
+            ("unfaulted", state.unfaulted.len()),
+            ("losses", state.losses.len()),
+            ("visits", state.visits.len()),
+        ] {
+            if len != nodes {
+                return Err(CommStateError::Length { field, len, nodes });
+            }
+        }
+        let check = |field: &'static str, n: &NodeIdx| {
+            if n.index() < nodes {
+                Ok(())
+            } else {
+                Err(CommStateError::Node {
+                    field,
+                    index: n.0,
+                    nodes,
+                })
+            }
+        };
+        let mut ids = BTreeSet::new();
+        for fault in &state.faults {
+            fault
+                .nodes
+                .iter()
+                .try_for_each(|n| check("faults.nodes", n))?;
+            fault
+                .entry_exit
+                .iter()
+                .try_for_each(|n| check("faults.entry_exit", n))?;
+            if fault.id >= state.next_id || !ids.insert(fault.id) {
+                return Err(CommStateError::FaultId {
+                    id: fault.id,
+                    next_id: state.next_id,
+                });
+            }
+        }
+        for lost in &state.lost {
+            check("lost.entry", &lost.entry)?;
+            lost.path.iter().try_for_each(|n| check("lost.path", n))?;
+            lost.estimated_exit
+                .iter()
+                .try_for_each(|n| check("lost.estimated_exit", n))?;
+            if !ids.contains(&lost.fault) {
+                return Err(CommStateError::UnknownFault {
+                    robot: lost.robot,
+                    fault: lost.fault,
+                });
+            }
+        }
+        for stay in &state.stays {
+            check("stays.node", &stay.node)?;
+        }
+        let counts = state
+            .losses
+            .iter()
+            .map(|v| ("losses", *v))
+            .chain(state.visits.iter().map(|v| ("visits", *v)))
+            .chain(
+                state
+                    .stays
+                    .iter()
+                    .map(|s| ("stays.heard_share", s.heard_share)),
+            );
+        for (field, value) in counts {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(CommStateError::Count { field, value });
+            }
+        }
+        supervisor.unfaulted = state.unfaulted;
+        supervisor.faults = state.faults;
+        supervisor.next_id = state.next_id;
+        supervisor.lost = state.lost;
+        supervisor.losses = state.losses;
+        supervisor.visits = state.visits;
+        supervisor.stays = state.stays;
+        Ok(supervisor)
     }
 
     pub fn faults(&self) -> &[Fault] {
