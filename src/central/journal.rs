@@ -37,9 +37,12 @@
 //! time, plus the margin a robot waits before planning by itself). Unlike a loss this maps no
 //! fault: the silence was the central's. Heard again, a robot catches up with its plan to the
 //! node it is seen on and goes on with it, unless the others were replanned around it meanwhile;
-//! then it is replanned as a robot heard again after a silence is. Considering robots heard at
-//! resume time would have replanned them from where they were before the restart, freeing the
-//! nodes they may be on.
+//! then it is replanned as a robot heard again after a silence is. Still unheard `lost_after_s`
+//! after the restart, it is lost as any robot is: the central is back, so the silence is a
+//! fault, and it is mapped. Robots silent in a fault when the journal was taken stay as they
+//! were, reserved nodes, estimate and timer included. Considering robots heard at resume time
+//! would have replanned them from where they were before the restart, freeing nodes they may
+//! be on by then, and detected their loss if the first frame came late.
 //!
 //! Encoding: one line of JSON per journal (`to_bytes`), read back with errors that name the
 //! line, column and field (`from_bytes`); a journal of an unknown `version` is refused before
