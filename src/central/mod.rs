@@ -18,6 +18,10 @@
 //! on) until a fresh pose shows it elsewhere, locks the fault, replans the others around it and
 //! overrules the Planning Supervision until every robot is heard again. A silent robot whose
 //! timer (its remaining steps x the step time) runs out gets Recovery Mode.
+//!
+//! Restart (issue 6): `journal` holds what the central needs to resume after its process is
+//! restarted (`Central::journal`, `Central::resume`); a resumed central holds every robot it
+//! had connected as silent until a fresh pose shows where it is.
 
 pub mod journal;
 pub mod operator;
