@@ -67,6 +67,15 @@ impl WheelCommand {
             right_mps: linear_mps + rim_mps,
         }
     }
+
+    /// The forward speed and counter-clockwise turn rate these wheel speeds give (thesis eqs.
+    /// 3.1-3.2 inverted), as [`Body::linear_mps`] and [`Body::angular_radps`] compute them.
+    pub fn twist(self, wheel_base_m: f64) -> (f64, f64) {
+        (
+            (self.left_mps + self.right_mps) / 2.0,
+            (self.right_mps - self.left_mps) / wheel_base_m,
+        )
+    }
 }
 
 /// How far each wheel really travels relative to its stepper's count: 1.0 is no disturbance,
