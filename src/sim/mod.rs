@@ -1,12 +1,16 @@
 //! The deterministic physical layer of the simulated fleet: robot bodies with differential-drive
 //! kinematics ([`kinematics`]), seeded wheel and camera noise ([`noise`]), collision geometry
 //! ([`footprint`]), seeded fault injection (dead zones and packet faults, [`faults`]) and the
-//! virtual clock the whole simulation steps on ([`clock`]). Nothing here reads the wall clock or
-//! uses a global random generator, and only the fault file's owner (`faults::file`) reads a file:
-//! a run is a function of its seed, so a scenario replays tick for tick.
+//! virtual clock the whole simulation steps on ([`clock`]). [`floor::Floor`] puts the physical
+//! part together (bodies, scanners, camera, zones: what `agv sim-fleet` serves), and
+//! [`world::World`] runs it with the central and the robot controllers in one process. Nothing
+//! here reads the wall clock or uses a global random generator, and only the fault file's owner
+//! (`faults::file`) reads a file: a run is a function of its seed, so a scenario replays tick
+//! for tick.
 
 pub mod clock;
 pub mod faults;
+pub mod floor;
 pub mod footprint;
 pub mod kinematics;
 pub mod noise;
@@ -18,6 +22,7 @@ pub use faults::{
     load_faults, parse_faults, Activity, FaultFileError, FaultInjector, FaultSet, FaultZone,
     PacketFaults, PacketShim, ZoneArea, ZoneKind,
 };
+pub use floor::{CameraFix, Floor, FloorConfig, FloorTick, Odometry, UnknownRobot};
 pub use footprint::{footprint, footprints_intersect, overlapping_pairs, ContactCounter};
 pub use kinematics::{
     integrate_arc, Body, BodyParams, WheelCommand, WheelDisturbance, NOMINAL_WHEEL_SPEED_MPS,

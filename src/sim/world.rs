@@ -1,6 +1,7 @@
-//! The simulated shop floor: robot bodies, a simulated overhead camera (thesis 3.3) and the
-//! Robot Control Module of each robot (thesis 3.4), wired to the Central Control Module exactly
-//! as the thesis's UDP packets wire them (Fig. 3.1), on one virtual clock:
+//! The whole simulated system in one process: the physical floor ([`Floor`]: robot bodies and
+//! the simulated overhead camera, thesis 3.3), the Robot Control Module of each robot (thesis
+//! 3.4) and the Central Control Module, wired exactly as the thesis's UDP packets wire them
+//! (Fig. 3.1), on one virtual clock:
 //!
 //! - every 10 ms tick: each body moves under its wheel command, with seeded slip and ripple;
 //! - every 170 ms: the camera measures each robot (seeded jitter) and the central and the robot
@@ -10,21 +11,26 @@
 //!   wheels' odometry) and sets new wheel speeds.
 //!
 //! With a fault set ([`WorldConfig::faults`]) both radio directions go through the fault model:
-//! while a robot's true body centre is in an active zone, the central gets no localisation of it
-//! and the robot gets neither command lists nor camera poses (the overhead camera's pose reaches
-//! the robot by radio too), so it runs on odometry; a packet is delivered only if the robot is
-//! outside every active zone both when it is sent and when it arrives. Outside zones each robot's
-//! uplink and downlink are seeded [`PacketShim`]s (loss, fixed delay, duplicates). Without a
-//! fault set the packets go straight through, exactly as before faults existed.
+//! while a robot's true body centre is in an active zone ([`Floor::radio_cut`]), the central
+//! gets no localisation of it and the robot gets neither command lists nor camera poses (the
+//! overhead camera's pose reaches the robot by radio too), so it runs on odometry; a packet is
+//! delivered only if the robot is outside every active zone both when it is sent and when it
+//! arrives. Outside zones each robot's uplink and downlink are seeded [`PacketShim`]s (loss,
+//! fixed delay, duplicates). Without a fault set the packets go straight through, exactly as
+//! before faults existed.
+//!
+//! What is physical (bodies, scanners, camera, zones, contacts) is the [`Floor`]'s; the world
+//! adds the central, the robot controllers with their pose estimates, the packet links and the
+//! run's rules (deadlock, time limit, the recovery check).
 //!
 //! A run is a function of the mission, the map and the seed: nothing here reads a clock.
 
-use super::clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_S};
-use super::faults::{FaultInjector, FaultSet, FaultZone, PacketShim};
-use super::footprint::{footprint, overlapping_pairs, ContactCounter};
-use super::kinematics::{integrate_arc, Body, BodyParams, WheelCommand};
-use super::noise::{Noise, NoiseParams};
-use super::scanner::{field_blocked, ScannerParams};
+use super::clock::{CONTROL_PERIOD_MS, TICK_S};
+use super::faults::{FaultSet, FaultZone, PacketFaults, PacketShim};
+use super::floor::{Floor, FloorConfig, FloorTick};
+use super::kinematics::{integrate_arc, BodyParams, WheelCommand};
+use super::noise::NoiseParams;
+use super::scanner::ScannerParams;
 use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::control::recovery::RobotRecovery;
 use crate::control::velocity::MotionState;
@@ -83,18 +89,25 @@ impl WorldConfig {
             scanner: Some(ScannerParams::default()),
         }
     }
+
+    /// The physical part of the run: what a [`Floor`] of it needs.
+    pub fn floor(&self) -> FloorConfig {
+        FloorConfig {
+            seed: self.seed,
+            noise: self.noise,
+            body: self.body,
+            faults: self.faults.clone(),
+            scanner: self.scanner,
+        }
+    }
 }
 
+/// One robot's Robot Control Module (its body is on the [`Floor`]).
 struct SimRobot {
     id: RobotId,
-    body: Body,
-    noise: Noise,
     controller: RobotController,
     /// The robot control's pose estimate: the last camera pose plus odometry since.
     estimate: Pose,
-    wheels: WheelCommand,
-    /// Whether the safety scanner held the drives on the last tick.
-    held: bool,
     /// The Velocity Control Function's state (Fig. 3.9) after the last control cycle.
     motion: MotionState,
 }
@@ -125,52 +138,31 @@ enum Downlink {
     Commands(CommandList),
 }
 
-/// One robot's radio under the fault model.
 /// A body that moved this far, or turned this much, since the last progress is progress.
 const DEADLOCK_MOVE_M: f64 = 0.02;
 const DEADLOCK_TURN_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
 
+/// One robot's radio links under the fault model; the floor says when the radio is cut.
 struct Radio {
     /// Camera -> central localisation packets.
     up: PacketShim<Pose>,
     /// Central -> robot: camera poses and command lists.
     down: PacketShim<Downlink>,
-    /// The active zone the body centre is in, as of the current tick.
-    zone: Option<usize>,
-    /// The zone the body centre last left, and when.
-    left: Option<(usize, f64)>,
-}
-
-/// A robot back in the zone it left less than this ago is still on the same crossing: the
-/// central could not even have noticed the gap (it needs 3 missed camera frames, 0.51 s), and
-/// a body wobbling on a zone's edge would otherwise count many crossings.
-const SAME_CROSSING_S: f64 = 0.51;
-
-struct FaultModel {
-    injector: FaultInjector,
-    /// One per robot, in mission order.
-    radios: Vec<Radio>,
-}
-
-impl FaultModel {
-    fn new(set: &FaultSet, map: &Map, seed: u64, robots: usize) -> Self {
-        Self {
-            injector: FaultInjector::new(set, map, seed),
-            radios: (0..robots as u64)
-                .map(|i| Radio {
-                    up: PacketShim::new(set.packets, seed, PACKET_STREAM | (2 * i)),
-                    down: PacketShim::new(set.packets, seed, PACKET_STREAM | (2 * i + 1)),
-                    zone: None,
-                    left: None,
-                })
-                .collect(),
-        }
-    }
 }
 
 /// Robot `i`'s uplink is stream `PACKET_STREAM | 2i`, its downlink `PACKET_STREAM | 2i + 1`,
 /// disjoint from the noise and zone streams.
 const PACKET_STREAM: u64 = 4 << 32;
+
+/// Each robot's links, in mission order.
+fn radios(packets: PacketFaults, seed: u64, robots: usize) -> Vec<Radio> {
+    (0..robots as u64)
+        .map(|i| Radio {
+            up: PacketShim::new(packets, seed, PACKET_STREAM | (2 * i)),
+            down: PacketShim::new(packets, seed, PACKET_STREAM | (2 * i + 1)),
+        })
+        .collect()
+}
 
 /// What one tick did, for the shell (timing replans, recording, drawing).
 #[derive(Debug, Default)]
@@ -222,11 +214,11 @@ pub struct RunSummary {
 }
 
 pub struct World {
+    floor: Floor,
     central: Central,
+    /// In mission order, as on the floor.
     robots: Vec<SimRobot>,
     config: WorldConfig,
-    tick: Tick,
-    contacts: ContactCounter,
     goals_total: u32,
     /// When a robot last completed a plan step.
     progress_s: f64,
@@ -235,42 +227,32 @@ pub struct World {
     deadlocked: bool,
     /// Whether ticks report localisations and command lists (for `--record` and replay).
     recording: bool,
-    faults: Option<FaultModel>,
-    fault_crossings: u32,
+    /// The packet links; `None` (a perfect radio) until the run has a fault set.
+    radios: Option<Vec<Radio>>,
     /// The central's Recovery Mode predictions not yet matched by the robot's own path.
     predicted_recoveries: Vec<(RobotId, Vec<(NodeIdx, Heading)>)>,
     /// Per robot, how many entries of its own recovery log were compared.
     recoveries_checked: Vec<usize>,
     recovery_mismatches: u32,
-    safety_stops: u32,
-    /// Zones of the fault file; those after them in the fault set were injected at run time.
-    file_zones: usize,
 }
 
 impl World {
     pub fn new(map: Map, mission: &Mission, config: WorldConfig) -> Result<Self, PlanError> {
+        let floor = Floor::new(&map, mission, &config.floor());
         let robots = mission
             .robots
             .iter()
-            .enumerate()
-            .map(|(i, task)| {
-                let p = map.position(task.start);
-                let pose = Pose::new(p.x_m, p.y_m, task.heading.to_radians());
-                SimRobot {
-                    id: task.id,
-                    body: Body::at_rest(pose),
-                    noise: Noise::new(config.seed, i as u32, config.noise),
-                    // Each robot carries the map and the mission's stations for its own
-                    // Recovery Mode (thesis 5.1).
-                    controller: RobotController::with_recovery(RobotRecovery::new(
-                        map.clone(),
-                        RecoveryRules::for_robot(mission, &map, task.id),
-                    )),
-                    estimate: pose,
-                    wheels: WheelCommand::STOP,
-                    held: false,
-                    motion: MotionState::Stop,
-                }
+            .zip(floor.poses())
+            .map(|(task, (id, pose))| SimRobot {
+                id,
+                // Each robot carries the map and the mission's stations for its own Recovery
+                // Mode (thesis 5.1).
+                controller: RobotController::with_recovery(RobotRecovery::new(
+                    map.clone(),
+                    RecoveryRules::for_robot(mission, &map, task.id),
+                )),
+                estimate: pose,
+                motion: MotionState::Stop,
             })
             .collect::<Vec<_>>();
         let goals_total = mission
@@ -282,46 +264,45 @@ impl World {
             one_step_robust: config.one_step_robust,
             ..CentralConfig::from_mission(mission, &map)
         };
-        let faults = config
+        let radios = config
             .faults
             .as_ref()
-            .map(|set| FaultModel::new(set, &map, config.seed, robots.len()));
-        let file_zones = config.faults.as_ref().map_or(0, |set| set.zones.len());
+            .map(|set| radios(set.packets, config.seed, robots.len()));
         let central = Central::with_config(map, mission, central_config, 0.0)?;
-        let progress_poses = robots.iter().map(|r| r.body.pose).collect();
+        let progress_poses = floor.poses().map(|(_, pose)| pose).collect();
         Ok(Self {
+            floor,
             central,
+            recoveries_checked: vec![0; robots.len()],
             robots,
             config,
-            tick: Tick::ZERO,
-            contacts: ContactCounter::new(),
             goals_total,
             progress_s: 0.0,
             progress_poses,
             deadlocked: false,
             recording: false,
+            radios,
             predicted_recoveries: Vec::new(),
-            recoveries_checked: vec![0; mission.robots.len()],
             recovery_mismatches: 0,
-            safety_stops: 0,
-            faults,
-            fault_crossings: 0,
-            file_zones,
         })
+    }
+
+    /// The physical floor: bodies, camera, zones.
+    pub fn floor(&self) -> &Floor {
+        &self.floor
     }
 
     /// Adds a communication dead spot from now on (the console's operator-injected zones),
     /// after every zone of the fault file; returns its index in [`World::fault_set`]. A world
     /// that ran with a perfect radio gets the fault model from here on, with no packet faults.
     pub fn inject_zone(&mut self, zone: FaultZone) -> usize {
-        let seed = self.config.seed;
-        let robots = self.robots.len();
-        let set = self.config.faults.get_or_insert_with(FaultSet::default);
-        set.zones.push(zone);
-        let z = set.zones.len() - 1;
-        match self.faults.as_mut() {
-            Some(model) => model.injector.push_zone(&set.zones[z], seed),
-            None => self.faults = Some(FaultModel::new(set, self.central.map(), seed, robots)),
+        let z = self.floor.inject_zone(zone);
+        if self.radios.is_none() {
+            let packets = self
+                .floor
+                .fault_set()
+                .map_or_else(PacketFaults::default, |set| set.packets);
+            self.radios = Some(radios(packets, self.config.seed, self.robots.len()));
         }
         z
     }
@@ -329,28 +310,17 @@ impl World {
     /// Removes every zone [`World::inject_zone`] added (the fault file's stay); returns how
     /// many. A robot inside one leaves it on the next tick.
     pub fn clear_injected_zones(&mut self) -> usize {
-        let Some(set) = self.config.faults.as_mut() else {
-            return 0;
-        };
-        let removed = set.zones.len().saturating_sub(self.file_zones);
-        set.zones.truncate(self.file_zones);
-        if let Some(model) = self.faults.as_mut() {
-            model.injector.truncate_zones(self.file_zones);
-        }
-        removed
+        self.floor.clear_injected_zones()
     }
 
     /// How many zones came from the fault file (the rest of [`World::fault_set`] are injected).
     pub fn file_zone_count(&self) -> usize {
-        self.file_zones
+        self.floor.file_zone_count()
     }
 
     /// Whether zone `z` of [`World::fault_set`] is active now.
     pub fn zone_active(&mut self, z: usize) -> bool {
-        let now_s = self.time_s();
-        self.faults
-            .as_mut()
-            .is_some_and(|model| model.injector.is_active(z, now_s))
+        self.floor.zone_active(z)
     }
 
     /// The central, for an operator's commands (the console's forced replans and new goals).
@@ -360,13 +330,13 @@ impl World {
 
     /// Each robot's body and Robot Control Module, in mission order.
     pub fn robot_views(&self) -> impl Iterator<Item = RobotView> + '_ {
-        self.robots.iter().map(|r| RobotView {
+        self.robots.iter().enumerate().map(|(i, r)| RobotView {
             id: r.id,
-            pose: r.body.pose,
-            wheels: r.wheels,
+            pose: self.floor.pose_at(i),
+            wheels: self.floor.wheels_at(i),
             motion: r.motion,
             link: r.controller.mode(),
-            held: r.held,
+            held: self.floor.odometry_at(i).held,
             list: r.controller.list().cloned(),
         })
     }
@@ -381,17 +351,17 @@ impl World {
     }
 
     pub fn time_s(&self) -> f64 {
-        self.tick.seconds()
+        self.floor.time_s()
     }
 
     /// Robot poses as the bodies really are (not as measured).
     pub fn poses(&self) -> impl Iterator<Item = (RobotId, Pose)> + '_ {
-        self.robots.iter().map(|r| (r.id, r.body.pose))
+        self.floor.poses()
     }
 
     /// The fault set of the run, if any (zone names and areas).
     pub fn fault_set(&self) -> Option<&FaultSet> {
-        self.config.faults.as_ref()
+        self.floor.fault_set()
     }
 
     pub fn is_over(&self) -> bool {
@@ -400,39 +370,39 @@ impl World {
 
     /// Advances the world by one 10 ms tick.
     pub fn tick(&mut self) -> TickOutcome {
-        let now_s = self.tick.seconds();
+        let control = self.floor.now().is_every(CONTROL_PERIOD_MS);
+        let FloorTick {
+            t_s: now_s,
+            camera,
+            zone_entries,
+            zone_exits,
+            ..
+        } = self.floor.observe();
         let mut outcome = TickOutcome {
             t_s: now_s,
+            zone_entries,
+            zone_exits,
             ..TickOutcome::default()
         };
-        self.update_zones(now_s, &mut outcome);
-        if self.tick.is_every(LOCALISATION_PERIOD_MS) {
-            for (i, robot) in self.robots.iter_mut().enumerate() {
-                // The simulated camera: the true pose plus seeded jitter (thesis 3.3). The jitter
-                // is drawn whether or not the packet gets through, so faults shift no noise.
-                let (dx, dy, dtheta) = robot.noise.jitter();
-                let p = robot.body.pose;
-                let measured =
-                    Pose::new(p.x_m + dx, p.y_m + dy, wrap_angle_rad(p.theta_rad + dtheta));
-                match self.faults.as_mut().map(|m| &mut m.radios[i]) {
-                    None => {
-                        self.central.localise(robot.id, measured, now_s);
-                        if self.recording {
-                            outcome.localisations.push((robot.id, measured));
-                        }
-                        robot.estimate = measured;
+        for (i, fix) in camera.iter().flatten().enumerate() {
+            let robot = &mut self.robots[i];
+            match self.radios.as_mut().map(|radios| &mut radios[i]) {
+                None => {
+                    self.central.localise(robot.id, fix.pose, now_s);
+                    if self.recording {
+                        outcome.localisations.push((robot.id, fix.pose));
                     }
-                    Some(radio) => {
-                        if radio.zone.is_none() {
-                            radio.up.send(now_s, measured);
-                            radio.down.send(now_s, Downlink::Pose(measured));
-                        }
+                    robot.estimate = fix.pose;
+                }
+                Some(radio) => {
+                    if !fix.radio_cut {
+                        radio.up.send(now_s, fix.pose);
+                        radio.down.send(now_s, Downlink::Pose(fix.pose));
                     }
                 }
             }
         }
         self.deliver_uplinks(now_s, &mut outcome);
-        let control = self.tick.is_every(CONTROL_PERIOD_MS);
         if control {
             outcome.central_cycle = true;
             for (id, list) in self.central.cycle(now_s) {
@@ -442,10 +412,10 @@ impl World {
                 let Some(i) = self.robots.iter().position(|r| r.id == id) else {
                     continue;
                 };
-                match self.faults.as_mut().map(|m| &mut m.radios[i]) {
+                match self.radios.as_mut().map(|radios| &mut radios[i]) {
                     None => self.robots[i].controller.receive(list, now_s),
                     Some(radio) => {
-                        if radio.zone.is_none() {
+                        if !self.floor.radio_cut_at(i) {
                             radio.down.send(now_s, Downlink::Commands(list));
                         }
                     }
@@ -454,7 +424,7 @@ impl World {
         }
         self.deliver_downlinks(now_s);
         if control {
-            for robot in &mut self.robots {
+            for (i, robot) in self.robots.iter_mut().enumerate() {
                 let out = robot.controller.cycle(
                     robot.estimate,
                     now_s,
@@ -466,67 +436,28 @@ impl World {
                     out.angular_radps,
                     self.config.body.wheel_base_m,
                 );
-                robot.wheels = WheelCommand {
-                    left_mps: w.left_mps,
-                    right_mps: w.right_mps,
-                };
+                self.floor.set_wheels_at(
+                    i,
+                    WheelCommand {
+                        left_mps: w.left_mps,
+                        right_mps: w.right_mps,
+                    },
+                );
                 robot.motion = out.state;
             }
             outcome.events = self.central.drain_events();
             self.check_recoveries(&outcome.events);
         }
-        let body_params = self.config.body;
-        let bodies: Vec<_> = self
-            .robots
-            .iter()
-            .map(|r| footprint(r.body.pose, body_params.length_m, body_params.width_m))
-            .collect();
+        outcome.new_contacts = self.floor.actuate();
         for (i, robot) in self.robots.iter_mut().enumerate() {
-            let v = (robot.wheels.left_mps + robot.wheels.right_mps) / 2.0;
-            let w = (robot.wheels.right_mps - robot.wheels.left_mps) / body_params.wheel_base_m;
-            // The scanner acts below the control module, every tick, on the true bodies.
-            let held = self.config.scanner.as_ref().is_some_and(|scanner| {
-                let others = bodies
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, body)| body);
-                field_blocked(
-                    robot.body.pose,
-                    v,
-                    w,
-                    body_params.length_m,
-                    body_params.width_m,
-                    others,
-                    scanner,
-                )
-            });
-            if held && !robot.held {
-                self.safety_stops += 1;
-            }
-            robot.held = held;
-            let (wheels, v, w) = if held {
-                (WheelCommand::STOP, 0.0, 0.0)
-            } else {
-                (robot.wheels, v, w)
-            };
-            let disturbance = robot.noise.wheel_disturbance(now_s);
-            robot.body.step(wheels, TICK_S, &body_params, &disturbance);
-            // Odometry counts commanded wheel travel, not the slip (the steppers do not know).
+            // Odometry: the wheels' commanded travel over the tick, as the steppers count it.
+            let (v, w) = self
+                .floor
+                .odometry_at(i)
+                .last_tick
+                .twist(self.config.body.wheel_base_m);
             robot.estimate = integrate_arc(robot.estimate, v * TICK_S, w * TICK_S);
         }
-        let shapes: Vec<_> = self
-            .robots
-            .iter()
-            .map(|r| {
-                footprint(
-                    r.body.pose,
-                    self.config.body.length_m,
-                    self.config.body.width_m,
-                )
-            })
-            .collect();
-        outcome.new_contacts = self.contacts.update(overlapping_pairs(&shapes));
 
         // Deadlock rule: no robot completes a plan step for `deadlock_after_s` while some mission
         // is unfinished. Replans restart every plan at k = 0, so step indices alone cannot tell
@@ -534,11 +465,14 @@ impl World {
         // that moved (2 cm, or turned 10 degrees) since the last progress counts too, and so
         // does a silent robot the central still has on its schedule (its last list or its
         // Recovery Mode path, one step per step time, thesis 3.4.3 and 5.1).
-        let moved = self.robots.iter().zip(&self.progress_poses).any(|(r, p)| {
-            let pose = r.body.pose;
-            pose.position().distance_m(p.position()) >= DEADLOCK_MOVE_M
-                || wrap_angle_rad(pose.theta_rad - p.theta_rad).abs() >= DEADLOCK_TURN_RAD
-        });
+        let moved = self
+            .floor
+            .poses()
+            .zip(&self.progress_poses)
+            .any(|((_, pose), p)| {
+                pose.position().distance_m(p.position()) >= DEADLOCK_MOVE_M
+                    || wrap_angle_rad(pose.theta_rad - p.theta_rad).abs() >= DEADLOCK_TURN_RAD
+            });
         let step_time_s = self.config.executor.step_time_s;
         let silent_on_schedule = self.central.robots().iter().any(|t| {
             t.silent && now_s < t.schedule_start_s + t.remaining_steps() as f64 * step_time_s
@@ -551,26 +485,25 @@ impl World {
                 .any(|e| matches!(e, CentralEvent::StepDone { .. }))
         {
             self.progress_s = now_s;
-            for (p, r) in self.progress_poses.iter_mut().zip(&self.robots) {
-                *p = r.body.pose;
+            for (p, (_, pose)) in self.progress_poses.iter_mut().zip(self.floor.poses()) {
+                *p = pose;
             }
         } else if !self.central.all_done() && now_s - self.progress_s > self.config.deadlock_after_s
         {
             self.deadlocked = true;
         }
-        self.tick = self.tick.next();
         outcome
     }
 
     /// With faults: hands the central the localisations that arrive now, unless the robot is in
     /// a zone.
     fn deliver_uplinks(&mut self, now_s: f64, outcome: &mut TickOutcome) {
-        let Some(model) = self.faults.as_mut() else {
+        let Some(radios) = self.radios.as_mut() else {
             return;
         };
-        for (robot, radio) in self.robots.iter().zip(&mut model.radios) {
+        for (i, (robot, radio)) in self.robots.iter().zip(radios).enumerate() {
             for pose in radio.up.deliver(now_s) {
-                if radio.zone.is_none() {
+                if !self.floor.radio_cut_at(i) {
                     self.central.localise(robot.id, pose, now_s);
                     if self.recording {
                         outcome.localisations.push((robot.id, pose));
@@ -583,12 +516,12 @@ impl World {
     /// With faults: hands each robot the poses and command lists that arrive now, unless it is in
     /// a zone.
     fn deliver_downlinks(&mut self, now_s: f64) {
-        let Some(model) = self.faults.as_mut() else {
+        let Some(radios) = self.radios.as_mut() else {
             return;
         };
-        for (robot, radio) in self.robots.iter_mut().zip(&mut model.radios) {
+        for (i, (robot, radio)) in self.robots.iter_mut().zip(radios).enumerate() {
             for packet in radio.down.deliver(now_s) {
-                if radio.zone.is_some() {
+                if self.floor.radio_cut_at(i) {
                     continue;
                 }
                 match packet {
@@ -599,36 +532,6 @@ impl World {
                     Downlink::Commands(list) => robot.controller.receive(list, now_s),
                 }
             }
-        }
-    }
-
-    /// Finds the active zone of each robot's true body centre at `now_s` and reports entries
-    /// and exits; a robot that starts inside a zone enters it at t = 0.
-    fn update_zones(&mut self, now_s: f64, outcome: &mut TickOutcome) {
-        let Some(model) = self.faults.as_mut() else {
-            return;
-        };
-        for (robot, radio) in self.robots.iter().zip(&mut model.radios) {
-            let zone = model
-                .injector
-                .active_zone_at(robot.body.pose.position(), now_s);
-            if zone == radio.zone {
-                continue;
-            }
-            if let Some(left) = radio.zone {
-                outcome.zone_exits.push((robot.id, left));
-                radio.left = Some((left, now_s));
-            }
-            if let Some(entered) = zone {
-                outcome.zone_entries.push((robot.id, entered));
-                let same_crossing = radio
-                    .left
-                    .is_some_and(|(z, t)| z == entered && now_s - t < SAME_CROSSING_S);
-                if !same_crossing {
-                    self.fault_crossings += 1;
-                }
-            }
-            radio.zone = zone;
         }
     }
 
@@ -694,7 +597,7 @@ impl World {
         RunSummary {
             interventions_planning: self.central.planning_interventions(),
             exec_time_s: self.time_s(),
-            collisions: self.contacts.total(),
+            collisions: self.floor.collisions(),
             deadlocks: u32::from(self.deadlocked),
             tasks_completed: if self.goals_total == 0 {
                 1.0
@@ -709,8 +612,8 @@ impl World {
             recovery_mismatches: self.recovery_mismatches,
             silent_at_end: self.central.robots().iter().filter(|r| r.silent).count() as u32,
             robot_recoveries: self.recoveries_checked.iter().sum::<usize>() as u32,
-            safety_stops: self.safety_stops,
-            fault_crossings: self.fault_crossings,
+            safety_stops: self.floor.safety_stops(),
+            fault_crossings: self.floor.fault_crossings(),
         }
     }
 }
