@@ -385,6 +385,7 @@ impl Floor {
 
     /// Finds the active zone of each robot's true body centre at `now_s` and reports entries
     /// and exits.
+    #[inline]
     fn update_zones(&mut self, now_s: f64, tick: &mut FloorTick) {
         if self.faults.is_none() {
             return;

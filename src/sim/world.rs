@@ -497,6 +497,7 @@ impl World {
 
     /// With faults: hands the central the localisations that arrive now, unless the robot is in
     /// a zone.
+    #[inline]
     fn deliver_uplinks(&mut self, now_s: f64, outcome: &mut TickOutcome) {
         let Some(radios) = self.radios.as_mut() else {
             return;
@@ -515,6 +516,7 @@ impl World {
 
     /// With faults: hands each robot the poses and command lists that arrive now, unless it is in
     /// a zone.
+    #[inline]
     fn deliver_downlinks(&mut self, now_s: f64) {
         let Some(radios) = self.radios.as_mut() else {
             return;
