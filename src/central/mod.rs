@@ -37,7 +37,7 @@ pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
 use crate::mission::{Mission, RobotId, SupervisorConfig, SupervisorMode};
 use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
 use crate::supervise::association::associate;
-use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
+use crate::supervise::communication::{CommEvent, CommState, CommunicationSupervisor};
 use crate::supervise::planning::{self, RobotProgress, Trigger};
 use crate::supervise::recovery::RecoveryRules;
 use std::collections::BTreeSet;
@@ -186,6 +186,13 @@ pub enum CentralEvent {
         from: NodeIdx,
         to: NodeIdx,
     },
+    /// A loss that was a run of lost datagrams, not a fault: the robot was heard again within
+    /// `FALSE_LOSS_WITHIN_S` of its last pose, so what its loss mapped was taken back.
+    FalseLoss {
+        t_s: f64,
+        robot: RobotId,
+        silent_s: f64,
+    },
 }
 
 /// Recovery Mode's state for one robot.
@@ -233,6 +240,10 @@ pub struct Central {
     locked: Vec<NodeIdx>,
     /// Robots not heard since the central resumed from its journal (see `journal`).
     restart_holds: std::collections::BTreeMap<RobotId, Hold>,
+    /// The Communication Supervision as it was just before the one robot now silent was lost,
+    /// while nobody else is silent: taken back if that loss proves false (`FalseLoss`).
+    before_loss: Option<(RobotId, CommState)>,
+    false_losses: u32,
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
@@ -313,6 +324,8 @@ impl Central {
             free_stations,
             locked: Vec::new(),
             restart_holds: std::collections::BTreeMap::new(),
+            before_loss: None,
+            false_losses: 0,
             identity,
             events: Vec::new(),
         }
@@ -335,6 +348,11 @@ impl Central {
     }
 
     /// Robots Recovery Mode moved that were heard again afterwards.
+    /// Losses taken back because the robot was heard again too soon to have been in a fault.
+    pub fn false_losses(&self) -> u32 {
+        self.false_losses
+    }
+
     pub fn recovered_robots(&self) -> usize {
         self.recovered_robots.len()
     }
@@ -349,8 +367,13 @@ impl Central {
         std::mem::take(&mut self.events)
     }
 
+    /// Every robot has finished its mission, and none waits, silent, for Recovery Mode: a robot
+    /// that went silent at rest is not done until it is brought back (thesis 5.1).
     pub fn all_done(&self) -> bool {
-        self.robots.iter().all(|r| r.done)
+        self.robots
+            .iter()
+            .zip(&self.recovery)
+            .all(|(r, recovery)| r.done && !(r.silent && recovery.deadline_s.is_some()))
     }
 
     /// A localisation for `robot` (thesis 3.3, every 170 ms). Unknown robots are ignored.
@@ -359,6 +382,7 @@ impl Central {
         let Some(i) = self.robots.iter().position(|r| r.id == robot) else {
             return;
         };
+        let silent_s = now_s - self.robots[i].seen_s;
         let track = &mut self.robots[i];
         // Not heard since a restart of the central: its silence was the central's, not a fault's.
         let restart_hold = if track.silent {
@@ -415,7 +439,27 @@ impl Central {
             if recovery.active {
                 self.recovered_robots.insert(robot);
             }
-            self.comm.robot_found(robot, node)
+            match self.before_loss.take() {
+                // Random datagram loss makes a few losses an hour (3 frames in a row go at
+                // 10 % loss about 20 times an hour): heard again this soon, it never left
+                // radio, so its loss maps no fault and costs its node nothing (eq. 4.2).
+                Some((lost, before)) if lost == robot && silent_s <= FALSE_LOSS_WITHIN_S => {
+                    match CommunicationSupervisor::from_state(&self.map, before) {
+                        Ok(restored) => {
+                            self.comm = restored;
+                            self.false_losses += 1;
+                            self.events.push(CentralEvent::FalseLoss {
+                                t_s: now_s,
+                                robot,
+                                silent_s,
+                            });
+                            self.comm.observe_connected(robot, node)
+                        }
+                        Err(_) => self.comm.robot_found(robot, node),
+                    }
+                }
+                _ => self.comm.robot_found(robot, node),
+            }
         } else {
             self.comm.observe_connected(robot, node)
         };
@@ -798,14 +842,21 @@ impl Central {
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
+            // Only a loss while every other robot is heard can be taken back whole.
+            self.before_loss =
+                (!self.comm.any_lost() && lost.is_empty()).then(|| (track.id, self.comm.state()));
             let events = self.comm.robot_lost(track.id, track.node, &path);
             for event in events {
                 self.events
                     .push(CentralEvent::Communication { t_s: now_s, event });
             }
-            // Thesis 5.1: the timer is the robot's remaining steps times the step time.
+            // Thesis 5.1: the timer is the robot's remaining steps times the step time; and
+            // not before the loss could still prove false (`FALSE_LOSS_WITHIN_S`), so lost
+            // datagrams never send a robot at rest to another station. The robot's own timer
+            // runs out later still (`control::recovery::RECOVERY_MARGIN_S`).
+            let proven_s = (FALSE_LOSS_WITHIN_S - self.config.lost_after_s).max(0.0);
             self.recovery[i].deadline_s =
-                Some(now_s + remaining_steps as f64 * self.config.step_time_s);
+                Some(now_s + remaining_steps as f64 * self.config.step_time_s + proven_s);
             lost.push(track.id);
         }
         lost
@@ -840,6 +891,8 @@ impl Central {
         };
         recovery.active = true;
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
+        // Its path joins the fault: no longer a loss that could be taken back whole.
+        self.before_loss = None;
         self.recovery_activations += 1;
         // The robot cannot hear that a connected robot was sent to this station since the
         // mission began; the connected one can be told, so it is the one that moves.
@@ -1039,6 +1092,12 @@ impl Central {
         held.into_iter().collect()
     }
 }
+
+/// A robot heard again within this of its last pose was never out of radio: its loss was
+/// lost datagrams (at 10 % loss, 3 in a row happen about 20 times an hour per robot, 5 in a
+/// row about once in 5 hours; 5 missed frames are 1.02 s of silence). A fault is a place, and
+/// a robot crossing one at 0.1 m/s is silent for longer.
+pub const FALSE_LOSS_WITHIN_S: f64 = 1.0;
 
 /// The command list of one step sequence: the current step first (thesis Fig. 3.10 content).
 pub fn command_list(map: &Map, steps: &[crate::plan::PlanStep], done: bool) -> CommandList {

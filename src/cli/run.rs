@@ -512,6 +512,14 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             "seed": seed, "t_s": t_s, "event": "rest_reassigned", "robot": robot.0,
             "from": map.id(*from).0, "to": map.id(*to).0,
         }),
+        CentralEvent::FalseLoss {
+            t_s,
+            robot,
+            silent_s,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "false_loss", "robot": robot.0,
+            "silent_s": silent_s,
+        }),
     };
     value.to_string()
 }

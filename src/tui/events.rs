@@ -164,6 +164,12 @@ pub fn module_and_text(
                 node_name(map, *to)
             ),
         ),
+        CentralEvent::FalseLoss {
+            robot, silent_s, ..
+        } => (
+            Module::Communication,
+            format!("{robot} heard again after {silent_s:.2} s: lost datagrams, not a fault (taken back)"),
+        ),
     }
 }
 
