@@ -12,6 +12,7 @@ pub mod control;
 pub mod geometry;
 pub mod map;
 pub mod mission;
+pub mod net;
 pub mod plan;
 pub mod proto;
 pub mod sim;

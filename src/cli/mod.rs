@@ -3,6 +3,7 @@
 
 mod console;
 mod map;
+mod net;
 mod plan;
 mod run;
 
@@ -99,6 +100,55 @@ enum Command {
         #[arg(long)]
         map: Option<PathBuf>,
     },
+    /// The Central Control Module as its own process: hears the camera, sends command lists
+    /// over UDP, journals its state and resumes from it (thesis Fig. 3.1).
+    Central {
+        /// The fleet file (TOML): addresses, markers, timing.
+        #[arg(long)]
+        config: PathBuf,
+        /// The mission file; default: the fleet file's `mission`.
+        #[arg(long)]
+        mission: Option<PathBuf>,
+        /// Stop once every robot has finished its mission.
+        #[arg(long)]
+        exit_when_done: bool,
+        /// Start the mission afresh even if a journal exists.
+        #[arg(long)]
+        fresh: bool,
+    },
+    /// The Robot Control Module of the fleet as its own process: command lists and camera
+    /// poses in, wheel speeds out, online and offline on real datagram timing (thesis 3.4).
+    RobotControl {
+        #[arg(long)]
+        config: PathBuf,
+        #[arg(long)]
+        mission: Option<PathBuf>,
+    },
+    /// Simulated robots, their radios and the overhead camera as UDP peers: wheel commands
+    /// in, odometry and localisation packets out; datagrams of robots inside fault zones cut.
+    SimFleet {
+        #[arg(long)]
+        config: PathBuf,
+        #[arg(long)]
+        mission: Option<PathBuf>,
+        /// Inject the faults of this file (TOML) instead of the ones the mission names.
+        #[arg(long)]
+        faults: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Share of radio datagrams lost (0 to 1).
+        #[arg(long, default_value_t = 0.0)]
+        loss: f64,
+        /// Extra delay of every radio datagram, ms.
+        #[arg(long, default_value_t = 0.0)]
+        delay_ms: f64,
+        /// Random extra delay up to this, ms (reorders datagrams sent closer together).
+        #[arg(long, default_value_t = 0.0)]
+        jitter_ms: f64,
+        /// Share of radio datagrams delivered twice.
+        #[arg(long, default_value_t = 0.0)]
+        duplicate: f64,
+    },
     /// Work with map files.
     Map {
         #[command(subcommand)]
@@ -190,6 +240,34 @@ pub fn run() -> ExitCode {
             paused,
         } => console::console(mission, faults, seed, speed, paused),
         Command::Replay { file, map } => console::replay(&file, map.as_deref()),
+        Command::Central {
+            config,
+            mission,
+            exit_when_done,
+            fresh,
+        } => net::central(&config, mission, exit_when_done, fresh),
+        Command::RobotControl { config, mission } => net::robot_control(&config, mission),
+        Command::SimFleet {
+            config,
+            mission,
+            faults,
+            seed,
+            loss,
+            delay_ms,
+            jitter_ms,
+            duplicate,
+        } => net::sim_fleet(
+            &config,
+            mission,
+            faults,
+            seed,
+            crate::net::impair::Impairment {
+                loss,
+                delay_s: delay_ms / 1000.0,
+                jitter_s: jitter_ms / 1000.0,
+                duplicate,
+            },
+        ),
         Command::Plan {
             mission,
             map,

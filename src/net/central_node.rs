@@ -1,0 +1,177 @@
+//! `agv central`: the Central Control Module as its own process (thesis Fig. 3.1). It hears the
+//! camera's localisation packets, runs `Central::cycle` every control period and sends each
+//! robot's command list to its radio address, signed when the fleet has a command key. Its
+//! state goes to a journal after every second and on shutdown, and it resumes from it.
+//!
+//! `CentralNode` is the process without its sockets and timers: datagrams in, datagrams out,
+//! time passed in. `run` is the shell.
+
+use super::config::FleetConfig;
+use super::wire::{self, Inbound};
+use crate::central::{Central, CentralConfig, CentralEvent};
+use crate::map::Map;
+use crate::mission::{Mission, RobotId};
+use crate::proto::auth::AuthKey;
+use crate::proto::sequence::SeqCounter;
+use crate::supervise::communication::CommEvent;
+use serde::Serialize;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+/// What the central process counted, printed as JSON when it stops.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct CentralStats {
+    pub localisations: u64,
+    /// Datagrams that did not parse, or named a marker no robot carries: counted and dropped.
+    pub malformed: u64,
+    pub lists_sent: u64,
+    pub cycles: u64,
+    pub resumed: bool,
+    pub goals_reached: u32,
+    pub goals_total: u32,
+    pub all_done: bool,
+    pub planning_interventions: u32,
+    pub communication_interventions: u32,
+    pub recovery_activations: u32,
+    pub recovered_robots: usize,
+    /// Losses detected, and those taken back because the robot was heard again too soon to
+    /// have been in a fault (`central::FALSE_LOSS_WITHIN_S`).
+    pub losses: u32,
+    pub false_detections: u32,
+}
+
+pub struct CentralNode {
+    pub central: Central,
+    config: FleetConfig,
+    goals_total: u32,
+    seq: SeqCounter,
+    key: Option<AuthKey>,
+    pub stats: CentralStats,
+}
+
+impl CentralNode {
+    pub fn new(
+        config: FleetConfig,
+        map: Map,
+        mission: &Mission,
+        epoch: u64,
+    ) -> anyhow::Result<Self> {
+        let central_config = Self::central_config(&config, mission, &map);
+        let central = Central::with_config(map, mission, central_config, 0.0)
+            .map_err(|e| anyhow::anyhow!("the mission has no plan: {e}"))?;
+        Ok(Self::around(central, config, mission, epoch, false))
+    }
+
+    /// The node around a central resumed from its journal.
+    pub fn resumed(central: Central, config: FleetConfig, mission: &Mission, epoch: u64) -> Self {
+        Self::around(central, config, mission, epoch, true)
+    }
+
+    fn around(
+        central: Central,
+        config: FleetConfig,
+        mission: &Mission,
+        epoch: u64,
+        resumed: bool,
+    ) -> Self {
+        let goals_total = mission
+            .robots
+            .iter()
+            .map(|t| t.workstations.len() as u32 + 1)
+            .sum();
+        let key = config
+            .command_key
+            .as_deref()
+            .and_then(|k| AuthKey::new(k).ok());
+        Self {
+            central,
+            config,
+            goals_total,
+            seq: SeqCounter::new(epoch),
+            key,
+            stats: CentralStats {
+                resumed,
+                ..CentralStats::default()
+            },
+        }
+    }
+
+    /// The central's parameters from the mission, with the fleet file's loss timeout.
+    pub fn central_config(config: &FleetConfig, mission: &Mission, map: &Map) -> CentralConfig {
+        let mut c = CentralConfig::from_mission(mission, map);
+        c.lost_after_s = f64::from(config.timing.lost_after_frames)
+            * f64::from(config.timing.localisation_period_ms)
+            / 1000.0;
+        c
+    }
+
+    /// A datagram from the camera.
+    pub fn receive(&mut self, bytes: &[u8], now_s: f64) {
+        match wire::decode(bytes, None) {
+            Ok(Inbound::Localisation(markers)) => {
+                for (marker, pose) in markers {
+                    match self.config.robot_of_marker(marker) {
+                        Some(robot) => {
+                            self.central.localise(RobotId(robot), pose, now_s);
+                            self.stats.localisations += 1;
+                        }
+                        None => self.stats.malformed += 1,
+                    }
+                }
+            }
+            // Only the camera talks to the central.
+            Ok(_) | Err(_) => self.stats.malformed += 1,
+        }
+    }
+
+    /// One control cycle: the datagrams to send, to each robot's radio address.
+    pub fn cycle(&mut self, now_s: f64) -> Vec<(SocketAddr, Vec<u8>)> {
+        self.stats.cycles += 1;
+        let mut out = Vec::new();
+        for (robot, list) in self.central.cycle(now_s) {
+            let Some(net) = self.config.robot(robot.0) else {
+                continue;
+            };
+            let seq = self.seq.next_seq();
+            out.push((
+                net.address,
+                wire::encode_command(robot.0, seq, &list, self.key.as_ref()),
+            ));
+            self.stats.lists_sent += 1;
+        }
+        // Nobody else reads the events in this process: counted, then dropped, so they never
+        // pile up over a long mission.
+        for event in self.central.drain_events() {
+            match event {
+                CentralEvent::Communication {
+                    event: CommEvent::Detected { .. },
+                    ..
+                } => self.stats.losses += 1,
+                CentralEvent::FalseLoss { .. } => self.stats.false_detections += 1,
+                _ => {}
+            }
+        }
+        out
+    }
+
+    pub fn refresh_stats(&mut self) {
+        let c = &self.central;
+        self.stats.goals_reached = c.robots().iter().map(|t| t.goals_reached).sum();
+        self.stats.goals_total = self.goals_total;
+        self.stats.all_done = c.all_done();
+        self.stats.planning_interventions = c.planning_interventions();
+        self.stats.communication_interventions = c.communication_interventions();
+        self.stats.recovery_activations = c.recovery_activations();
+        self.stats.recovered_robots = c.recovered_robots();
+    }
+}
+
+/// How `agv central` was asked to run.
+#[derive(Clone, Debug)]
+pub struct CentralOptions {
+    pub mission: PathBuf,
+    /// Stop once every robot has finished its mission (for tests and batch runs).
+    pub exit_when_done: bool,
+    /// Ignore an existing journal and start the mission afresh.
+    pub fresh: bool,
+}

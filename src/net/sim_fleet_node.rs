@@ -1,0 +1,193 @@
+//! `agv sim-fleet`: the simulated robots, their radios and the overhead camera as UDP peers,
+//! for the other processes to run against as they would against a real floor.
+//!
+//! - The robots' on-board bus: wheel commands from the Robot Control Module in, each robot's
+//!   odometry (cumulative commanded wheel travel) out, every 10 ms tick. Never cut: it is on
+//!   board.
+//! - The robots' radios: a command list the central sends to a robot's address is relayed to
+//!   the Robot Control Module, and each camera frame reaches the central and the Robot Control
+//!   Module, carrying only the robots whose radio works: a robot whose centre is inside an
+//!   active fault zone is neither localised nor commanded (both directions cut, as
+//!   `sim::World` models it). Everything on the radio goes through a seeded impairment (loss,
+//!   delay, jitter that reorders, duplication).
+//!
+//! `SimFleetNode` is the process without sockets and timers; `shell::run_sim_fleet` runs it.
+
+use super::config::FleetConfig;
+use super::impair::{ImpairedLink, Impairment};
+use super::wire::{self, Inbound};
+use crate::geometry::Pose;
+use crate::map::Map;
+use crate::mission::{Mission, RobotId};
+use crate::proto::sequence::{SeqCounter, SeqFilter};
+use crate::sim::floor::{Floor, FloorConfig};
+use crate::sim::kinematics::WheelCommand;
+use serde::Serialize;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+/// How `agv sim-fleet` was asked to run.
+#[derive(Clone, Debug)]
+pub struct SimFleetOptions {
+    pub mission: PathBuf,
+    pub faults: Option<PathBuf>,
+    pub seed: u64,
+    pub radio: Impairment,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct SimFleetStats {
+    pub simulated_s: f64,
+    pub collisions: u64,
+    pub safety_stops: u32,
+    pub fault_crossings: u32,
+    pub camera_frames: u64,
+    /// Radio datagrams (command lists, localisations) of robots inside active zones: cut.
+    pub radio_cut: u64,
+    pub radio_relayed: u64,
+    pub radio_lost: u64,
+    pub radio_duplicated: u64,
+    pub wheel_commands: u64,
+    /// Datagrams that did not parse, or were wheel commands older than one applied.
+    pub malformed: u64,
+    pub stale: u64,
+}
+
+pub struct SimFleetNode {
+    floor: Floor,
+    /// The mission's robots, in mission order (the floor's order).
+    robot_ids: Vec<RobotId>,
+    config: FleetConfig,
+    radio: ImpairedLink,
+    wheel_seq: Vec<SeqFilter>,
+    odometry_seq: SeqCounter,
+    pub stats: SimFleetStats,
+}
+
+impl SimFleetNode {
+    /// `epoch`: this process start's, for the odometry's sequence numbers.
+    pub fn new(
+        config: FleetConfig,
+        map: &Map,
+        mission: &Mission,
+        floor_config: FloorConfig,
+        options: &SimFleetOptions,
+        epoch: u64,
+    ) -> Self {
+        let floor = Floor::new(map, mission, &floor_config);
+        Self {
+            robot_ids: mission.robots.iter().map(|t| t.id).collect(),
+            wheel_seq: vec![SeqFilter::new(); mission.robots.len()],
+            floor,
+            config,
+            // Its own stream of the seed, apart from the floor's noise.
+            radio: ImpairedLink::new(options.radio, options.seed ^ 0x5241_4449_4f00),
+            odometry_seq: SeqCounter::new(epoch),
+            stats: SimFleetStats::default(),
+        }
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.floor.time_s()
+    }
+
+    fn robot_index(&self, id: u32) -> Option<usize> {
+        self.robot_ids.iter().position(|r| r.0 == id)
+    }
+
+    /// A datagram on the on-board bus: a wheel command.
+    pub fn receive_bus(&mut self, bytes: &[u8]) {
+        match wire::decode(bytes, None) {
+            Ok(Inbound::Wheels {
+                robot,
+                seq,
+                left_mps,
+                right_mps,
+            }) => {
+                let Some(i) = self.robot_index(robot) else {
+                    self.stats.malformed += 1;
+                    return;
+                };
+                if seq.is_some_and(|seq| !self.wheel_seq[i].accept(seq)) {
+                    self.stats.stale += 1;
+                    return;
+                }
+                let command = WheelCommand {
+                    left_mps,
+                    right_mps,
+                };
+                if self.floor.set_wheels(RobotId(robot), command).is_ok() {
+                    self.stats.wheel_commands += 1;
+                }
+            }
+            _ => self.stats.malformed += 1,
+        }
+    }
+
+    /// A datagram for robot `id`'s radio (a command list from the central): relayed to the
+    /// Robot Control Module unless the robot is inside an active zone. Its content is not
+    /// looked at: the radio carries what it is given, signed or not.
+    pub fn receive_radio(&mut self, id: u32, bytes: &[u8], now_s: f64) {
+        if self.floor.radio_cut(RobotId(id)) {
+            self.stats.radio_cut += 1;
+            return;
+        }
+        self.radio
+            .send(now_s, self.config.robot_control.bind, bytes.to_vec());
+        self.stats.radio_relayed += 1;
+    }
+
+    /// Advances the floor to `now_s` (whole 10 ms ticks); returns the bus datagrams
+    /// (odometry) to send at once. Camera frames go out on the radio.
+    pub fn advance(&mut self, now_s: f64) -> Vec<(SocketAddr, Vec<u8>)> {
+        let mut bus = Vec::new();
+        let mut ticked = false;
+        while self.floor.time_s() + crate::sim::clock::TICK_S <= now_s + 1e-9 {
+            let tick = self.floor.tick();
+            ticked = true;
+            if let Some(frame) = tick.camera {
+                self.stats.camera_frames += 1;
+                let mut heard: Vec<(u32, Pose)> = Vec::new();
+                for fix in &frame {
+                    if fix.radio_cut {
+                        self.stats.radio_cut += 1;
+                    } else if let Some(robot) = self.config.robot(fix.robot.0) {
+                        heard.push((robot.aruco, fix.pose));
+                    }
+                }
+                let packet = wire::encode_localisation(&heard);
+                for &to in &self.config.camera_send_to {
+                    self.radio.send(now_s, to, packet.clone());
+                }
+            }
+        }
+        if ticked {
+            let clock_ms = (self.floor.time_s() * 1000.0).round() as u64;
+            for &id in &self.robot_ids {
+                let Some(odometry) = self.floor.odometry(id) else {
+                    continue;
+                };
+                let seq = self.odometry_seq.next_seq();
+                bus.push((
+                    self.config.robot_control.bind,
+                    wire::encode_odometry(id.0, seq, odometry.left_m, odometry.right_m, clock_ms),
+                ));
+            }
+        }
+        bus
+    }
+
+    /// The radio datagrams due by `now_s`.
+    pub fn radio_due(&mut self, now_s: f64) -> Vec<(SocketAddr, Vec<u8>)> {
+        self.radio.due(now_s)
+    }
+
+    pub fn refresh_stats(&mut self) {
+        self.stats.simulated_s = self.floor.time_s();
+        self.stats.collisions = self.floor.collisions();
+        self.stats.safety_stops = self.floor.safety_stops();
+        self.stats.fault_crossings = self.floor.fault_crossings();
+        self.stats.radio_lost = self.radio.dropped;
+        self.stats.radio_duplicated = self.radio.duplicated;
+    }
+}

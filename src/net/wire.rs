@@ -1,0 +1,162 @@
+//! The processes' view of the wire: domain values in and out of datagrams. `proto` owns every
+//! format; this is the one place that maps them to poses, command lists and wheel speeds, so a
+//! process never touches a packet's text.
+
+use crate::control::CommandList;
+use crate::geometry::Pose;
+
+/// What a datagram said, once opened and parsed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Inbound {
+    /// A camera frame (thesis Fig. 3.8): marker id and pose in the map frame.
+    Localisation(Vec<(u32, Pose)>),
+    /// A command list for one robot (Fig. 3.10), with the sender's sequence number.
+    Command {
+        robot: u32,
+        seq: Option<Seq>,
+        list: CommandList,
+    },
+    /// Wheel speeds for one robot, m/s.
+    Wheels {
+        robot: u32,
+        seq: Option<Seq>,
+        left_mps: f64,
+        right_mps: f64,
+    },
+    /// Cumulative commanded wheel travel of one robot since it started, metres.
+    Odometry {
+        robot: u32,
+        seq: Option<Seq>,
+        left_m: f64,
+        right_m: f64,
+    },
+}
+
+/// Why a datagram was dropped (it is counted, never applied).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rejected(pub String);
+
+impl std::fmt::Display for Rejected {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+use crate::proto::auth::AuthKey;
+use crate::proto::command::CommandPacket;
+use crate::proto::localisation::{LocalisationPacket, MarkerPose};
+use crate::proto::odometry::Odometry;
+use crate::proto::sequence::{open_bytes, seal, Seq};
+use crate::proto::wheels::WheelCommand;
+
+/// The camera's height above the floor in the thesis's Fig. 3.8 example (cm): the `z` our
+/// simulated camera writes.
+pub const CAMERA_Z_CM: f64 = 194.0;
+
+/// Opens and parses a datagram. With a key, a command list must be sealed with it and
+/// sequenced; camera frames and odometry come unsigned from the camera and the robots' boards.
+pub fn decode(bytes: &[u8], key: Option<&AuthKey>) -> Result<Inbound, Rejected> {
+    let opened = open_bytes(bytes, None).map_err(|e| Rejected(e.to_string()))?;
+    let at = opened.body_offset;
+    let shifted = |e: crate::proto::ParseError| Rejected(e.shifted(at).to_string());
+    match opened.body.as_bytes().first() {
+        Some(b'N') => {
+            let seq = match key {
+                Some(key) => {
+                    let checked =
+                        open_bytes(bytes, Some(key)).map_err(|e| Rejected(e.to_string()))?;
+                    checked.seq
+                }
+                None => opened.seq,
+            };
+            let packet = CommandPacket::parse(opened.body).map_err(shifted)?;
+            Ok(Inbound::Command {
+                robot: packet.robot,
+                seq,
+                list: packet.to_list(),
+            })
+        }
+        Some(b'i') | None => {
+            let packet = LocalisationPacket::parse(opened.body).map_err(shifted)?;
+            Ok(Inbound::Localisation(
+                packet
+                    .markers
+                    .iter()
+                    .map(|m| {
+                        (
+                            m.marker,
+                            Pose::new(m.x_cm / 100.0, m.y_cm / 100.0, m.theta_deg.to_radians()),
+                        )
+                    })
+                    .collect(),
+            ))
+        }
+        Some(b'W') => {
+            let packet = WheelCommand::parse(opened.body).map_err(shifted)?;
+            let speeds = packet.to_speeds();
+            Ok(Inbound::Wheels {
+                robot: packet.robot,
+                seq: opened.seq,
+                left_mps: speeds.left_mps,
+                right_mps: speeds.right_mps,
+            })
+        }
+        Some(b'O') => {
+            let packet = Odometry::parse(opened.body).map_err(shifted)?;
+            Ok(Inbound::Odometry {
+                robot: packet.robot,
+                seq: opened.seq,
+                left_m: packet.left_travel_mm / 1000.0,
+                right_m: packet.right_travel_mm / 1000.0,
+            })
+        }
+        Some(_) => Err(Rejected(format!(
+            "at byte {at}: expected a packet ('N', 'i', 'W' or 'O'), found {:?}",
+            opened.body.chars().next().unwrap_or(' ')
+        ))),
+    }
+}
+
+/// A command list for `robot`, sealed with `seq` (and the key, if any).
+pub fn encode_command(robot: u32, seq: Seq, list: &CommandList, key: Option<&AuthKey>) -> Vec<u8> {
+    // The thesis's priority field: the robot's rank in the plan, which our lists do not carry;
+    // 1 for every robot (the Robot Control Module does not use it, thesis 3.4.2).
+    let packet = CommandPacket::from_list(robot, 1, list);
+    seal(seq, &packet.to_string(), key).into_bytes()
+}
+
+/// One camera frame: the markers it saw.
+pub fn encode_localisation(markers: &[(u32, Pose)]) -> Vec<u8> {
+    let packet = LocalisationPacket {
+        markers: markers
+            .iter()
+            .map(|(marker, pose)| MarkerPose {
+                marker: *marker,
+                x_cm: pose.x_m * 100.0,
+                y_cm: pose.y_m * 100.0,
+                z_cm: CAMERA_Z_CM,
+                theta_deg: pose.theta_rad.to_degrees(),
+            })
+            .collect(),
+    };
+    packet.to_string().into_bytes()
+}
+
+pub fn encode_wheels(robot: u32, seq: Seq, left_mps: f64, right_mps: f64) -> Vec<u8> {
+    let packet = WheelCommand {
+        robot,
+        left_mmps: left_mps * 1000.0,
+        right_mmps: right_mps * 1000.0,
+    };
+    seal(seq, &packet.to_string(), None).into_bytes()
+}
+
+pub fn encode_odometry(robot: u32, seq: Seq, left_m: f64, right_m: f64, clock_ms: u64) -> Vec<u8> {
+    let packet = Odometry {
+        robot,
+        left_travel_mm: left_m * 1000.0,
+        right_travel_mm: right_m * 1000.0,
+        clock_ms,
+    };
+    seal(seq, &packet.to_string(), None).into_bytes()
+}
