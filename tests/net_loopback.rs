@@ -137,6 +137,16 @@ fn finish(child: &mut Child, within: Duration) -> Value {
     }
 }
 
+/// One fleet at a time: the processes keep real time at 4x, and fleets running side by side on
+/// two cores would make each other late.
+static ONE_FLEET_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    ONE_FLEET_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 struct Fleet {
     sim: Child,
     control: Child,
@@ -189,6 +199,7 @@ fn u(v: &Value, key: &str) -> u64 {
 
 #[test]
 fn test_a_runs_over_udp_to_the_end() {
+    let _one = one_at_a_time();
     let (_dir, fleet) = fleet_file(3, 4.0, "");
     let (central, control, sim) = run_to_the_end(
         &fleet,
@@ -205,4 +216,162 @@ fn test_a_runs_over_udp_to_the_end() {
     // The embedded runs of Test A (20 seeds) intervene 4.8 +- 1.6 times.
     let interventions = u(&central, "planning_interventions");
     assert!(interventions <= 12, "{central}");
+}
+
+#[test]
+fn test_g_recovers_the_silent_robot_over_udp() {
+    let _one = one_at_a_time();
+    let (_dir, fleet) = fleet_file(3, 4.0, "");
+    let (central, control, sim) = run_to_the_end(
+        &fleet,
+        "missions/test-g.toml",
+        &[],
+        Duration::from_secs(240),
+    );
+    assert_eq!(central["all_done"], true, "{central}");
+    // Recovery Mode counts the silent robot's goals done (thesis 5.1), its new rest too.
+    assert!(
+        u(&central, "goals_reached") >= u(&central, "goals_total"),
+        "{central}"
+    );
+    assert_eq!(u(&sim, "collisions"), 0, "{sim}");
+    assert!(u(&central, "recovery_activations") >= 1, "{central}");
+    assert!(
+        u(&control, "own_recoveries") >= 1,
+        "the robot planned its own way out: {control}"
+    );
+    assert!(u(&sim, "radio_cut") > 0, "the fault cut the radio: {sim}");
+}
+
+/// 10 % of radio datagrams lost, 200 ms extra delay, up to 100 ms of jitter (which reorders
+/// them) and 5 % duplicated, with garbage sent to every process 100 times a second.
+#[test]
+fn test_a_survives_a_bad_radio_and_garbage() {
+    let _one = one_at_a_time();
+    let (_dir, fleet) = fleet_file(3, 4.0, "");
+    let config = agv_supervisor::net::config::load_fleet_config(&fleet).unwrap();
+    let targets = vec![
+        config.central.bind,
+        config.robot_control.bind,
+        config.sim_fleet_bus,
+        config.robots[0].address,
+    ];
+    let radio = [
+        "--loss",
+        "0.1",
+        "--delay-ms",
+        "200",
+        "--jitter-ms",
+        "100",
+        "--duplicate",
+        "0.05",
+        "--seed",
+        "3",
+    ];
+    let mut f = start_fleet(&fleet, "missions/test-a.toml", &radio);
+    // Garbage from the moment every process listens, 100 rounds a second (wall time).
+    let stop_garbage = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let garbage = {
+        let stop = stop_garbage.clone();
+        std::thread::spawn(move || {
+            let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+            let junk: [&[u8]; 6] = [
+                b"i23x0y117z194t-76",
+                b"N1P1S3I1X0.2Y0.5D9T0F",
+                b"\xff\xfe\x00garbage",
+                b"E1Q1|W1L10R10",
+                b"O1L-R2T3F",
+                b"",
+            ];
+            let mut rounds = 0u64;
+            while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                for to in &targets {
+                    let _ = socket.send_to(junk[(rounds % 6) as usize], to);
+                }
+                rounds += 1;
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            rounds
+        })
+    };
+    let central = finish(&mut f.central, Duration::from_secs(240));
+    stop_garbage.store(true, std::sync::atomic::Ordering::Relaxed);
+    let rounds = garbage.join().unwrap();
+    let control = stop(f.control);
+    let sim = stop(f.sim);
+    println!("bad radio, {rounds} rounds of garbage\n  central: {central}\n  robot-control: {control}\n  sim-fleet: {sim}");
+    assert_eq!(central["all_done"], true, "{central}");
+    assert_eq!(u(&central, "goals_reached"), u(&central, "goals_total"));
+    assert_eq!(u(&sim, "collisions"), 0, "{sim}");
+    assert!(
+        u(&sim, "radio_lost") > 100 && u(&sim, "radio_duplicated") > 50,
+        "{sim}"
+    );
+    // The garbage was counted and dropped, and nobody crashed: every process stopped cleanly
+    // with its report. (Some garbage goes out before a process listens.)
+    let some = rounds / 2;
+    assert!(
+        u(&central, "malformed") >= some,
+        "{central} after {rounds} rounds"
+    );
+    assert!(u(&control, "malformed") >= some, "{control}");
+    assert!(u(&sim, "malformed") >= some, "{sim}");
+    assert!(
+        u(&control, "stale") > 0,
+        "late or doubled lists refused: {control}"
+    );
+    // Lost frames make losses that are taken back: no fault may remain from them.
+    assert_eq!(
+        u(&central, "losses"),
+        u(&central, "false_detections"),
+        "{central}"
+    );
+}
+
+/// SIGKILL the central in the middle of Test G, start it again: it resumes from its journal
+/// and the mission completes with nothing lost.
+#[test]
+fn a_central_killed_mid_mission_resumes_from_its_journal() {
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let mission = "missions/test-g.toml";
+    let mut f = start_fleet(&fleet, mission, &[]);
+    // About 60 simulated seconds in: robot 2 has gone silent in its fault by then.
+    std::thread::sleep(Duration::from_secs(15));
+    f.central.kill().unwrap();
+    f.central.wait().unwrap();
+    let journal = dir.path().join("central.journal");
+    assert!(journal.exists(), "the central journals as it goes");
+    let fleet_arg = fleet.to_str().unwrap();
+    let mut central = spawn(&[
+        "central",
+        "--config",
+        fleet_arg,
+        "--mission",
+        mission,
+        "--exit-when-done",
+    ]);
+    let central = finish(&mut central, Duration::from_secs(240));
+    let control = stop(f.control);
+    let sim = stop(f.sim);
+    println!("restarted\n  central: {central}\n  robot-control: {control}\n  sim-fleet: {sim}");
+    assert_eq!(central["resumed"], true, "{central}");
+    assert_eq!(central["all_done"], true, "{central}");
+    assert!(
+        u(&central, "goals_reached") >= u(&central, "goals_total"),
+        "{central}"
+    );
+    assert_eq!(u(&sim, "collisions"), 0, "{sim}");
+    assert!(u(&central, "recovery_activations") >= 1, "{central}");
+}
+
+#[test]
+fn the_loopback_fleet_file_of_the_readme_is_valid() {
+    let config = agv_supervisor::net::config::load_fleet_config(
+        &root().join("missions/fleet/loopback.toml"),
+    )
+    .unwrap();
+    assert_eq!(config.robots.len(), 3);
+    assert_eq!(config.robot_of_marker(43), Some(3));
+    assert!(config.resolve(config.mission.as_ref().unwrap()).exists());
 }

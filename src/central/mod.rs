@@ -1192,4 +1192,50 @@ mod tests {
         assert!(!track.silent && track.relink_confirm_at_s.is_none());
         assert!(track.relink_reserved.is_empty());
     }
+
+    /// Three camera frames lost in a row (random loss, not a fault): the loss is taken back,
+    /// no fault stays mapped and the node's fault probability is what it was.
+    #[test]
+    fn a_loss_heard_again_within_a_second_is_taken_back() {
+        let mut central = central("missions/test-a.toml");
+        let robot = RobotId(1);
+        let poses: Vec<(RobotId, Pose)> = central.robots().iter().map(|r| (r.id, r.pose)).collect();
+        let start = poses[0].1;
+        let mut t = 0.0;
+        while t < 1.0 {
+            for &(id, pose) in &poses {
+                central.localise(id, pose, t);
+            }
+            central.cycle(t);
+            t += 0.08;
+        }
+        let before = central.communication().fault_probability();
+        // Robot 1 silent for 0.68 s: lost at the cycle after 0.51 s; the others heard.
+        let last = t - 0.08;
+        while t < last + 0.68 {
+            for &(id, pose) in &poses[1..] {
+                central.localise(id, pose, t);
+            }
+            central.cycle(t);
+            t += 0.08;
+        }
+        assert!(central.robots()[0].silent, "lost after 3 frames");
+        assert!(
+            !central.communication().faults().is_empty(),
+            "its loss mapped a fault"
+        );
+        central.localise(robot, start, t);
+        central.cycle(t);
+        assert!(!central.robots()[0].silent);
+        assert_eq!(central.false_losses(), 1);
+        assert!(
+            central.communication().faults().is_empty(),
+            "the fault is taken back"
+        );
+        assert_eq!(central.communication().fault_probability(), before);
+        assert!(central
+            .drain_events()
+            .iter()
+            .any(|e| matches!(e, CentralEvent::FalseLoss { robot: r, .. } if *r == robot)));
+    }
 }

@@ -88,6 +88,16 @@ fn write_journal(path: &Path, central: &Central, now_s: f64) -> Result<()> {
 pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result<CentralStats> {
     let (mission, map) = load_mission(&options.mission, None)?;
     let journal_path = config.resolve(&config.central.journal);
+    let socket = UdpSocket::bind(config.central.bind)
+        .await
+        .with_context(|| format!("cannot listen on {}", config.central.bind))?;
+    // The mission's clock starts with the first datagram from the camera: a central started
+    // before its camera would otherwise take every robot for lost (a loss is 3 frames unheard).
+    let mut buffer = vec![0u8; DATAGRAM_MAX];
+    let first = tokio::select! {
+        received = socket.recv_from(&mut buffer) => received.ok().map(|(n, _)| buffer[..n].to_vec()),
+        _ = shutdown_signal() => return Err(anyhow::anyhow!("stopped before the camera was heard")),
+    };
     let clock = FleetClock::start(config.timing.time_scale);
     // The epoch of this process start: a restarted central's sequence numbers outrank those of
     // the one before it, so the robots never drop its lists as stale.
@@ -103,11 +113,10 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
         }
         _ => CentralNode::new(config.clone(), map, &mission, epoch)?,
     };
-    let socket = UdpSocket::bind(config.central.bind)
-        .await
-        .with_context(|| format!("cannot listen on {}", config.central.bind))?;
+    if let Some(bytes) = first {
+        node.receive(&bytes, clock.now_s());
+    }
     let mut tick = period(&clock, config.timing.control_period_ms);
-    let mut buffer = vec![0u8; DATAGRAM_MAX];
     let mut journaled_s = f64::NEG_INFINITY;
     let shutdown = shutdown_signal();
     tokio::pin!(shutdown);

@@ -6,10 +6,10 @@
 //!   board.
 //! - The robots' radios: a command list the central sends to a robot's address is relayed to
 //!   the Robot Control Module, and each camera frame reaches the central and the Robot Control
-//!   Module, carrying only the robots whose radio works: a robot whose centre is inside an
-//!   active fault zone is neither localised nor commanded (both directions cut, as
+//!   Module as one Fig. 3.8 packet per robot whose radio works: a robot whose centre is inside
+//!   an active fault zone is neither localised nor commanded (both directions cut, as
 //!   `sim::World` models it). Everything on the radio goes through a seeded impairment (loss,
-//!   delay, jitter that reorders, duplication).
+//!   delay, jitter that reorders, duplication), each datagram on its own.
 //!
 //! `SimFleetNode` is the process without sockets and timers; `shell::run_sim_fleet` runs it.
 
@@ -147,17 +147,22 @@ impl SimFleetNode {
             ticked = true;
             if let Some(frame) = tick.camera {
                 self.stats.camera_frames += 1;
-                let mut heard: Vec<(u32, Pose)> = Vec::new();
+                // One Fig. 3.8 packet per robot: each robot's pose travels over its own radio
+                // (as `sim::World` models it), so a lost datagram silences one robot, not the
+                // whole fleet.
                 for fix in &frame {
                     if fix.radio_cut {
                         self.stats.radio_cut += 1;
-                    } else if let Some(robot) = self.config.robot(fix.robot.0) {
-                        heard.push((robot.aruco, fix.pose));
+                        continue;
                     }
-                }
-                let packet = wire::encode_localisation(&heard);
-                for &to in &self.config.camera_send_to {
-                    self.radio.send(now_s, to, packet.clone());
+                    let Some(robot) = self.config.robot(fix.robot.0) else {
+                        continue;
+                    };
+                    let packet: Vec<(u32, Pose)> = vec![(robot.aruco, fix.pose)];
+                    let packet = wire::encode_localisation(&packet);
+                    for &to in &self.config.camera_send_to {
+                        self.radio.send(now_s, to, packet.clone());
+                    }
                 }
             }
         }
