@@ -12,6 +12,9 @@ fuzz_target!(|data: &[u8]| {
         let twice = CommandPacket::parse(&once.to_string()).expect("formatted packet parses");
         assert_eq!(once, twice, "formatting is stable after one rounding");
         let list = once.to_list();
-        assert_eq!(CommandPacket::from_list(once.robot, once.priority, &list), once);
+        assert_eq!(
+            CommandPacket::from_list(once.robot, once.priority, &list),
+            once
+        );
     }
 });
