@@ -516,14 +516,15 @@ fn a_prediction_closes_when_the_robot_is_heard_again() {
         heading_deg = 0
         rest = 7
     "#;
-    // Robot 2's rest (node 23) goes dead for 0.8 s, the station it is sent to (node 16, its
-    // start) from 55 s on, as it drives there.
+    // Robot 2's rest (node 23) goes dead for 1.2 s (longer than a loss takes to be sure,
+    // `FALSE_LOSS_WITHIN_S`, shorter than the robot's own timer), the station it is sent to
+    // (node 16, its start) from 55 s on, as it drives there.
     let faults_text = r#"
         [[zones]]
         name = "a blink on the rest"
         kind = "sporadic"
         nodes = [23]
-        windows = [[40.0, 40.8]]
+        windows = [[40.0, 41.2]]
 
         [[zones]]
         name = "the recovery station"
