@@ -213,9 +213,13 @@ fn test_a_runs_over_udp_to_the_end() {
     assert_eq!(u(&central, "malformed"), 0, "{central}");
     assert_eq!(u(&control, "malformed"), 0, "{control}");
     assert!(u(&control, "lists") > 100, "{control}");
-    // The embedded runs of Test A (20 seeds) intervene 4.8 +- 1.6 times.
+    // The embedded runs of Test A (`agv run --runs 20`) take 94.6 to 102.0 s and intervene 2
+    // to 8 times; on real sockets the frames and cycles drift by milliseconds, so a little more
+    // spread is allowed (one loopback run of this machine intervened 11 times).
     let interventions = u(&central, "planning_interventions");
     assert!(interventions <= 12, "{central}");
+    let took = sim["simulated_s"].as_f64().unwrap();
+    assert!((90.0..110.0).contains(&took), "{sim}");
 }
 
 #[test]
@@ -241,6 +245,12 @@ fn test_g_recovers_the_silent_robot_over_udp() {
         "the robot planned its own way out: {control}"
     );
     assert!(u(&sim, "radio_cut") > 0, "the fault cut the radio: {sim}");
+    // Embedded (`agv run --runs 20`): 148.8 to 230.3 s, 6 to 12 interventions.
+    let took = sim["simulated_s"].as_f64().unwrap();
+    assert!((140.0..245.0).contains(&took), "{sim}");
+    let interventions =
+        u(&central, "planning_interventions") + u(&central, "communication_interventions");
+    assert!((4..=16).contains(&interventions), "{central}");
 }
 
 /// 10 % of radio datagrams lost, 200 ms extra delay, up to 100 ms of jitter (which reorders
