@@ -7,13 +7,16 @@
 //! time passed in. `run` is the shell.
 
 use super::config::FleetConfig;
+use super::console_feed::ConsoleFeed;
+use super::console_wire::ConsoleCommand;
 use super::wire::{self, Inbound};
 use crate::central::{Central, CentralConfig, CentralEvent};
-use crate::map::Map;
+use crate::map::{Map, StationId};
 use crate::mission::{Mission, RobotId};
 use crate::proto::auth::AuthKey;
 use crate::proto::sequence::SeqCounter;
 use crate::supervise::communication::CommEvent;
+use crate::tui::snapshot::Module;
 use serde::Serialize;
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -38,6 +41,11 @@ pub struct CentralStats {
     /// have been in a fault (`central::FALSE_LOSS_WITHIN_S`).
     pub losses: u32,
     pub false_detections: u32,
+    /// Consoles that attached (`[central] console`), their commands carried out, and lines
+    /// from them that were not a command (counted and ignored).
+    pub consoles_attached: u64,
+    pub console_commands: u64,
+    pub console_bad_lines: u64,
 }
 
 pub struct CentralNode {
@@ -46,6 +54,8 @@ pub struct CentralNode {
     goals_total: u32,
     seq: SeqCounter,
     key: Option<AuthKey>,
+    /// What the attached consoles are told.
+    pub feed: ConsoleFeed,
     pub stats: CentralStats,
 }
 
@@ -84,6 +94,7 @@ impl CentralNode {
             .as_deref()
             .and_then(|k| AuthKey::new(k).ok());
         Self {
+            feed: ConsoleFeed::new(&central),
             central,
             config,
             goals_total,
@@ -139,9 +150,16 @@ impl CentralNode {
             ));
             self.stats.lists_sent += 1;
         }
-        // Nobody else reads the events in this process: counted, then dropped, so they never
-        // pile up over a long mission.
-        for event in self.central.drain_events() {
+        self.take_events(now_s);
+        out
+    }
+
+    /// The central's events: counted, and told to the consoles (bounded there), so they
+    /// never pile up over a long mission.
+    fn take_events(&mut self, now_s: f64) {
+        let events = self.central.drain_events();
+        self.feed.observe(&self.central, &events, now_s);
+        for event in events {
             match event {
                 CentralEvent::Communication {
                     event: CommEvent::Detected { .. },
@@ -151,7 +169,48 @@ impl CentralNode {
                 _ => {}
             }
         }
-        out
+    }
+
+    /// An attached console's command (`central::operator`); its outcome goes to the event log
+    /// every console shows.
+    pub fn console_command(&mut self, command: ConsoleCommand, now_s: f64) {
+        self.stats.console_commands += 1;
+        self.feed.before_operator(&self.central);
+        let refused = match command {
+            ConsoleCommand::Replan => self
+                .central
+                .force_replan(now_s)
+                .err()
+                .map(|e| format!("replan failed: {e}")),
+            ConsoleCommand::Send { robot, station } => {
+                let map = self.central.map();
+                match map.station_node(StationId(station)) {
+                    None => {
+                        let known: Vec<String> =
+                            map.stations().keys().map(|s| s.0.to_string()).collect();
+                        Some(format!(
+                            "no station {station} on this map (stations: {})",
+                            known.join(", ")
+                        ))
+                    }
+                    Some(node) => match self.central.send_to_station(RobotId(robot), node, now_s) {
+                        Ok(()) => {
+                            self.feed.log(
+                                now_s,
+                                Module::Operator,
+                                format!("R{robot} sent to station {station}"),
+                            );
+                            None
+                        }
+                        Err(e) => Some(e.to_string()),
+                    },
+                }
+            }
+        };
+        if let Some(text) = refused {
+            self.feed.log(now_s, Module::Operator, text);
+        }
+        self.take_events(now_s);
     }
 
     pub fn refresh_stats(&mut self) {

@@ -5,6 +5,8 @@
 use super::central_node::{CentralNode, CentralOptions, CentralStats};
 use super::clock::FleetClock;
 use super::config::FleetConfig;
+use super::console_feed::ConsoleFeed;
+use super::console_server::ConsoleServer;
 use super::robot_control_node::{RobotControlNode, RobotControlStats};
 use crate::central::Central;
 use crate::central::Journal;
@@ -12,12 +14,16 @@ use crate::mission::load_mission;
 use anyhow::{Context, Result};
 use std::future::Future;
 use std::path::Path;
-use std::time::{Duration, SystemTime, UNIX_EPOCH};
-use tokio::net::UdpSocket;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use tokio::net::{TcpListener, UdpSocket};
 use tokio::time::{interval, MissedTickBehavior};
 
 /// Largest datagram read (the wire formats cap theirs well below).
 const DATAGRAM_MAX: usize = 2048;
+
+/// The attached consoles get a state line at most this often (wall time).
+const CONSOLE_STATE_PERIOD: Duration = Duration::from_millis(200);
 
 /// How often the central's journal is written, in simulated seconds.
 const JOURNAL_EVERY_S: f64 = 1.0;
@@ -91,6 +97,9 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
     let socket = UdpSocket::bind(config.central.bind)
         .await
         .with_context(|| format!("cannot listen on {}", config.central.bind))?;
+    let consoles = TcpListener::bind(config.central.console)
+        .await
+        .with_context(|| format!("cannot serve consoles on {}", config.central.console))?;
     // The mission's clock starts with the first datagram from the camera: a central started
     // before its camera would otherwise take every robot for lost (a loss is 3 frames unheard).
     let mut buffer = vec![0u8; DATAGRAM_MAX];
@@ -116,6 +125,13 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
     if let Some(bytes) = first {
         node.receive(&bytes, clock.now_s());
     }
+    let hello = ConsoleFeed::hello(&node.central, &mission, config.timing.time_scale);
+    let mut server = ConsoleServer::spawn(
+        consoles,
+        hello,
+        node.feed.state_line(&node.central, clock.now_s()),
+    );
+    let mut told = Instant::now();
     let mut tick = period(&clock, config.timing.control_period_ms);
     let mut journaled_s = f64::NEG_INFINITY;
     let shutdown = shutdown_signal();
@@ -134,6 +150,11 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
                     // cycle sends a fresh one.
                     let _ = socket.send_to(&bytes, to).await;
                 }
+                // Wall time: a console draws no faster, whatever the fleet's time scale.
+                if told.elapsed() >= CONSOLE_STATE_PERIOD && server.attached() {
+                    server.publish(node.feed.state_line(&node.central, now_s));
+                    told = Instant::now();
+                }
                 if now_s - journaled_s >= JOURNAL_EVERY_S {
                     write_journal(&journal_path, &node.central, now_s)?;
                     journaled_s = now_s;
@@ -142,11 +163,22 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
                     break;
                 }
             }
+            Some(command) = server.commands.recv() => {
+                node.console_command(command, clock.now_s());
+                // The consoles see the outcome now, not up to a period later.
+                if server.attached() {
+                    server.publish(node.feed.state_line(&node.central, clock.now_s()));
+                    told = Instant::now();
+                }
+            }
             _ = &mut shutdown => break,
         }
     }
     write_journal(&journal_path, &node.central, clock.now_s())?;
     node.refresh_stats();
+    let counters = &server.counters;
+    node.stats.consoles_attached = counters.attached.load(Ordering::Relaxed);
+    node.stats.console_bad_lines = counters.bad_commands.load(Ordering::Relaxed);
     Ok(node.stats)
 }
 

@@ -654,7 +654,7 @@ fn new_world(loaded: &Loaded, seed: u64) -> Result<World> {
 }
 
 /// The nodes still ahead of a robot on its plan, from the node it is on.
-fn path_of(track: &crate::central::RobotTrack) -> Vec<NodeIdx> {
+pub fn path_of(track: &crate::central::RobotTrack) -> Vec<NodeIdx> {
     let mut nodes = vec![track.node];
     if track.done {
         return nodes;
@@ -667,7 +667,7 @@ fn path_of(track: &crate::central::RobotTrack) -> Vec<NodeIdx> {
     nodes
 }
 
-fn planned_paths(central: &Central) -> Vec<PlannedPath> {
+pub fn planned_paths(central: &Central) -> Vec<PlannedPath> {
     central
         .robots()
         .iter()

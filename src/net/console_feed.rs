@@ -1,0 +1,304 @@
+//! What `agv central` tells the consoles attached to it: the central's own view of the floor
+//! (tracks, plans, node states, locks), its events in the console's sentences (`tui::events`)
+//! and the replan history, kept as the embedded console's engine keeps them (500 events, 500
+//! replans; the fleet's paths before and after each replan). Pure: events and the time in, a
+//! state line out. Each event and replan is serialised once, when it happens.
+
+use super::console_wire::{
+    hello_line, node_states_text, state_line, Hello, StateHead, WireEvent, WireReplan, WireRobot,
+    CONSOLE_WIRE_VERSION,
+};
+use crate::central::{Central, CentralEvent, ReplanCause};
+use crate::map::write_map;
+use crate::mission::{Mission, RobotId};
+use crate::proto::command::CommandPacket;
+use crate::tui::engine::{path_of, planned_paths, MAX_EVENTS, MAX_HISTORY};
+use crate::tui::events::{cause_text, describe, module_and_text};
+use crate::tui::snapshot::{
+    EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
+};
+use std::collections::VecDeque;
+
+pub struct ConsoleFeed {
+    /// Each event's JSON, the newest last.
+    events: VecDeque<String>,
+    /// Each replan's JSON, the newest last.
+    history: VecDeque<String>,
+    replans: u32,
+    /// Each robot's path as of the last control cycle (the "before" of the next replan).
+    paths_before: Vec<PlannedPath>,
+}
+
+impl ConsoleFeed {
+    pub fn new(central: &Central) -> Self {
+        Self {
+            events: VecDeque::new(),
+            history: VecDeque::new(),
+            replans: 0,
+            paths_before: planned_paths(central),
+        }
+    }
+
+    pub fn hello(central: &Central, mission: &Mission, time_scale: f64) -> String {
+        hello_line(&Hello {
+            version: CONSOLE_WIRE_VERSION,
+            mission: mission.name.clone(),
+            mission_path: mission.source.display().to_string(),
+            time_scale,
+            map_xml: write_map(central.map()),
+        })
+    }
+
+    pub fn replans(&self) -> u32 {
+        self.replans
+    }
+
+    pub fn log(&mut self, t_s: f64, module: Module, text: String) {
+        if self.events.len() >= MAX_EVENTS {
+            self.events.pop_front();
+        }
+        let event = EventLine { t_s, module, text };
+        self.events.push_back(WireEvent::of(&event).to_json());
+    }
+
+    /// Before an operator's request: the paths it may change.
+    pub fn before_operator(&mut self, central: &Central) {
+        self.paths_before = planned_paths(central);
+    }
+
+    /// The events the central emitted since the last call, at `t_s`; then the paths now are
+    /// the "before" of the next replan.
+    pub fn observe(&mut self, central: &Central, events: &[CentralEvent], t_s: f64) {
+        let map = central.map();
+        for event in events {
+            match event {
+                CentralEvent::Replanned { cause, .. } => {
+                    let (module, why) = cause_text(map, cause);
+                    let text = describe(map, event);
+                    if *cause == ReplanCause::Initial {
+                        self.log(t_s, module, format!("{why}: {text}"));
+                        continue;
+                    }
+                    let record = self.record(central, t_s, cause);
+                    let mut text = format!("replan #{} ({why}): {text}", record.number);
+                    if !record.changed.is_empty() {
+                        let changed: Vec<String> =
+                            record.changed.iter().map(|r| format!("{r}")).collect();
+                        text.push_str(&format!("; changed {}", changed.join(", ")));
+                    }
+                    self.log(t_s, module, text);
+                }
+                // A step done is in the tracks; the console's log leaves it out too.
+                CentralEvent::StepDone { .. } => {}
+                _ => {
+                    let last_seen = |robot: RobotId| {
+                        central
+                            .robots()
+                            .iter()
+                            .find(|t| t.id == robot)
+                            .map(|t| t.node)
+                    };
+                    let (module, text) = module_and_text(map, event, &last_seen);
+                    self.log(t_s, module, text);
+                }
+            }
+        }
+        self.paths_before = planned_paths(central);
+    }
+
+    fn record(&mut self, central: &Central, t_s: f64, cause: &ReplanCause) -> ReplanRecord {
+        self.replans += 1;
+        let map = central.map();
+        let (module, why) = cause_text(map, cause);
+        let after = planned_paths(central);
+        let changed = after
+            .iter()
+            .filter(|a| {
+                self.paths_before
+                    .iter()
+                    .find(|b| b.robot == a.robot)
+                    .is_none_or(|b| b.nodes != a.nodes)
+            })
+            .map(|a| a.robot)
+            .collect();
+        let record = ReplanRecord {
+            number: self.replans,
+            t_s,
+            module,
+            cause: why,
+            before: self.paths_before.clone(),
+            after,
+            changed,
+            poses: central.robots().iter().map(|t| (t.id, t.pose)).collect(),
+            node_states: central.communication().node_states(map),
+            locked: central.locked_nodes().to_vec(),
+        };
+        if self.history.len() >= MAX_HISTORY {
+            self.history.pop_front();
+        }
+        self.history.push_back(WireReplan::of(&record).to_json());
+        record
+    }
+
+    /// The state line for the consoles at `t_s`.
+    pub fn state_line(&self, central: &Central, t_s: f64) -> String {
+        let head = StateHead {
+            t_s,
+            over: central.all_done(),
+            replans: self.replans,
+            robots: robots(central).iter().map(WireRobot::of).collect(),
+            node_states: node_states_text(&central.communication().node_states(central.map())),
+            locked: central.locked_nodes().iter().map(|n| n.0).collect(),
+        };
+        state_line(
+            &head,
+            self.events.iter().map(String::as_str),
+            self.history.iter().map(String::as_str),
+        )
+    }
+}
+
+/// The robots as the central sees them (no wheel speeds, no robot-side offline mode).
+fn robots(central: &Central) -> Vec<RobotSnapshot> {
+    let map = central.map();
+    let lost = central.communication().lost();
+    central
+        .robots()
+        .iter()
+        .enumerate()
+        .map(|(i, track)| {
+            let timer = central.recovery_timer(track.id);
+            let status = if timer.is_some_and(|t| t.active) {
+                RobotStatus::Recovering
+            } else if track.silent {
+                RobotStatus::Lost
+            } else {
+                RobotStatus::Online
+            };
+            let packet =
+                CommandPacket::from_list(track.id.0, i as u32 + 1, &track.command_list(map));
+            RobotSnapshot {
+                id: track.id,
+                status,
+                done: track.done,
+                step: (track.current + 1).min(track.steps.len()),
+                steps: track.steps.len(),
+                node: track.node,
+                next_goal: track.goals.first().copied(),
+                goals: track.goals.clone(),
+                motion: Default::default(),
+                wheel_left_mps: 0.0,
+                wheel_right_mps: 0.0,
+                pose: track.pose,
+                path: path_of(track),
+                packet: packet.to_string(),
+                association: lost
+                    .iter()
+                    .find(|l| l.robot == track.id)
+                    .map(|l| FaultAssociation {
+                        fault: l.fault,
+                        entry: l.entry,
+                        path: l.path.clone(),
+                        estimated_exit: l.estimated_exit,
+                    }),
+                seen_s: track.seen_s,
+                recovery_deadline_s: timer.and_then(|t| t.deadline_s),
+                offline_since_s: None,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::parse_map;
+    use crate::mission::load_mission;
+    use crate::net::console_wire::{parse_server_line, ServerMessage};
+    use std::path::Path;
+
+    fn central() -> (Central, Mission) {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (mission, map) = load_mission(&root.join("missions/test-a.toml"), None).unwrap();
+        let central = Central::new(map, &mission, 0.0).unwrap();
+        (central, mission)
+    }
+
+    #[test]
+    fn a_state_line_reads_back_as_what_the_console_draws() {
+        let (mut central, mission) = central();
+        let mut feed = ConsoleFeed::new(&central);
+        let events = central.drain_events();
+        feed.observe(&central, &events, 0.0);
+        feed.before_operator(&central);
+        central.force_replan(0.5).unwrap();
+        let events = central.drain_events();
+        feed.observe(&central, &events, 0.5);
+        assert_eq!(feed.replans(), 1);
+
+        let ServerMessage::Hello(hello) =
+            parse_server_line(&ConsoleFeed::hello(&central, &mission, 4.0)).unwrap()
+        else {
+            panic!("not a hello");
+        };
+        assert_eq!(hello.mission, mission.name);
+        assert_eq!(hello.time_scale, 4.0);
+        let map = parse_map(&hello.map_xml, Path::new("wire")).unwrap();
+        assert_eq!(map.node_count(), central.map().node_count());
+
+        let line = feed.state_line(&central, 0.5);
+        assert!(line.ends_with('\n') && !line[..line.len() - 1].contains('\n'));
+        let ServerMessage::State(message) = parse_server_line(&line).unwrap() else {
+            panic!("not a state");
+        };
+        let state = message.to_state(&map).unwrap();
+        assert_eq!(state.t_s, 0.5);
+        assert_eq!(state.replans, 1);
+        assert_eq!(state.robots, robots(&central));
+        assert_eq!(
+            state.node_states,
+            central.communication().node_states(central.map())
+        );
+        assert_eq!(state.locked, central.locked_nodes());
+        assert_eq!(state.history.len(), 1);
+        let record = &state.history[0];
+        assert_eq!(record.module, Module::Operator);
+        assert_eq!(record.cause, "asked by the operator");
+        assert_eq!(record.after, planned_paths(&central));
+        assert!(state.events[0].text.starts_with("the mission's first plan"));
+        assert!(state.events.iter().any(|e| e.text.starts_with("replan #1")));
+    }
+
+    #[test]
+    fn a_state_naming_a_node_off_the_map_is_refused() {
+        let (central, _) = central();
+        let feed = ConsoleFeed::new(&central);
+        let line = feed.state_line(&central, 0.0);
+        let bad = line.replacen("\"node\":", "\"node\":99999", 1);
+        // "node":<n> becomes "node":99999<n>: still a number, off the map.
+        let ServerMessage::State(message) = parse_server_line(&bad).unwrap() else {
+            panic!("not a state");
+        };
+        assert!(message.to_state(central.map()).is_err());
+        // A map of other nodes is refused too (node states of the wrong length).
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let other = crate::map::read_map(&root.join("maps/warehouse.xml")).unwrap();
+        let ServerMessage::State(message) = parse_server_line(&line).unwrap() else {
+            panic!("not a state");
+        };
+        if other.node_count() != central.map().node_count() {
+            assert!(message.to_state(&other).is_err());
+        }
+    }
+
+    #[test]
+    fn the_feed_keeps_at_most_500_events() {
+        let (central, _) = central();
+        let mut feed = ConsoleFeed::new(&central);
+        for i in 0..(MAX_EVENTS + 20) {
+            feed.log(i as f64, Module::Operator, format!("event {i}"));
+        }
+        assert_eq!(feed.events.len(), MAX_EVENTS);
+        assert!(feed.events[0].contains("event 20"));
+    }
+}

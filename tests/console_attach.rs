@@ -1,0 +1,345 @@
+//! `agv central` serving consoles (`[central] console`, JSON lines over TCP): the three
+//! processes on loopback at 4x real time, as in `tests/net_loopback.rs`, and a plain TCP client
+//! in place of a console, which reads the central's hello and state lines, sees the robots
+//! move, asks for a replan and sees it in the history, and sends garbage that the central
+//! counts and ignores.
+
+use serde_json::Value;
+use std::io::{BufRead as _, BufReader, Read as _, Write as _};
+use std::net::{TcpStream, UdpSocket};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const AGV: &str = env!("CARGO_BIN_EXE_agv");
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A free UDP port on loopback (bound and released; the processes bind it next).
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .map(|a| a.port())
+        .expect("a free port")
+}
+
+/// A fleet file for `robots` robots (markers 23, 33, 43, ...) in a fresh folder.
+fn fleet_file(robots: u32, time_scale: f64, extra: &str) -> (tempdir::Dir, PathBuf) {
+    let dir = tempdir::Dir::new();
+    let mut text = format!(
+        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\n\n",
+        free_port(),
+        free_port(),
+        free_port(),
+        free_port()
+    );
+    for id in 1..=robots {
+        text += &format!(
+            "[[robots]]\nid = {id}\naruco = {}\naddress = \"127.0.0.1:{}\"\n\n",
+            13 + 10 * id,
+            free_port()
+        );
+    }
+    text += extra;
+    let path = dir.path().join("fleet.toml");
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+/// Minimal temporary folders (removed on drop), so the test needs no extra crate.
+mod tempdir {
+    use std::path::{Path, PathBuf};
+    use std::sync::atomic::{AtomicU32, Ordering};
+
+    pub struct Dir(PathBuf);
+
+    impl Dir {
+        pub fn new() -> Self {
+            static NEXT: AtomicU32 = AtomicU32::new(0);
+            let n = NEXT.fetch_add(1, Ordering::Relaxed);
+            let path = std::env::temp_dir().join(format!("agv-attach-{}-{n}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&path);
+            std::fs::create_dir_all(&path).unwrap();
+            Self(path)
+        }
+
+        pub fn path(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for Dir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn spawn(args: &[&str]) -> Child {
+    Command::new(AGV)
+        .args(args)
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the agv binary starts")
+}
+
+/// SIGTERM, then the JSON line the process printed as it stopped.
+fn stop(mut child: Child) -> Value {
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    finish(&mut child, Duration::from_secs(20))
+}
+
+fn finish(child: &mut Child, within: Duration) -> Value {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut out = String::new();
+            let mut err = String::new();
+            child
+                .stdout
+                .take()
+                .unwrap()
+                .read_to_string(&mut out)
+                .unwrap();
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut err)
+                .unwrap();
+            assert!(
+                status.success(),
+                "exit {status}\nstdout: {out}\nstderr: {err}"
+            );
+            let line = out.lines().last().unwrap_or_default();
+            return serde_json::from_str(line)
+                .unwrap_or_else(|e| panic!("not JSON ({e}): {out}\nstderr: {err}"));
+        }
+        if start.elapsed() > within {
+            let _ = child.kill();
+            let _ = child.wait();
+            let mut err = String::new();
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut err)
+                .unwrap();
+            panic!("did not finish within {within:?}; stderr: {err}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// One fleet at a time: the processes keep real time at 4x, and fleets running side by side on
+/// two cores would make each other late.
+static ONE_FLEET_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    ONE_FLEET_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+struct Fleet {
+    sim: Child,
+    control: Child,
+    central: Child,
+}
+
+fn start_fleet(fleet: &Path, mission: &str, sim_args: &[&str]) -> Fleet {
+    let fleet = fleet.to_str().unwrap();
+    let mut sim = vec!["sim-fleet", "--config", fleet, "--mission", mission];
+    sim.extend_from_slice(sim_args);
+    let sim = spawn(&sim);
+    let control = spawn(&["robot-control", "--config", fleet, "--mission", mission]);
+    // The robots and their control first, then the central that commands them.
+    std::thread::sleep(Duration::from_millis(300));
+    let central = spawn(&[
+        "central",
+        "--config",
+        fleet,
+        "--mission",
+        mission,
+        "--fresh",
+    ]);
+    Fleet {
+        sim,
+        control,
+        central,
+    }
+}
+
+fn u(v: &Value, key: &str) -> u64 {
+    v[key].as_u64().unwrap_or_else(|| panic!("{key} in {v}"))
+}
+
+/// The fleet file's console address.
+fn console_address(fleet: &Path) -> String {
+    let text = std::fs::read_to_string(fleet).unwrap();
+    let line = text.lines().find(|l| l.starts_with("console = ")).unwrap();
+    line.trim_start_matches("console = ")
+        .trim_matches('"')
+        .to_string()
+}
+
+/// A console without a terminal: reads lines, writes commands.
+struct Client {
+    reader: BufReader<TcpStream>,
+    writer: TcpStream,
+}
+
+impl Client {
+    fn connect(address: &str, within: Duration) -> Self {
+        let start = Instant::now();
+        loop {
+            match TcpStream::connect(address) {
+                Ok(stream) => {
+                    stream
+                        .set_read_timeout(Some(Duration::from_secs(10)))
+                        .unwrap();
+                    let writer = stream.try_clone().unwrap();
+                    return Self {
+                        reader: BufReader::new(stream),
+                        writer,
+                    };
+                }
+                Err(e) if start.elapsed() > within => panic!("no console server on {address}: {e}"),
+                Err(_) => std::thread::sleep(Duration::from_millis(100)),
+            }
+        }
+    }
+
+    fn line(&mut self) -> Value {
+        let mut line = String::new();
+        let n = self
+            .reader
+            .read_line(&mut line)
+            .expect("a line within 10 s");
+        assert!(n > 0, "the central closed the connection");
+        serde_json::from_str(&line).unwrap_or_else(|e| panic!("not JSON ({e}): {line}"))
+    }
+
+    /// The next state line for which `accept` holds, within `within`.
+    fn state_until(&mut self, within: Duration, accept: impl Fn(&Value) -> bool) -> Value {
+        let start = Instant::now();
+        loop {
+            let line = self.line();
+            assert_eq!(line["type"], "state", "{line}");
+            if accept(&line) {
+                return line;
+            }
+            assert!(
+                start.elapsed() < within,
+                "no such state within {within:?}: {line}"
+            );
+        }
+    }
+
+    fn send(&mut self, text: &str) {
+        self.writer.write_all(text.as_bytes()).unwrap();
+    }
+}
+
+fn poses(state: &Value) -> Vec<(f64, f64)> {
+    state["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["pose"][0].as_f64().unwrap(),
+                r["pose"][1].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let address = console_address(&fleet);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let mut client = Client::connect(&address, Duration::from_secs(10));
+
+    let hello = client.line();
+    assert_eq!(hello["type"], "hello", "{hello}");
+    assert_eq!(hello["version"], 1);
+    assert_eq!(hello["time_scale"], 4.0);
+    assert!(hello["map_xml"].as_str().unwrap().contains("<node "));
+    assert!(!hello["mission"].as_str().unwrap().is_empty());
+
+    let first = client.state_until(Duration::from_secs(5), |_| true);
+    assert_eq!(first["robots"].as_array().unwrap().len(), 3, "{first}");
+    assert!(first["node_states"].as_str().unwrap().len() > 10);
+    // The robots move: some pose changes within a few simulated seconds.
+    let start = poses(&first);
+    let moved = client.state_until(Duration::from_secs(20), |s| {
+        poses(s)
+            .iter()
+            .zip(&start)
+            .any(|(a, b)| (a.0 - b.0).hypot(a.1 - b.1) > 0.05)
+    });
+    assert!(moved["t_s"].as_f64().unwrap() > first["t_s"].as_f64().unwrap());
+    // The mission's first plan is in the event log, in the console's words.
+    let events = moved["events"].as_array().unwrap();
+    assert!(
+        events.iter().any(|e| e["text"]
+            .as_str()
+            .unwrap()
+            .contains("the mission's first plan")),
+        "{events:?}"
+    );
+
+    // Garbage first: counted and ignored, the connection stays.
+    client.send("not json\n{\"command\":\"fly\"}\n");
+    let replans = u(&moved, "replans");
+    client.send("{\"command\":\"replan\"}\n");
+    let after = client.state_until(Duration::from_secs(10), |s| u(s, "replans") > replans);
+    let history = after["history"].as_array().unwrap();
+    let last = history.last().unwrap();
+    assert_eq!(last["module"], "Operator", "{last}");
+    assert_eq!(last["cause"], "asked by the operator");
+    assert_eq!(last["after"].as_array().unwrap().len(), 3);
+    assert!(after["events"].as_array().unwrap().iter().any(|e| e["text"]
+        .as_str()
+        .unwrap()
+        .contains("asked by the operator")));
+
+    // A station that is not on the map is refused in the event log, and nothing else changes.
+    client.send("{\"command\":\"send\",\"robot\":1,\"station\":999}\n");
+    client.state_until(Duration::from_secs(10), |s| {
+        s["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["text"].as_str().unwrap().contains("no station 999"))
+    });
+
+    // A second console attaches while the first one stops reading: neither blocks the central.
+    let mut second = Client::connect(&address, Duration::from_secs(5));
+    assert_eq!(second.line()["type"], "hello");
+    let t0 = second.state_until(Duration::from_secs(5), |_| true)["t_s"]
+        .as_f64()
+        .unwrap();
+    second.state_until(Duration::from_secs(10), |s| {
+        s["t_s"].as_f64().unwrap() > t0 + 2.0
+    });
+    drop(second);
+
+    let central = stop(f.central);
+    let _ = stop(f.control);
+    let _ = stop(f.sim);
+    println!("central: {central}");
+    assert!(u(&central, "consoles_attached") >= 2, "{central}");
+    assert!(u(&central, "console_commands") >= 2, "{central}");
+    assert_eq!(u(&central, "console_bad_lines"), 2, "{central}");
+    drop(dir);
+}
