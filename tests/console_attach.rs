@@ -343,3 +343,94 @@ fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
     assert_eq!(u(&central, "console_bad_lines"), 2, "{central}");
     drop(dir);
 }
+
+/// The console's own engine side (`tui::remote::RemoteEngine`, what `agv console --attach`
+/// runs), without a terminal: it draws the central's robots, forwards a replan, refuses what
+/// is not the central's to do, and comes back after the central is restarted.
+#[test]
+fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
+    use agv_supervisor::tui::remote::RemoteEngine;
+    use agv_supervisor::tui::shell::Driven;
+    use agv_supervisor::tui::EngineCommand;
+
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let address = console_address(&fleet);
+    let mut f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let mut remote = RemoteEngine::attach(&address, Duration::from_secs(10)).expect("attached");
+    let wait_for =
+        |remote: &mut RemoteEngine,
+         what: &str,
+         ok: &dyn Fn(&agv_supervisor::tui::snapshot::Snapshot) -> bool| {
+            let start = Instant::now();
+            loop {
+                let snapshot = remote.snapshot();
+                if ok(&snapshot) {
+                    return snapshot;
+                }
+                assert!(
+                    start.elapsed() < Duration::from_secs(15),
+                    "{what}: {:?} {:?}",
+                    snapshot.mission_name,
+                    snapshot.message
+                );
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        };
+    let first = wait_for(&mut remote, "robots", &|s| {
+        s.robots.len() == 3 && s.t_s > 1.0
+    });
+    assert!(
+        first.mission_name.contains(&address),
+        "{}",
+        first.mission_name
+    );
+    assert_eq!(first.node_states.len(), first.map.node_count());
+    assert!(first.events.iter().any(|e| e.text.contains("first plan")));
+
+    remote.apply(EngineCommand::TogglePause);
+    assert!(remote.snapshot().message.unwrap().contains("real time"));
+    remote.apply(EngineCommand::InjectZone {
+        nodes: vec![],
+        period_s: None,
+    });
+    assert!(remote.snapshot().message.unwrap().contains("agv sim-fleet"));
+    remote.apply(EngineCommand::Restart);
+    assert!(remote
+        .snapshot()
+        .message
+        .unwrap()
+        .contains("mission is fixed"));
+
+    let replans = first.replans;
+    remote.apply(EngineCommand::ForceReplan);
+    let replanned = wait_for(&mut remote, "replan", &|s| s.replans > replans);
+    assert!(replanned.history.last().unwrap().cause.contains("operator"));
+
+    // The central goes away: the console says so, keeps the last picture, and retries.
+    let _ = stop(f.central);
+    let gone = wait_for(&mut remote, "disconnected", &|s| {
+        s.mission_name.contains("disconnected")
+    });
+    assert!(gone.message.unwrap().contains("retrying"));
+    assert_eq!(gone.robots.len(), 3);
+    // A new central (resumed from the journal) and the console is back.
+    let fleet_path = fleet.to_str().unwrap();
+    f.central = spawn(&[
+        "central",
+        "--config",
+        fleet_path,
+        "--mission",
+        "missions/test-a.toml",
+    ]);
+    let back = wait_for(&mut remote, "reconnected", &|s| {
+        !s.mission_name.contains("disconnected")
+    });
+    assert_eq!(back.robots.len(), 3);
+    assert_eq!(remote.bad_lines(), 0);
+
+    let _ = stop(f.central);
+    let _ = stop(f.control);
+    let _ = stop(f.sim);
+    drop(dir);
+}

@@ -1,11 +1,16 @@
-//! `agv console` (and `agv` alone) and `agv replay`: find the files, build the engine, hand
-//! the terminal to the console.
+//! `agv console` (and `agv` alone), `agv console --attach` and `agv replay`: find the files
+//! or the central, build the engine, hand the terminal to the console.
 
+use crate::tui::remote::RemoteEngine;
 use crate::tui::replay::Replay;
 use crate::tui::snapshot::Speed;
 use crate::tui::{run_console, Engine, Setup};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// How long `--attach` waits for the central's first state.
+const ATTACH_WITHIN: Duration = Duration::from_secs(5);
 
 /// The default mission: Test A (thesis Table 4.1) beside the working directory, as in a clone
 /// of the repository, or else where this binary was built from.
@@ -35,6 +40,13 @@ pub fn console(
     // Loaded before the terminal is taken, so a bad file is reported on a normal screen.
     let engine = Engine::new(&setup)?;
     run_console(engine)
+}
+
+/// `agv console --attach ADDR`: the console on `agv central` in another process.
+pub fn attach(address: &str) -> Result<()> {
+    // Connected before the terminal is taken, so a wrong address is reported on a normal screen.
+    let remote = RemoteEngine::attach(address, ATTACH_WITHIN)?;
+    run_console(remote)
 }
 
 pub fn replay(file: &Path, map: Option<&Path>) -> Result<()> {

@@ -90,6 +90,10 @@ enum Command {
         /// Start paused (space resumes).
         #[arg(long)]
         paused: bool,
+        /// Attach to `agv central` at this address (its fleet file's `[central] console`)
+        /// instead of running the fleet here.
+        #[arg(long, value_name = "ADDR", conflicts_with_all = ["mission", "faults", "seed", "speed", "paused"])]
+        attach: Option<String>,
     },
     /// The console on a recording made by `agv run --record`: its poses and events, stepped
     /// through by time and by replan.
@@ -230,6 +234,7 @@ pub fn run() -> ExitCode {
         seed: 1,
         speed: crate::tui::snapshot::Speed::Factor(1.0),
         paused: false,
+        attach: None,
     });
     let result = match command {
         Command::Console {
@@ -238,7 +243,12 @@ pub fn run() -> ExitCode {
             seed,
             speed,
             paused,
+            attach: None,
         } => console::console(mission, faults, seed, speed, paused),
+        Command::Console {
+            attach: Some(address),
+            ..
+        } => console::attach(&address),
         Command::Replay { file, map } => console::replay(&file, map.as_deref()),
         Command::Central {
             config,

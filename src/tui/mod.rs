@@ -8,13 +8,15 @@
 //! and [`keymap`] is the one key table (the help screen and hints read it). The
 //! [`engine::Engine`] owns the `World` and everything recorded about the run; [`shell`] joins
 //! engine and UI with channels, the terminal and the wall clock. [`replay`] drives the same UI
-//! from an `agv run --record` file.
+//! from an `agv run --record` file, [`remote`] from a central in another process
+//! (`agv console --attach`).
 
 pub mod action;
 pub mod app;
 pub mod engine;
 pub mod events;
 pub mod keymap;
+pub mod remote;
 pub mod replay;
 pub mod shell;
 pub mod snapshot;

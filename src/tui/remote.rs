@@ -1,0 +1,380 @@
+//! `agv console --attach ADDR`: the console on a central that runs in another process
+//! (`agv central`). `RemoteEngine` is the console's engine side for it: a client thread keeps
+//! a TCP connection to the central's console address (reconnecting every second when it is
+//! lost), turns each state line into a `Snapshot` and writes the operator's commands back.
+//! It plugs into the same `shell::Driven` port as the embedded `Engine` and the replay, so the
+//! UI, `update`, `view` and the key table are the same code.
+//!
+//! What the attached console cannot do, it says: the central runs in real time (no pause,
+//! step or speed), faults are injected by the simulated fleet (`agv sim-fleet --faults`), and
+//! the mission is the one the central was started with.
+
+use super::engine::EngineCommand;
+use super::shell::Driven;
+use super::snapshot::{Snapshot, Speed};
+use crate::map::{parse_map, Map};
+use crate::net::console_wire::{
+    parse_server_line, ConsoleCommand, Hello, LineSplitter, ServerMessage, CONSOLE_WIRE_VERSION,
+    MAX_STATE_LINE,
+};
+use anyhow::{bail, Context as _, Result};
+use std::io::{ErrorKind, Read as _, Write as _};
+use std::net::{TcpStream, ToSocketAddrs};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, RecvTimeoutError, SyncSender, TryRecvError};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant};
+
+/// A lost central is called again this often.
+const RETRY: Duration = Duration::from_secs(1);
+/// How long a read waits before the client looks at the commands to send.
+const POLL: Duration = Duration::from_millis(50);
+/// A central that takes no command line for this long is taken for gone.
+const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
+/// Commands waiting for the client thread; a full queue drops the key (the UI never blocks).
+const COMMAND_QUEUE: usize = 64;
+
+const PAUSE_REFUSED: &str =
+    "attached: the central runs in real time (pause, step and speed are not the console's)";
+const FAULTS_REFUSED: &str = "faults are injected in agv sim-fleet (--faults FILE) when attached";
+const MISSION_REFUSED: &str =
+    "attached: the central's mission is fixed when it starts (agv central --mission FILE)";
+
+/// What the client thread shares with the engine side.
+#[derive(Default)]
+struct Shared {
+    /// Bumped on every change.
+    version: u64,
+    snapshot: Option<Snapshot>,
+    connected: bool,
+    /// State lines that did not parse or named nodes off the map (counted, not drawn).
+    bad_lines: u64,
+}
+
+pub struct RemoteEngine {
+    address: String,
+    shared: Arc<Mutex<Shared>>,
+    commands: SyncSender<ConsoleCommand>,
+    time_scale: f64,
+    /// The answer to the operator's last key, from this side.
+    message: Option<String>,
+    local_version: u64,
+    /// The newest state drawn (kept while disconnected).
+    last: Snapshot,
+}
+
+impl RemoteEngine {
+    /// State lines from the central that were dropped (unparsable, or off the map).
+    pub fn bad_lines(&self) -> u64 {
+        lock(&self.shared).bad_lines
+    }
+
+    /// Connects to the central's console address and waits for its first state, for at most
+    /// `within` (so a wrong address is reported before the terminal is taken).
+    pub fn attach(address: &str, within: Duration) -> Result<Self> {
+        let shared = Arc::new(Mutex::new(Shared::default()));
+        let (commands, receiver) = mpsc::sync_channel(COMMAND_QUEUE);
+        let (hello_tx, hello_rx) = mpsc::channel();
+        let client_shared = Arc::clone(&shared);
+        let client_address = address.to_string();
+        std::thread::Builder::new()
+            .name("agv-attach".into())
+            .spawn(move || client(&client_address, &client_shared, &receiver, &hello_tx))
+            .context("starting the console's client thread")?;
+        let deadline = Instant::now() + within;
+        let time_scale = loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match hello_rx.recv_timeout(left) {
+                Ok(Ok(time_scale)) => break time_scale,
+                Ok(Err(why)) => bail!("{address}: {why}"),
+                Err(_) => bail!(
+                    "no central answered on {address} within {within:?} (is `agv central` \
+                     running? consoles attach to its fleet file's `[central] console`)"
+                ),
+            }
+        };
+        // The hello is in; the first state follows it at once.
+        let last = loop {
+            if let Some(first) = lock(&shared).snapshot.clone() {
+                break first;
+            }
+            if Instant::now() > deadline + Duration::from_secs(2) {
+                bail!("{address}: the central sent no state");
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        Ok(Self {
+            last,
+            address: address.to_string(),
+            shared,
+            commands,
+            time_scale,
+            message: None,
+            local_version: 0,
+        })
+    }
+
+    fn forward(&mut self, command: ConsoleCommand, what: String) {
+        if !lock(&self.shared).connected {
+            self.message = Some(format!("not connected to {}: key dropped", self.address));
+            return;
+        }
+        self.message = Some(match self.commands.try_send(command) {
+            Ok(()) => what,
+            Err(_) => "busy: key dropped, try again".into(),
+        });
+    }
+}
+
+fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
+    shared.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+impl Driven for RemoteEngine {
+    /// Never "running": the central's clock runs, not ours; the shell publishes whenever the
+    /// version moves.
+    fn running(&self) -> bool {
+        false
+    }
+    fn speed(&self) -> Speed {
+        Speed::Factor(self.time_scale)
+    }
+    fn time_s(&self) -> f64 {
+        lock(&self.shared).snapshot.as_ref().map_or(0.0, |s| s.t_s)
+    }
+    fn advance(&mut self, _ticks: u64) {}
+    fn apply(&mut self, command: EngineCommand) {
+        self.local_version += 1;
+        self.message = None;
+        match command {
+            EngineCommand::ForceReplan => {
+                self.forward(ConsoleCommand::Replan, "asked the central to replan".into());
+            }
+            EngineCommand::SendToStation { robot, station } => self.forward(
+                ConsoleCommand::Send {
+                    robot: robot.0,
+                    station,
+                },
+                format!("asked the central to send {robot} to station {station}"),
+            ),
+            EngineCommand::TogglePause
+            | EngineCommand::StepCycle
+            | EngineCommand::StepToNextPlanStep
+            | EngineCommand::SetSpeed(_)
+            | EngineCommand::SetBreakOnReplan(_) => self.message = Some(PAUSE_REFUSED.into()),
+            EngineCommand::InjectZone { .. } | EngineCommand::ClearInjectedZones => {
+                self.message = Some(FAULTS_REFUSED.into());
+            }
+            EngineCommand::LoadMission(_) | EngineCommand::Restart => {
+                self.message = Some(MISSION_REFUSED.into());
+            }
+            EngineCommand::Scrub { .. } => {
+                self.message =
+                    Some("time scrubbing works in a replay (agv replay FILE.jsonl)".into());
+            }
+        }
+    }
+    fn version(&self) -> u64 {
+        lock(&self.shared).version + self.local_version
+    }
+    fn snapshot(&mut self) -> Snapshot {
+        let shared = lock(&self.shared);
+        if let Some(newest) = &shared.snapshot {
+            self.last.clone_from(newest);
+        }
+        let mut snapshot = self.last.clone();
+        snapshot.speed = Speed::Factor(self.time_scale);
+        if shared.connected {
+            snapshot.mission_name = format!("{} @ {}", snapshot.mission_name, self.address);
+            snapshot.message.clone_from(&self.message);
+        } else {
+            snapshot.mission_name = format!(
+                "{} @ {} (disconnected, retrying)",
+                snapshot.mission_name, self.address
+            );
+            snapshot.message = Some(format!("disconnected from {}, retrying", self.address));
+        }
+        snapshot
+    }
+}
+
+fn empty_snapshot(map: Arc<Map>, mission_name: String, mission_path: PathBuf) -> Snapshot {
+    Snapshot {
+        map,
+        mission_name,
+        mission_path,
+        seed: 0,
+        t_s: 0.0,
+        paused: false,
+        speed: Speed::Factor(1.0),
+        over: false,
+        break_on_replan: false,
+        robots: Vec::new(),
+        node_states: Vec::new(),
+        locked: Vec::new(),
+        zones: Vec::new(),
+        events: Arc::new(Vec::new()),
+        history: Arc::new(Vec::new()),
+        replans: 0,
+        collisions: 0,
+        message: None,
+        replay: false,
+    }
+}
+
+/// The console's view of one connection: the hello's map, then state lines into snapshots.
+pub struct Receiver {
+    hello: Option<(Hello, Arc<Map>)>,
+}
+
+impl Receiver {
+    pub fn new() -> Self {
+        Self { hello: None }
+    }
+
+    /// One line from the central: `Ok(None)` for the hello, `Ok(Some)` for a state.
+    pub fn line(&mut self, line: &str) -> Result<Option<Snapshot>, String> {
+        match parse_server_line(line)? {
+            ServerMessage::Hello(hello) => {
+                if hello.version != CONSOLE_WIRE_VERSION {
+                    return Err(format!(
+                        "the central speaks console format {}, this console {}",
+                        hello.version, CONSOLE_WIRE_VERSION
+                    ));
+                }
+                let map = parse_map(&hello.map_xml, Path::new(&hello.mission_path))
+                    .map_err(|e| format!("the central's map: {e}"))?;
+                self.hello = Some((hello, Arc::new(map)));
+                Ok(None)
+            }
+            ServerMessage::State(message) => {
+                let Some((hello, map)) = &self.hello else {
+                    return Err("a state before the hello".into());
+                };
+                let state = message.to_state(map)?;
+                let mut snapshot = empty_snapshot(
+                    Arc::clone(map),
+                    hello.mission.clone(),
+                    PathBuf::from(&hello.mission_path),
+                );
+                snapshot.t_s = state.t_s;
+                snapshot.over = state.over;
+                snapshot.replans = state.replans;
+                snapshot.robots = state.robots;
+                snapshot.node_states = state.node_states;
+                snapshot.locked = state.locked;
+                snapshot.events = Arc::new(state.events);
+                snapshot.history = Arc::new(state.history.into_iter().map(Arc::new).collect());
+                Ok(Some(snapshot))
+            }
+        }
+    }
+
+    pub fn time_scale(&self) -> Option<f64> {
+        self.hello.as_ref().map(|(h, _)| h.time_scale)
+    }
+}
+
+impl Default for Receiver {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The client thread: connect, read, write commands; on any loss, mark it and retry. Ends when
+/// the engine side is dropped (its command sender with it).
+fn client(
+    address: &str,
+    shared: &Mutex<Shared>,
+    commands: &mpsc::Receiver<ConsoleCommand>,
+    hello: &mpsc::Sender<Result<f64, String>>,
+) {
+    let mut told_hello = false;
+    loop {
+        let stream = address
+            .to_socket_addrs()
+            .ok()
+            .and_then(|mut addrs| addrs.next())
+            .and_then(|a| TcpStream::connect_timeout(&a, RETRY).ok());
+        if let Some(stream) = stream {
+            let ended = serve(stream, shared, commands, hello, &mut told_hello);
+            let mut s = lock(shared);
+            s.connected = false;
+            s.version += 1;
+            drop(s);
+            if ended {
+                return;
+            }
+        }
+        // Wait before calling again; commands meanwhile are dropped (the UI says so).
+        match commands.recv_timeout(RETRY) {
+            Err(RecvTimeoutError::Disconnected) => return,
+            Ok(_) | Err(RecvTimeoutError::Timeout) => {}
+        }
+    }
+}
+
+/// One connection until it is lost; `true` when the engine side is gone.
+fn serve(
+    mut stream: TcpStream,
+    shared: &Mutex<Shared>,
+    commands: &mpsc::Receiver<ConsoleCommand>,
+    hello: &mpsc::Sender<Result<f64, String>>,
+    told_hello: &mut bool,
+) -> bool {
+    if stream.set_read_timeout(Some(POLL)).is_err()
+        || stream.set_write_timeout(Some(WRITE_TIMEOUT)).is_err()
+    {
+        return false;
+    }
+    let _ = stream.set_nodelay(true);
+    let mut receiver = Receiver::new();
+    let mut lines = LineSplitter::new(MAX_STATE_LINE);
+    let mut buffer = vec![0u8; 64 * 1024];
+    loop {
+        loop {
+            match commands.try_recv() {
+                Ok(command) => {
+                    if stream.write_all(command.to_line().as_bytes()).is_err() {
+                        return false;
+                    }
+                }
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => return true,
+            }
+        }
+        let n = match stream.read(&mut buffer) {
+            Ok(0) => return false,
+            Ok(n) => n,
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => continue,
+            Err(e) if e.kind() == ErrorKind::Interrupted => continue,
+            Err(_) => return false,
+        };
+        // Only the newest state of a batch is worth drawing.
+        let mut newest = None;
+        for line in lines.push(&buffer[..n]) {
+            match line.and_then(|l| receiver.line(&l)) {
+                Ok(Some(snapshot)) => newest = Some(snapshot),
+                Ok(None) => {
+                    if !*told_hello {
+                        *told_hello = true;
+                        let _ = hello.send(Ok(receiver.time_scale().unwrap_or(1.0)));
+                    }
+                }
+                Err(why) => {
+                    if !*told_hello && why.contains("console format") {
+                        let _ = hello.send(Err(why));
+                        return true;
+                    }
+                    lock(shared).bad_lines += 1;
+                }
+            }
+        }
+        if let Some(snapshot) = newest {
+            let mut s = lock(shared);
+            s.snapshot = Some(snapshot);
+            s.connected = true;
+            s.version += 1;
+        }
+    }
+}
