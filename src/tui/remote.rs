@@ -82,16 +82,13 @@ impl RemoteEngine {
             .spawn(move || client(&client_address, &client_shared, &receiver, &hello_tx))
             .context("starting the console's client thread")?;
         let deadline = Instant::now() + within;
-        let time_scale = loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            match hello_rx.recv_timeout(left) {
-                Ok(Ok(time_scale)) => break time_scale,
-                Ok(Err(why)) => bail!("{address}: {why}"),
-                Err(_) => bail!(
-                    "no central answered on {address} within {within:?} (is `agv central` \
-                     running? consoles attach to its fleet file's `[central] console`)"
-                ),
-            }
+        let time_scale = match hello_rx.recv_timeout(within) {
+            Ok(Ok(time_scale)) => time_scale,
+            Ok(Err(why)) => bail!("{address}: {why}"),
+            Err(_) => bail!(
+                "no central answered on {address} within {within:?} (is `agv central` \
+                 running? consoles attach to its fleet file's `[central] console`)"
+            ),
         };
         // The hello is in; the first state follows it at once.
         let last = loop {
