@@ -1,0 +1,577 @@
+//! `agv central` serving consoles (`[central] console`, JSON lines over TCP): the three
+//! processes on loopback at 4x real time, as in `tests/net_loopback.rs`, and a plain TCP client
+//! in place of a console, which reads the central's hello and state lines, sees the robots
+//! move, asks for a replan and sees it in the history, and sends garbage that the central
+//! counts and ignores.
+
+use serde_json::Value;
+use std::io::{BufRead as _, BufReader, Read as _, Write as _};
+use std::net::{TcpStream, UdpSocket};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const AGV: &str = env!("CARGO_BIN_EXE_agv");
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A free UDP port on loopback (bound and released; the processes bind it next).
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .map(|a| a.port())
+        .expect("a free port")
+}
+
+/// A fleet file for `robots` robots (markers 23, 33, 43, ...) in a fresh folder.
+fn fleet_file(robots: u32, time_scale: f64, extra: &str) -> (tempdir::Dir, PathBuf) {
+    let dir = tempdir::Dir::new();
+    let mut text = format!(
+        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\n\n",
+        free_port(),
+        free_port(),
+        free_port(),
+        free_port()
+    );
+    for id in 1..=robots {
+        text += &format!(
+            "[[robots]]\nid = {id}\naruco = {}\naddress = \"127.0.0.1:{}\"\n\n",
+            13 + 10 * id,
+            free_port()
+        );
+    }
+    text += extra;
+    let path = dir.path().join("fleet.toml");
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+/// Minimal temporary folders (removed on drop), so the test needs no extra crate.
+mod tempdir {
+    use std::path::{Path, PathBuf};
+    use std::sync::atomic::{AtomicU32, Ordering};
+
+    pub struct Dir(PathBuf);
+
+    impl Dir {
+        pub fn new() -> Self {
+            static NEXT: AtomicU32 = AtomicU32::new(0);
+            let n = NEXT.fetch_add(1, Ordering::Relaxed);
+            let path = std::env::temp_dir().join(format!("agv-attach-{}-{n}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&path);
+            std::fs::create_dir_all(&path).unwrap();
+            Self(path)
+        }
+
+        pub fn path(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for Dir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn spawn(args: &[&str]) -> Child {
+    Command::new(AGV)
+        .args(args)
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the agv binary starts")
+}
+
+/// SIGTERM, then the JSON line the process printed as it stopped.
+fn stop(mut child: Child) -> Value {
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    finish(&mut child, Duration::from_secs(20))
+}
+
+fn finish(child: &mut Child, within: Duration) -> Value {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut out = String::new();
+            let mut err = String::new();
+            child
+                .stdout
+                .take()
+                .unwrap()
+                .read_to_string(&mut out)
+                .unwrap();
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut err)
+                .unwrap();
+            assert!(
+                status.success(),
+                "exit {status}\nstdout: {out}\nstderr: {err}"
+            );
+            let line = out.lines().last().unwrap_or_default();
+            return serde_json::from_str(line)
+                .unwrap_or_else(|e| panic!("not JSON ({e}): {out}\nstderr: {err}"));
+        }
+        if start.elapsed() > within {
+            let _ = child.kill();
+            let _ = child.wait();
+            let mut err = String::new();
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut err)
+                .unwrap();
+            panic!("did not finish within {within:?}; stderr: {err}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// One fleet at a time: the processes keep real time at 4x, and fleets running side by side on
+/// two cores would make each other late.
+static ONE_FLEET_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    ONE_FLEET_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+struct Fleet {
+    sim: Child,
+    control: Child,
+    central: Child,
+}
+
+fn start_fleet(fleet: &Path, mission: &str, sim_args: &[&str]) -> Fleet {
+    let fleet = fleet.to_str().unwrap();
+    let mut sim = vec!["sim-fleet", "--config", fleet, "--mission", mission];
+    sim.extend_from_slice(sim_args);
+    let sim = spawn(&sim);
+    let control = spawn(&["robot-control", "--config", fleet, "--mission", mission]);
+    // The robots and their control first, then the central that commands them.
+    std::thread::sleep(Duration::from_millis(300));
+    let central = spawn(&[
+        "central",
+        "--config",
+        fleet,
+        "--mission",
+        mission,
+        "--fresh",
+    ]);
+    Fleet {
+        sim,
+        control,
+        central,
+    }
+}
+
+fn u(v: &Value, key: &str) -> u64 {
+    v[key].as_u64().unwrap_or_else(|| panic!("{key} in {v}"))
+}
+
+/// The fleet file's console address.
+fn console_address(fleet: &Path) -> String {
+    let text = std::fs::read_to_string(fleet).unwrap();
+    let line = text.lines().find(|l| l.starts_with("console = ")).unwrap();
+    line.trim_start_matches("console = ")
+        .trim_matches('"')
+        .to_string()
+}
+
+/// A console without a terminal: reads lines, writes commands.
+struct Client {
+    reader: BufReader<TcpStream>,
+    writer: TcpStream,
+}
+
+impl Client {
+    fn connect(address: &str, within: Duration) -> Self {
+        let start = Instant::now();
+        loop {
+            match TcpStream::connect(address) {
+                Ok(stream) => {
+                    stream
+                        .set_read_timeout(Some(Duration::from_secs(10)))
+                        .unwrap();
+                    let writer = stream.try_clone().unwrap();
+                    return Self {
+                        reader: BufReader::new(stream),
+                        writer,
+                    };
+                }
+                Err(e) if start.elapsed() > within => panic!("no console server on {address}: {e}"),
+                Err(_) => std::thread::sleep(Duration::from_millis(100)),
+            }
+        }
+    }
+
+    fn line(&mut self) -> Value {
+        let mut line = String::new();
+        let n = self
+            .reader
+            .read_line(&mut line)
+            .expect("a line within 10 s");
+        assert!(n > 0, "the central closed the connection");
+        serde_json::from_str(&line).unwrap_or_else(|e| panic!("not JSON ({e}): {line}"))
+    }
+
+    /// The next state line for which `accept` holds, within `within`.
+    fn state_until(&mut self, within: Duration, accept: impl Fn(&Value) -> bool) -> Value {
+        let start = Instant::now();
+        loop {
+            let line = self.line();
+            assert_eq!(line["type"], "state", "{line}");
+            if accept(&line) {
+                return line;
+            }
+            assert!(
+                start.elapsed() < within,
+                "no such state within {within:?}: {line}"
+            );
+        }
+    }
+
+    fn send(&mut self, text: &str) {
+        self.writer.write_all(text.as_bytes()).unwrap();
+    }
+}
+
+fn poses(state: &Value) -> Vec<(f64, f64)> {
+    state["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["pose"][0].as_f64().unwrap(),
+                r["pose"][1].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let address = console_address(&fleet);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let mut client = Client::connect(&address, Duration::from_secs(10));
+
+    let hello = client.line();
+    assert_eq!(hello["type"], "hello", "{hello}");
+    assert_eq!(hello["version"], 1);
+    assert_eq!(hello["time_scale"], 4.0);
+    assert!(hello["map_xml"].as_str().unwrap().contains("<node "));
+    assert!(!hello["mission"].as_str().unwrap().is_empty());
+
+    let first = client.state_until(Duration::from_secs(5), |_| true);
+    assert_eq!(first["robots"].as_array().unwrap().len(), 3, "{first}");
+    assert!(first["node_states"].as_str().unwrap().len() > 10);
+    // The robots move: some pose changes within a few simulated seconds.
+    let start = poses(&first);
+    let moved = client.state_until(Duration::from_secs(20), |s| {
+        poses(s)
+            .iter()
+            .zip(&start)
+            .any(|(a, b)| (a.0 - b.0).hypot(a.1 - b.1) > 0.05)
+    });
+    assert!(moved["t_s"].as_f64().unwrap() > first["t_s"].as_f64().unwrap());
+    // The mission's first plan is in the event log, in the console's words.
+    let events = moved["events"].as_array().unwrap();
+    assert!(
+        events.iter().any(|e| e["text"]
+            .as_str()
+            .unwrap()
+            .contains("the mission's first plan")),
+        "{events:?}"
+    );
+
+    // Garbage first: counted and ignored, the connection stays.
+    client.send("not json\n{\"command\":\"fly\"}\n");
+    let replans = u(&moved, "replans");
+    client.send("{\"command\":\"replan\"}\n");
+    let after = client.state_until(Duration::from_secs(10), |s| u(s, "replans") > replans);
+    let history = after["history"].as_array().unwrap();
+    let last = history.last().unwrap();
+    assert_eq!(last["module"], "Operator", "{last}");
+    assert_eq!(last["cause"], "asked by the operator");
+    assert_eq!(last["after"].as_array().unwrap().len(), 3);
+    assert!(after["events"].as_array().unwrap().iter().any(|e| e["text"]
+        .as_str()
+        .unwrap()
+        .contains("asked by the operator")));
+
+    // A station that is not on the map is refused in the event log, and nothing else changes.
+    client.send("{\"command\":\"send\",\"robot\":1,\"station\":999}\n");
+    client.state_until(Duration::from_secs(10), |s| {
+        s["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["text"].as_str().unwrap().contains("no station 999"))
+    });
+
+    // A second console attaches while the first one stops reading: neither blocks the central.
+    let mut second = Client::connect(&address, Duration::from_secs(5));
+    assert_eq!(second.line()["type"], "hello");
+    let t0 = second.state_until(Duration::from_secs(5), |_| true)["t_s"]
+        .as_f64()
+        .unwrap();
+    second.state_until(Duration::from_secs(10), |s| {
+        s["t_s"].as_f64().unwrap() > t0 + 2.0
+    });
+    drop(second);
+
+    let central = stop(f.central);
+    let _ = stop(f.control);
+    let _ = stop(f.sim);
+    println!("central: {central}");
+    assert!(u(&central, "consoles_attached") >= 2, "{central}");
+    assert!(u(&central, "console_commands") >= 2, "{central}");
+    assert_eq!(u(&central, "console_bad_lines"), 2, "{central}");
+    drop(dir);
+}
+
+/// The console's own engine side (`tui::remote::RemoteEngine`, what `agv console --attach`
+/// runs), without a terminal: it draws the central's robots, forwards a replan, refuses what
+/// is not the central's to do, and comes back after the central is restarted.
+#[test]
+fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
+    use agv_supervisor::tui::remote::RemoteEngine;
+    use agv_supervisor::tui::shell::Driven;
+    use agv_supervisor::tui::EngineCommand;
+
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let address = console_address(&fleet);
+    let mut f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let mut remote = RemoteEngine::attach(&address, Duration::from_secs(10)).expect("attached");
+    let wait_for =
+        |remote: &mut RemoteEngine,
+         what: &str,
+         ok: &dyn Fn(&agv_supervisor::tui::snapshot::Snapshot) -> bool| {
+            let start = Instant::now();
+            loop {
+                let snapshot = remote.snapshot();
+                if ok(&snapshot) {
+                    return snapshot;
+                }
+                assert!(
+                    start.elapsed() < Duration::from_secs(15),
+                    "{what}: {:?} {:?}",
+                    snapshot.mission_name,
+                    snapshot.message
+                );
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        };
+    let first = wait_for(&mut remote, "robots", &|s| {
+        s.robots.len() == 3 && s.t_s > 1.0
+    });
+    assert!(
+        first.mission_name.contains(&address),
+        "{}",
+        first.mission_name
+    );
+    assert_eq!(first.node_states.len(), first.map.node_count());
+    assert!(first.events.iter().any(|e| e.text.contains("first plan")));
+
+    remote.apply(EngineCommand::TogglePause);
+    assert!(remote.snapshot().message.unwrap().contains("real time"));
+    remote.apply(EngineCommand::InjectZone {
+        nodes: vec![],
+        period_s: None,
+    });
+    assert!(remote.snapshot().message.unwrap().contains("agv sim-fleet"));
+    remote.apply(EngineCommand::Restart);
+    assert!(remote
+        .snapshot()
+        .message
+        .unwrap()
+        .contains("mission is fixed"));
+
+    let replans = first.replans;
+    remote.apply(EngineCommand::ForceReplan);
+    let replanned = wait_for(&mut remote, "replan", &|s| s.replans > replans);
+    assert!(replanned.history.last().unwrap().cause.contains("operator"));
+
+    // The central goes away: the console says so, keeps the last picture, and retries.
+    let _ = stop(f.central);
+    let gone = wait_for(&mut remote, "disconnected", &|s| {
+        s.mission_name.contains("disconnected")
+    });
+    assert!(gone.message.unwrap().contains("retrying"));
+    assert_eq!(gone.robots.len(), 3);
+    // A new central (resumed from the journal) and the console is back.
+    let fleet_path = fleet.to_str().unwrap();
+    f.central = spawn(&[
+        "central",
+        "--config",
+        fleet_path,
+        "--mission",
+        "missions/test-a.toml",
+    ]);
+    let back = wait_for(&mut remote, "reconnected", &|s| {
+        !s.mission_name.contains("disconnected")
+    });
+    assert_eq!(back.robots.len(), 3);
+    assert_eq!(remote.bad_lines(), 0);
+
+    let _ = stop(f.central);
+    let _ = stop(f.control);
+    let _ = stop(f.sim);
+    drop(dir);
+}
+
+/// The real console binary under tmux (skipped without tmux unless `AGV_REQUIRE_TMUX=1`),
+/// attached to a running central: the map with its robots, the attached mission's name, a
+/// refused pause and a replan asked with `r`.
+#[test]
+fn the_console_binary_attaches_under_tmux() {
+    use tmux_session::{tmux_present, Session};
+    if !tmux_present() {
+        return;
+    }
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let address = console_address(&fleet);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    // The central is serving once a plain client hears its hello.
+    let mut probe = Client::connect(&address, Duration::from_secs(10));
+    assert_eq!(probe.line()["type"], "hello");
+    drop(probe);
+    let console = Session::start("attach", 200, 60, &format!("console --attach {address}"));
+    let screen = console.capture_until("attached console", |s| {
+        s.contains("Robots (1-9 selects)") && s.contains(&address)
+    });
+    assert!(
+        screen.contains("R1 online") || screen.contains("R1 "),
+        "{screen}"
+    );
+    console.keys(&["Space"]);
+    let screen = console.capture_until("refused pause", |s| s.contains("real time"));
+    assert!(screen.contains("attached"), "{screen}");
+    console.keys(&["r"]);
+    console.capture_until("operator replan", |s| s.contains("asked by the operator"));
+    console.keys(&["q"]);
+    console.capture_until("exit", |s| s.contains("console-exited-0"));
+    drop(console);
+    let _ = stop(f.central);
+    let _ = stop(f.control);
+    let _ = stop(f.sim);
+    drop(dir);
+}
+
+/// tmux helpers, as in `tests/console_tmux.rs`.
+mod tmux_session {
+    use std::process::Command;
+    use std::process::Output;
+    use std::thread::sleep;
+    use std::time::{Duration, Instant};
+
+    /// What an operator would wait before looking again; the UI draws within one frame (33 ms).
+    const SETTLE: Duration = Duration::from_millis(500);
+
+    pub fn tmux(args: &[&str]) -> Output {
+        Command::new("tmux").args(args).output().expect("tmux runs")
+    }
+
+    pub fn tmux_present() -> bool {
+        let found = Command::new("tmux")
+            .arg("-V")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if !found {
+            assert!(
+                std::env::var("AGV_REQUIRE_TMUX").as_deref() != Ok("1"),
+                "AGV_REQUIRE_TMUX=1 but tmux is not installed"
+            );
+            eprintln!("notice: tmux is not installed; the console's end-to-end test is skipped");
+        }
+        found
+    }
+
+    /// A detached tmux session running the console; killed when dropped.
+    pub struct Session {
+        name: String,
+    }
+
+    impl Session {
+        pub fn start(tag: &str, width: u16, height: u16, args: &str) -> Self {
+            let name = format!("agv-e2e-{tag}-{}", std::process::id());
+            let command = format!(
+                "env -u COLORTERM {} {args}; echo console-exited-$?; sleep 30",
+                env!("CARGO_BIN_EXE_agv")
+            );
+            let (w, h) = (width.to_string(), height.to_string());
+            let out = tmux(&[
+                "new-session",
+                "-d",
+                "-s",
+                &name,
+                "-x",
+                &w,
+                "-y",
+                &h,
+                "-c",
+                env!("CARGO_MANIFEST_DIR"),
+                &command,
+            ]);
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            Self { name }
+        }
+
+        pub fn keys(&self, keys: &[&str]) {
+            for key in keys {
+                let out = tmux(&["send-keys", "-t", &self.name, key]);
+                assert!(out.status.success());
+            }
+        }
+
+        fn capture_with(&self, flags: &[&str]) -> String {
+            sleep(SETTLE);
+            let mut args = vec!["capture-pane", "-p", "-t", &self.name];
+            args.extend_from_slice(flags);
+            String::from_utf8_lossy(&tmux(&args).stdout).into_owned()
+        }
+
+        pub fn capture(&self) -> String {
+            self.capture_with(&[])
+        }
+
+        /// Captures until `done` holds (bounded: 20 tries of half a second).
+        pub fn capture_until(&self, what: &str, done: impl Fn(&str) -> bool) -> String {
+            let started = Instant::now();
+            let mut screen = String::new();
+            for _ in 0..20 {
+                screen = self.capture();
+                if done(&screen) {
+                    return screen;
+                }
+            }
+            panic!("no {what} after {:?}:\n{screen}", started.elapsed());
+        }
+    }
+
+    impl Drop for Session {
+        fn drop(&mut self) {
+            let _ = tmux(&["kill-session", "-t", &self.name]);
+        }
+    }
+}
