@@ -29,7 +29,8 @@ fn free_port() -> u16 {
 fn fleet_file(robots: u32, time_scale: f64, extra: &str) -> (tempdir::Dir, PathBuf) {
     let dir = tempdir::Dir::new();
     let mut text = format!(
-        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\n\n",
+        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\ncontrol = \"127.0.0.1:{}\"\n\n",
+        free_port(),
         free_port(),
         free_port(),
         free_port(),
@@ -574,4 +575,59 @@ mod tmux_session {
             let _ = tmux(&["kill-session", "-t", &self.name]);
         }
     }
+}
+
+/// Fault mode from an attached console: the central passes the zone to the simulated fleet,
+/// which cuts the radio of the robot that drives into it; the central finds that out as the
+/// thesis's does, by the robot going silent, and maps the fault.
+#[test]
+fn a_zone_injected_from_an_attached_console_silences_a_robot() {
+    let _one = one_at_a_time();
+    let (dir, fleet) = fleet_file(3, 4.0, "");
+    let address = console_address(&fleet);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let mut client = Client::connect(&address, Duration::from_secs(10));
+    assert_eq!(client.line()["type"], "hello");
+    client.state_until(Duration::from_secs(5), |_| true);
+    // Bad zones are refused in the event log: an unknown node, an empty selection.
+    client.send("{\"command\":\"inject\",\"nodes\":[999],\"period_s\":null}\n");
+    client.send("{\"command\":\"inject\",\"nodes\":[],\"period_s\":null}\n");
+    // Robot 1 of Test A drives from node 34 down the right column through 35 and 36.
+    client.send("{\"command\":\"inject\",\"nodes\":[35,36],\"period_s\":null}\n");
+    let said = |s: &Value, what: &str| {
+        s["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["text"].as_str().unwrap().contains(what))
+    };
+    client.state_until(Duration::from_secs(10), |s| {
+        said(s, "no node 999")
+            && said(s, "select nodes first")
+            && said(s, "injected zone Z1 = {35, 36}")
+    });
+    let lost = client.state_until(Duration::from_secs(60), |s| {
+        s["robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|r| r["status"] == "lost")
+    });
+    assert!(said(&lost, "lost at node"), "{}", lost["events"]);
+    client.send("{\"command\":\"clear_zones\"}\n");
+    client.state_until(Duration::from_secs(60), |s| {
+        s["robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["status"] != "lost")
+    });
+    let central = stop(f.central);
+    let _ = stop(f.control);
+    let sim = stop(f.sim);
+    println!("central: {central}\nsim-fleet: {sim}");
+    assert_eq!(u(&sim, "zones_injected"), 1, "{sim}");
+    assert!(u(&sim, "radio_cut") > 0, "{sim}");
+    assert!(u(&central, "losses") >= 1, "{central}");
+    drop(dir);
 }

@@ -56,6 +56,11 @@ pub struct CentralNode {
     key: Option<AuthKey>,
     /// What the attached consoles are told.
     pub feed: ConsoleFeed,
+    /// Datagrams a console command asked for (operator fault zones for the simulated fleet),
+    /// for the shell to send.
+    pub outbox: Vec<(SocketAddr, Vec<u8>)>,
+    /// Operator zones injected so far (they are named Z1, Z2, ...).
+    zones_injected: u32,
     pub stats: CentralStats,
 }
 
@@ -95,6 +100,8 @@ impl CentralNode {
             .and_then(|k| AuthKey::new(k).ok());
         Self {
             feed: ConsoleFeed::new(&central),
+            outbox: Vec::new(),
+            zones_injected: 0,
             central,
             config,
             goals_total,
@@ -182,6 +189,19 @@ impl CentralNode {
                 .force_replan(now_s)
                 .err()
                 .map(|e| format!("replan failed: {e}")),
+            ConsoleCommand::Inject { nodes, period_s } => self.inject(nodes, period_s, now_s),
+            ConsoleCommand::ClearZones => {
+                self.outbox.push((
+                    self.config.sim_fleet_control,
+                    wire::OperatorZone::Clear.to_datagram(),
+                ));
+                self.feed.log(
+                    now_s,
+                    Module::Operator,
+                    "asked the simulated fleet to clear the injected zones".into(),
+                );
+                None
+            }
             ConsoleCommand::Send { robot, station } => {
                 let map = self.central.map();
                 match map.station_node(StationId(station)) {
@@ -211,6 +231,44 @@ impl CentralNode {
             self.feed.log(now_s, Module::Operator, text);
         }
         self.take_events(now_s);
+    }
+
+    /// An operator's fault zone, for the simulated fleet to apply (its control port): the
+    /// central learns of it only as the thesis's would, by robots going silent in it.
+    fn inject(&mut self, nodes: Vec<u32>, period_s: Option<f64>, now_s: f64) -> Option<String> {
+        let map = self.central.map();
+        if nodes.is_empty() {
+            return Some("select nodes first (space adds the node under the cursor)".into());
+        }
+        if let Some(bad) = nodes
+            .iter()
+            .find(|n| map.index_of(crate::map::NodeId(**n)).is_none())
+        {
+            return Some(format!("no node {bad} on this map"));
+        }
+        if period_s.is_some_and(|p| !(p.is_finite() && p > 0.0)) {
+            return Some("a period must be a number of seconds above 0".into());
+        }
+        self.zones_injected += 1;
+        let name = format!("Z{}", self.zones_injected);
+        let ids: Vec<String> = nodes.iter().map(u32::to_string).collect();
+        let what = match period_s {
+            None => "persistent".to_string(),
+            Some(p) => format!("sporadic, {p} s on / {p} s off"),
+        };
+        let text = format!(
+            "injected zone {name} = {{{}}} ({what}) in the simulated fleet",
+            ids.join(", ")
+        );
+        let zone = wire::OperatorZone::Inject {
+            name,
+            nodes,
+            period_s,
+        };
+        self.outbox
+            .push((self.config.sim_fleet_control, zone.to_datagram()));
+        self.feed.log(now_s, Module::Operator, text);
+        None
     }
 
     pub fn refresh_stats(&mut self) {

@@ -21,6 +21,7 @@
 //!
 //! [sim_fleet]
 //! bus = "127.0.0.1:47120"              # the robots' on-board bus: wheel commands in
+//! control = "127.0.0.1:47124"          # operator fault zones in (from the central's consoles)
 //!
 //! [camera]
 //! send_to = ["127.0.0.1:47100", "127.0.0.1:47110"]   # default: central and robot control
@@ -58,6 +59,9 @@ pub struct FleetConfig {
     /// The robots' on-board bus: the Robot Control Module sends wheel commands here, and the
     /// robots answer with odometry (the simulated fleet binds it).
     pub sim_fleet_bus: SocketAddr,
+    /// Where the simulated fleet takes operator fault zones (a console attached to the central
+    /// injects them there; a real floor has no such port).
+    pub sim_fleet_control: SocketAddr,
     pub robots: Vec<RobotNet>,
     /// The HMAC-SHA256 key of command packets, if set.
     pub command_key: Option<Vec<u8>>,
@@ -189,6 +193,7 @@ struct RawRobotControl {
 #[serde(deny_unknown_fields)]
 struct RawSimFleet {
     bus: Option<Spanned<String>>,
+    control: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -215,6 +220,7 @@ pub const DEFAULT_CENTRAL_BIND: &str = "127.0.0.1:47100";
 pub const DEFAULT_CONSOLE_BIND: &str = "127.0.0.1:47101";
 pub const DEFAULT_ROBOT_CONTROL_BIND: &str = "127.0.0.1:47110";
 pub const DEFAULT_SIM_FLEET_BUS: &str = "127.0.0.1:47120";
+pub const DEFAULT_SIM_FLEET_CONTROL: &str = "127.0.0.1:47124";
 
 /// Reads and checks a fleet file.
 pub fn load_fleet_config(path: &Path) -> Result<FleetConfig, ConfigError> {
@@ -311,6 +317,11 @@ pub fn parse_fleet_config(text: &str, path: &Path) -> Result<FleetConfig, Config
         DEFAULT_SIM_FLEET_BUS,
         "sim_fleet.bus",
     )?;
+    let sim_fleet_control = check.address(
+        raw.sim_fleet.as_ref().and_then(|s| s.control.as_ref()),
+        DEFAULT_SIM_FLEET_CONTROL,
+        "sim_fleet.control",
+    )?;
     let camera_send_to = match raw.camera.as_ref().and_then(|c| c.send_to.as_ref()) {
         None => vec![central.bind, robot_control.bind],
         Some(list) => list
@@ -369,6 +380,7 @@ pub fn parse_fleet_config(text: &str, path: &Path) -> Result<FleetConfig, Config
         robot_control,
         camera_send_to,
         sim_fleet_bus,
+        sim_fleet_control,
         robots,
         command_key,
     })

@@ -31,18 +31,26 @@ pub const MAX_COMMAND_LINE: usize = 4096;
 pub const MAX_STATE_LINE: usize = 64 << 20;
 
 /// What the operator at an attached console asks of the central.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "command", rename_all = "snake_case")]
 pub enum ConsoleCommand {
     /// Replan the fleet now (`central::operator`, `Central::force_replan`).
     Replan,
     /// One more station for a robot, before its rest station.
     Send { robot: u32, station: u32 },
+    /// A fault zone over these nodes (map ids), persistent or on and off every `period_s`,
+    /// injected in the simulated fleet (`agv sim-fleet`).
+    Inject {
+        nodes: Vec<u32>,
+        period_s: Option<f64>,
+    },
+    /// Clear the zones injected so far.
+    ClearZones,
 }
 
 impl ConsoleCommand {
     pub fn to_line(&self) -> String {
-        // A closed enum of integers: serialising it cannot fail.
+        // Integers and finite numbers only: serialising it cannot fail.
         let mut line = serde_json::to_string(self).unwrap_or_default();
         line.push('\n');
         line

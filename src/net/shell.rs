@@ -25,6 +25,9 @@ const DATAGRAM_MAX: usize = 2048;
 /// The attached consoles get a state line at most this often (wall time).
 const CONSOLE_STATE_PERIOD: Duration = Duration::from_millis(200);
 
+/// The sim-fleet's control port among its sockets' sources (robot ids are from 1 up).
+const CONTROL_SOURCE: u32 = u32::MAX;
+
 /// How often the central's journal is written, in simulated seconds.
 const JOURNAL_EVERY_S: f64 = 1.0;
 
@@ -165,6 +168,9 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
             }
             Some(command) = server.commands.recv() => {
                 node.console_command(command, clock.now_s());
+                for (to, bytes) in std::mem::take(&mut node.outbox) {
+                    let _ = socket.send_to(&bytes, to).await;
+                }
                 // The consoles see the outcome now, not up to a period later.
                 if server.attached() {
                     server.publish(node.feed.state_line(&node.central, clock.now_s()));
@@ -250,7 +256,12 @@ pub async fn run_sim_fleet(
             .await
             .with_context(|| format!("cannot listen on {}", config.sim_fleet_bus))?,
     );
-    let mut sockets = vec![(None, bus.clone())];
+    let control = Arc::new(
+        UdpSocket::bind(config.sim_fleet_control)
+            .await
+            .with_context(|| format!("cannot listen on {}", config.sim_fleet_control))?,
+    );
+    let mut sockets = vec![(None, bus.clone()), (Some(CONTROL_SOURCE), control)];
     for robot in &config.robots {
         let socket = UdpSocket::bind(robot.address).await.with_context(|| {
             format!(
@@ -285,6 +296,7 @@ pub async fn run_sim_fleet(
         tokio::select! {
             Some((source, bytes)) = rx.recv() => match source {
                 None => node.receive_bus(&bytes),
+                Some(CONTROL_SOURCE) => node.receive_control(&bytes),
                 Some(robot) => node.receive_radio(robot, &bytes, clock.now_s()),
             },
             _ = tick.tick() => {

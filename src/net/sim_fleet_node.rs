@@ -48,6 +48,8 @@ pub struct SimFleetStats {
     pub radio_lost: u64,
     pub radio_duplicated: u64,
     pub wheel_commands: u64,
+    /// Operator fault zones injected through the control port.
+    pub zones_injected: u64,
     /// Datagrams that did not parse, or were wheel commands older than one applied.
     pub malformed: u64,
     pub stale: u64,
@@ -55,6 +57,7 @@ pub struct SimFleetStats {
 
 pub struct SimFleetNode {
     floor: Floor,
+    map: Map,
     /// The mission's robots, in mission order (the floor's order).
     robot_ids: Vec<RobotId>,
     config: FleetConfig,
@@ -76,6 +79,7 @@ impl SimFleetNode {
     ) -> Self {
         let floor = Floor::new(map, mission, &floor_config);
         Self {
+            map: map.clone(),
             robot_ids: mission.robots.iter().map(|t| t.id).collect(),
             wheel_seq: vec![SeqFilter::new(); mission.robots.len()],
             floor,
@@ -121,6 +125,53 @@ impl SimFleetNode {
                 }
             }
             _ => self.stats.malformed += 1,
+        }
+    }
+
+    /// An operator's fault zone (`net::wire::OperatorZone`) from the control port.
+    pub fn receive_control(&mut self, bytes: &[u8]) {
+        use crate::sim::faults::{Activity, FaultZone, ZoneArea, ZoneKind};
+        match wire::OperatorZone::from_datagram(bytes) {
+            Ok(wire::OperatorZone::Inject {
+                name,
+                nodes,
+                period_s,
+            }) => {
+                let indices: Option<Vec<_>> = nodes
+                    .iter()
+                    .map(|n| self.map.index_of(crate::map::NodeId(*n)))
+                    .collect();
+                let valid_period = period_s.is_none_or(|p| p.is_finite() && p > 0.0);
+                let (Some(indices), true) = (indices, valid_period) else {
+                    self.stats.malformed += 1;
+                    return;
+                };
+                if indices.is_empty() {
+                    self.stats.malformed += 1;
+                    return;
+                }
+                let (kind, activity) = match period_s {
+                    None => (ZoneKind::Persistent, Activity::Always),
+                    Some(period_s) => (
+                        ZoneKind::Sporadic,
+                        Activity::Periodic {
+                            start_s: self.floor.time_s(),
+                            period_s,
+                        },
+                    ),
+                };
+                self.floor.inject_zone(FaultZone {
+                    name,
+                    kind,
+                    area: ZoneArea::Nodes(indices),
+                    activity,
+                });
+                self.stats.zones_injected += 1;
+            }
+            Ok(wire::OperatorZone::Clear) => {
+                self.floor.clear_injected_zones();
+            }
+            Err(_) => self.stats.malformed += 1,
         }
     }
 

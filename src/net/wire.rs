@@ -160,3 +160,31 @@ pub fn encode_odometry(robot: u32, seq: Seq, left_m: f64, right_m: f64, clock_ms
     };
     seal(seq, &packet.to_string(), None).into_bytes()
 }
+
+/// An operator's fault zone for the simulated fleet (`agv sim-fleet`'s control port), as one
+/// JSON datagram: `{"zone":"inject","name":"Z1","nodes":[35,36],"period_s":null}` or
+/// `{"zone":"clear"}`. Node ids are the map's. Only the simulator has such a port: on a real
+/// floor a fault is where the radio is.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "zone", rename_all = "snake_case")]
+pub enum OperatorZone {
+    Inject {
+        name: String,
+        nodes: Vec<u32>,
+        period_s: Option<f64>,
+    },
+    Clear,
+}
+
+impl OperatorZone {
+    pub fn to_datagram(&self) -> Vec<u8> {
+        serde_json::to_vec(self).unwrap_or_default()
+    }
+
+    pub fn from_datagram(bytes: &[u8]) -> Result<Self, Rejected> {
+        if bytes.len() > crate::proto::limits::MAX_DATAGRAM_BYTES {
+            return Err(Rejected("operator zone datagram too long".into()));
+        }
+        serde_json::from_slice(bytes).map_err(|e| Rejected(format!("operator zone: {e}")))
+    }
+}

@@ -5,9 +5,10 @@
 //! It plugs into the same `shell::Driven` port as the embedded `Engine` and the replay, so the
 //! UI, `update`, `view` and the key table are the same code.
 //!
-//! What the attached console cannot do, it says: the central runs in real time (no pause,
-//! step or speed), faults are injected by the simulated fleet (`agv sim-fleet --faults`), and
-//! the mission is the one the central was started with.
+//! Fault mode works as in the embedded console: the central passes the zone to the simulated
+//! fleet's control port, and learns of it as the thesis's central would, from robots going
+//! silent in it. What the attached console cannot do, it says: the central runs in real time
+//! (no pause, step or speed), and the mission is the one the central was started with.
 
 use super::engine::EngineCommand;
 use super::shell::Driven;
@@ -36,7 +37,6 @@ const COMMAND_QUEUE: usize = 64;
 
 const PAUSE_REFUSED: &str =
     "attached: the central runs in real time (pause, step and speed are not the console's)";
-const FAULTS_REFUSED: &str = "faults are injected in agv sim-fleet (--faults FILE) when attached";
 const MISSION_REFUSED: &str =
     "attached: the central's mission is fixed when it starts (agv central --mission FILE)";
 
@@ -159,9 +159,30 @@ impl Driven for RemoteEngine {
             | EngineCommand::StepToNextPlanStep
             | EngineCommand::SetSpeed(_)
             | EngineCommand::SetBreakOnReplan(_) => self.message = Some(PAUSE_REFUSED.into()),
-            EngineCommand::InjectZone { .. } | EngineCommand::ClearInjectedZones => {
-                self.message = Some(FAULTS_REFUSED.into());
+            EngineCommand::InjectZone { nodes, period_s } => {
+                let ids: Vec<u32> = {
+                    let shared = lock(&self.shared);
+                    match shared.snapshot.as_ref() {
+                        Some(s) => nodes.iter().map(|n| s.map.id(*n).0).collect(),
+                        None => Vec::new(),
+                    }
+                };
+                let what = format!(
+                    "asked for a zone over {} node(s) in the simulated fleet",
+                    ids.len()
+                );
+                self.forward(
+                    ConsoleCommand::Inject {
+                        nodes: ids,
+                        period_s,
+                    },
+                    what,
+                );
             }
+            EngineCommand::ClearInjectedZones => self.forward(
+                ConsoleCommand::ClearZones,
+                "asked the simulated fleet to clear the injected zones".into(),
+            ),
             EngineCommand::LoadMission(_) | EngineCommand::Restart => {
                 self.message = Some(MISSION_REFUSED.into());
             }
