@@ -5,181 +5,14 @@
 //! counts and ignores.
 
 use serde_json::Value;
-use std::io::{BufRead as _, BufReader, Read as _, Write as _};
-use std::net::{TcpStream, UdpSocket};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::io::{BufRead as _, BufReader, Write as _};
+use std::net::TcpStream;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
-const AGV: &str = env!("CARGO_BIN_EXE_agv");
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A free UDP port on loopback (bound and released; the processes bind it next).
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0")
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("a free port")
-}
-
-/// A fleet file for `robots` robots (markers 23, 33, 43, ...) in a fresh folder.
-fn fleet_file(robots: u32, time_scale: f64, extra: &str) -> (tempdir::Dir, PathBuf) {
-    let dir = tempdir::Dir::new();
-    let mut text = format!(
-        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\ncontrol = \"127.0.0.1:{}\"\n\n",
-        free_port(),
-        free_port(),
-        free_port(),
-        free_port(),
-        free_port()
-    );
-    for id in 1..=robots {
-        text += &format!(
-            "[[robots]]\nid = {id}\naruco = {}\naddress = \"127.0.0.1:{}\"\n\n",
-            13 + 10 * id,
-            free_port()
-        );
-    }
-    text += extra;
-    let path = dir.path().join("fleet.toml");
-    std::fs::write(&path, text).unwrap();
-    (dir, path)
-}
-
-/// Minimal temporary folders (removed on drop), so the test needs no extra crate.
-mod tempdir {
-    use std::path::{Path, PathBuf};
-    use std::sync::atomic::{AtomicU32, Ordering};
-
-    pub struct Dir(PathBuf);
-
-    impl Dir {
-        pub fn new() -> Self {
-            static NEXT: AtomicU32 = AtomicU32::new(0);
-            let n = NEXT.fetch_add(1, Ordering::Relaxed);
-            let path = std::env::temp_dir().join(format!("agv-attach-{}-{n}", std::process::id()));
-            let _ = std::fs::remove_dir_all(&path);
-            std::fs::create_dir_all(&path).unwrap();
-            Self(path)
-        }
-
-        pub fn path(&self) -> &Path {
-            &self.0
-        }
-    }
-
-    impl Drop for Dir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
-fn spawn(args: &[&str]) -> Child {
-    Command::new(AGV)
-        .args(args)
-        .current_dir(root())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the agv binary starts")
-}
-
-/// SIGTERM, then the JSON line the process printed as it stopped.
-fn stop(mut child: Child) -> Value {
-    let _ = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status();
-    finish(&mut child, Duration::from_secs(20))
-}
-
-fn finish(child: &mut Child, within: Duration) -> Value {
-    let start = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            let mut out = String::new();
-            let mut err = String::new();
-            child
-                .stdout
-                .take()
-                .unwrap()
-                .read_to_string(&mut out)
-                .unwrap();
-            child
-                .stderr
-                .take()
-                .unwrap()
-                .read_to_string(&mut err)
-                .unwrap();
-            assert!(
-                status.success(),
-                "exit {status}\nstdout: {out}\nstderr: {err}"
-            );
-            let line = out.lines().last().unwrap_or_default();
-            return serde_json::from_str(line)
-                .unwrap_or_else(|e| panic!("not JSON ({e}): {out}\nstderr: {err}"));
-        }
-        if start.elapsed() > within {
-            let _ = child.kill();
-            let _ = child.wait();
-            let mut err = String::new();
-            child
-                .stderr
-                .take()
-                .unwrap()
-                .read_to_string(&mut err)
-                .unwrap();
-            panic!("did not finish within {within:?}; stderr: {err}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
-/// One fleet at a time: the processes keep real time at 4x, and fleets running side by side on
-/// two cores would make each other late.
-static ONE_FLEET_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
-    ONE_FLEET_AT_A_TIME
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
-}
-
-struct Fleet {
-    sim: Child,
-    control: Child,
-    central: Child,
-}
-
-fn start_fleet(fleet: &Path, mission: &str, sim_args: &[&str]) -> Fleet {
-    let fleet = fleet.to_str().unwrap();
-    let mut sim = vec!["sim-fleet", "--config", fleet, "--mission", mission];
-    sim.extend_from_slice(sim_args);
-    let sim = spawn(&sim);
-    let control = spawn(&["robot-control", "--config", fleet, "--mission", mission]);
-    // The robots and their control first, then the central that commands them.
-    std::thread::sleep(Duration::from_millis(300));
-    let central = spawn(&[
-        "central",
-        "--config",
-        fleet,
-        "--mission",
-        mission,
-        "--fresh",
-    ]);
-    Fleet {
-        sim,
-        control,
-        central,
-    }
-}
-
-fn u(v: &Value, key: &str) -> u64 {
-    v[key].as_u64().unwrap_or_else(|| panic!("{key} in {v}"))
-}
+use common::fleet::*;
 
 /// The fleet file's console address.
 fn console_address(fleet: &Path) -> String {
@@ -267,7 +100,7 @@ fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
     let _one = one_at_a_time();
     let (dir, fleet) = fleet_file(3, 4.0, "");
     let address = console_address(&fleet);
-    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[], &[]);
     let mut client = Client::connect(&address, Duration::from_secs(10));
 
     let hello = client.line();
@@ -357,7 +190,7 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
     let _one = one_at_a_time();
     let (dir, fleet) = fleet_file(3, 4.0, "");
     let address = console_address(&fleet);
-    let mut f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let mut f = start_fleet(&fleet, "missions/test-a.toml", &[], &[]);
     let mut remote = RemoteEngine::attach(&address, Duration::from_secs(10)).expect("attached");
     let wait_for =
         |remote: &mut RemoteEngine,
@@ -448,7 +281,7 @@ fn the_console_binary_attaches_under_tmux() {
     let _one = one_at_a_time();
     let (dir, fleet) = fleet_file(3, 4.0, "");
     let address = console_address(&fleet);
-    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[], &[]);
     // The central is serving once a plain client hears its hello.
     let mut probe = Client::connect(&address, Duration::from_secs(10));
     assert_eq!(probe.line()["type"], "hello");
@@ -585,7 +418,7 @@ fn a_zone_injected_from_an_attached_console_silences_a_robot() {
     let _one = one_at_a_time();
     let (dir, fleet) = fleet_file(3, 4.0, "");
     let address = console_address(&fleet);
-    let f = start_fleet(&fleet, "missions/test-a.toml", &[]);
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[], &[]);
     let mut client = Client::connect(&address, Duration::from_secs(10));
     assert_eq!(client.line()["type"], "hello");
     client.state_until(Duration::from_secs(5), |_| true);

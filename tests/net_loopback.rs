@@ -5,178 +5,13 @@
 //! mission, stops the others with SIGTERM and reads the JSON each prints when it stops.
 
 use serde_json::Value;
-use std::io::Read as _;
 use std::net::UdpSocket;
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::path::Path;
+use std::time::Duration;
 
-const AGV: &str = env!("CARGO_BIN_EXE_agv");
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A free UDP port on loopback (bound and released; the processes bind it next).
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0")
-        .and_then(|s| s.local_addr())
-        .map(|a| a.port())
-        .expect("a free port")
-}
-
-/// A fleet file for `robots` robots (markers 23, 33, 43, ...) in a fresh folder.
-fn fleet_file(robots: u32, time_scale: f64, extra: &str) -> (tempdir::Dir, PathBuf) {
-    let dir = tempdir::Dir::new();
-    let mut text = format!(
-        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\ncontrol = \"127.0.0.1:{}\"\n\n",
-        free_port(),
-        free_port(),
-        free_port(),
-        free_port(),
-        free_port()
-    );
-    for id in 1..=robots {
-        text += &format!(
-            "[[robots]]\nid = {id}\naruco = {}\naddress = \"127.0.0.1:{}\"\n\n",
-            13 + 10 * id,
-            free_port()
-        );
-    }
-    text += extra;
-    let path = dir.path().join("fleet.toml");
-    std::fs::write(&path, text).unwrap();
-    (dir, path)
-}
-
-/// Minimal temporary folders (removed on drop), so the test needs no extra crate.
-mod tempdir {
-    use std::path::{Path, PathBuf};
-    use std::sync::atomic::{AtomicU32, Ordering};
-
-    pub struct Dir(PathBuf);
-
-    impl Dir {
-        pub fn new() -> Self {
-            static NEXT: AtomicU32 = AtomicU32::new(0);
-            let n = NEXT.fetch_add(1, Ordering::Relaxed);
-            let path = std::env::temp_dir().join(format!("agv-net-{}-{n}", std::process::id()));
-            let _ = std::fs::remove_dir_all(&path);
-            std::fs::create_dir_all(&path).unwrap();
-            Self(path)
-        }
-
-        pub fn path(&self) -> &Path {
-            &self.0
-        }
-    }
-
-    impl Drop for Dir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
-fn spawn(args: &[&str]) -> Child {
-    Command::new(AGV)
-        .args(args)
-        .current_dir(root())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the agv binary starts")
-}
-
-/// SIGTERM, then the JSON line the process printed as it stopped.
-fn stop(mut child: Child) -> Value {
-    let _ = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status();
-    finish(&mut child, Duration::from_secs(20))
-}
-
-fn finish(child: &mut Child, within: Duration) -> Value {
-    let start = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            let mut out = String::new();
-            let mut err = String::new();
-            child
-                .stdout
-                .take()
-                .unwrap()
-                .read_to_string(&mut out)
-                .unwrap();
-            child
-                .stderr
-                .take()
-                .unwrap()
-                .read_to_string(&mut err)
-                .unwrap();
-            assert!(
-                status.success(),
-                "exit {status}\nstdout: {out}\nstderr: {err}"
-            );
-            let line = out.lines().last().unwrap_or_default();
-            return serde_json::from_str(line)
-                .unwrap_or_else(|e| panic!("not JSON ({e}): {out}\nstderr: {err}"));
-        }
-        if start.elapsed() > within {
-            let _ = child.kill();
-            let _ = child.wait();
-            let mut err = String::new();
-            child
-                .stderr
-                .take()
-                .unwrap()
-                .read_to_string(&mut err)
-                .unwrap();
-            panic!("did not finish within {within:?}; stderr: {err}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
-/// One fleet at a time: the processes keep real time at 4x, and fleets running side by side on
-/// two cores would make each other late.
-static ONE_FLEET_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
-    ONE_FLEET_AT_A_TIME
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
-}
-
-struct Fleet {
-    sim: Child,
-    control: Child,
-    central: Child,
-}
-
-fn start_fleet(fleet: &Path, mission: &str, sim_args: &[&str]) -> Fleet {
-    let fleet = fleet.to_str().unwrap();
-    let mut sim = vec!["sim-fleet", "--config", fleet, "--mission", mission];
-    sim.extend_from_slice(sim_args);
-    let sim = spawn(&sim);
-    let control = spawn(&["robot-control", "--config", fleet, "--mission", mission]);
-    // The robots and their control first, then the central that commands them.
-    std::thread::sleep(Duration::from_millis(300));
-    let central = spawn(&[
-        "central",
-        "--config",
-        fleet,
-        "--mission",
-        mission,
-        "--exit-when-done",
-        "--fresh",
-    ]);
-    Fleet {
-        sim,
-        control,
-        central,
-    }
-}
+use common::fleet::*;
 
 /// Runs the fleet until the central has finished the mission.
 fn run_to_the_end(
@@ -185,17 +20,13 @@ fn run_to_the_end(
     sim_args: &[&str],
     within: Duration,
 ) -> (Value, Value, Value) {
-    let mut f = start_fleet(fleet, mission, sim_args);
+    let mut f = start_fleet(fleet, mission, sim_args, &["--exit-when-done"]);
     let central = finish(&mut f.central, within);
     let control = stop(f.control);
     let sim = stop(f.sim);
     // `cargo test --test net_loopback -- --nocapture` shows what each process counted.
     println!("{mission} {sim_args:?}\n  central: {central}\n  robot-control: {control}\n  sim-fleet: {sim}");
     (central, control, sim)
-}
-
-fn u(v: &Value, key: &str) -> u64 {
-    v[key].as_u64().unwrap_or_else(|| panic!("{key} in {v}"))
 }
 
 #[test]
@@ -279,7 +110,12 @@ fn test_a_survives_a_bad_radio_and_garbage() {
         "--seed",
         "3",
     ];
-    let mut f = start_fleet(&fleet, "missions/test-a.toml", &radio);
+    let mut f = start_fleet(
+        &fleet,
+        "missions/test-a.toml",
+        &radio,
+        &["--exit-when-done"],
+    );
     // Garbage from the moment every process listens, 100 rounds a second (wall time).
     let stop_garbage = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let garbage = {
@@ -346,7 +182,7 @@ fn a_central_killed_mid_mission_resumes_from_its_journal() {
     let _one = one_at_a_time();
     let (dir, fleet) = fleet_file(3, 4.0, "");
     let mission = "missions/test-g.toml";
-    let mut f = start_fleet(&fleet, mission, &[]);
+    let mut f = start_fleet(&fleet, mission, &[], &["--exit-when-done"]);
     // About 60 simulated seconds in: robot 2 has gone silent in its fault by then.
     std::thread::sleep(Duration::from_secs(15));
     f.central.kill().unwrap();

@@ -108,31 +108,15 @@ impl ConsoleFeed {
 
     fn record(&mut self, central: &Central, t_s: f64, cause: &ReplanCause) -> ReplanRecord {
         self.replans += 1;
-        let map = central.map();
-        let (module, why) = cause_text(map, cause);
-        let after = planned_paths(central);
-        let changed = after
-            .iter()
-            .filter(|a| {
-                self.paths_before
-                    .iter()
-                    .find(|b| b.robot == a.robot)
-                    .is_none_or(|b| b.nodes != a.nodes)
-            })
-            .map(|a| a.robot)
-            .collect();
-        let record = ReplanRecord {
-            number: self.replans,
+        let record = ReplanRecord::of(
+            central,
+            self.replans,
             t_s,
-            module,
-            cause: why,
-            before: self.paths_before.clone(),
-            after,
-            changed,
-            poses: central.robots().iter().map(|t| (t.id, t.pose)).collect(),
-            node_states: central.communication().node_states(map),
-            locked: central.locked_nodes().to_vec(),
-        };
+            cause,
+            self.paths_before.clone(),
+            planned_paths(central),
+            central.robots().iter().map(|t| (t.id, t.pose)).collect(),
+        );
         if self.history.len() >= MAX_HISTORY {
             self.history.pop_front();
         }

@@ -331,30 +331,15 @@ impl Engine {
 
     fn record_replan(&mut self, t_s: f64, cause: &ReplanCause, after: Vec<PlannedPath>) -> u32 {
         self.replans += 1;
-        let central = self.world.central();
-        let (module, why) = cause_text(central.map(), cause);
-        let changed = after
-            .iter()
-            .filter(|a| {
-                self.paths_before
-                    .iter()
-                    .find(|b| b.robot == a.robot)
-                    .is_none_or(|b| b.nodes != a.nodes)
-            })
-            .map(|a| a.robot)
-            .collect();
-        let record = ReplanRecord {
-            number: self.replans,
+        let record = ReplanRecord::of(
+            self.world.central(),
+            self.replans,
             t_s,
-            module,
-            cause: why,
-            before: self.paths_before.clone(),
+            cause,
+            self.paths_before.clone(),
             after,
-            changed,
-            poses: self.world.poses().collect(),
-            node_states: central.communication().node_states(central.map()),
-            locked: central.locked_nodes().to_vec(),
-        };
+            self.world.poses().collect(),
+        );
         if self.history.len() >= MAX_HISTORY {
             self.history.pop_front();
         }

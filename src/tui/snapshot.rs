@@ -200,6 +200,46 @@ pub struct ReplanRecord {
     pub locked: Vec<NodeIdx>,
 }
 
+impl ReplanRecord {
+    /// The record of replan `number` made by `central` at `t_s`, from the plans before and
+    /// after it; `poses` are where the robots stood (true poses in the simulator, the central's
+    /// last localisations over the wire).
+    pub fn of(
+        central: &crate::central::Central,
+        number: u32,
+        t_s: f64,
+        cause: &crate::central::ReplanCause,
+        before: Vec<PlannedPath>,
+        after: Vec<PlannedPath>,
+        poses: Vec<(RobotId, Pose)>,
+    ) -> Self {
+        let map = central.map();
+        let (module, cause) = super::events::cause_text(map, cause);
+        let changed = after
+            .iter()
+            .filter(|a| {
+                before
+                    .iter()
+                    .find(|b| b.robot == a.robot)
+                    .is_none_or(|b| b.nodes != a.nodes)
+            })
+            .map(|a| a.robot)
+            .collect();
+        Self {
+            number,
+            t_s,
+            module,
+            cause,
+            before,
+            after,
+            changed,
+            poses,
+            node_states: central.communication().node_states(map),
+            locked: central.locked_nodes().to_vec(),
+        }
+    }
+}
+
 /// Everything the console draws.
 #[derive(Clone, Debug)]
 pub struct Snapshot {

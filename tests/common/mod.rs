@@ -5,6 +5,8 @@
 // Each test crate compiles this module on its own and uses only part of it.
 #![allow(dead_code)]
 
+pub mod fleet;
+
 use agv_supervisor::geometry::Heading;
 use agv_supervisor::map::{read_map, Map, StationId};
 use agv_supervisor::mission::{
