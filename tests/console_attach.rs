@@ -228,7 +228,11 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
         nodes: vec![],
         period_s: None,
     });
-    assert!(remote.snapshot().message.unwrap().contains("agv sim-fleet"));
+    assert!(remote
+        .snapshot()
+        .message
+        .unwrap()
+        .contains("select nodes first"));
     remote.apply(EngineCommand::Restart);
     assert!(remote
         .snapshot()

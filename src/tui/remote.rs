@@ -167,6 +167,11 @@ impl Driven for RemoteEngine {
                         None => Vec::new(),
                     }
                 };
+                if ids.is_empty() {
+                    self.message =
+                        Some("select nodes first (space adds the node under the cursor)".into());
+                    return;
+                }
                 let what = format!(
                     "asked for a zone over {} node(s) in the simulated fleet",
                     ids.len()
