@@ -11,12 +11,9 @@ use super::console_wire::{
 use crate::central::{Central, CentralEvent, ReplanCause};
 use crate::map::write_map;
 use crate::mission::{Mission, RobotId};
-use crate::proto::command::CommandPacket;
-use crate::tui::engine::{path_of, planned_paths, MAX_EVENTS, MAX_HISTORY};
+use crate::tui::engine::{planned_paths, MAX_EVENTS, MAX_HISTORY};
 use crate::tui::events::{cause_text, describe, module_and_text};
-use crate::tui::snapshot::{
-    EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
-};
+use crate::tui::snapshot::{EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot};
 use std::collections::VecDeque;
 
 pub struct ConsoleFeed {
@@ -144,52 +141,8 @@ impl ConsoleFeed {
 
 /// The robots as the central sees them (no wheel speeds, no robot-side offline mode).
 fn robots(central: &Central) -> Vec<RobotSnapshot> {
-    let map = central.map();
-    let lost = central.communication().lost();
-    central
-        .robots()
-        .iter()
-        .enumerate()
-        .map(|(i, track)| {
-            let timer = central.recovery_timer(track.id);
-            let status = if timer.is_some_and(|t| t.active) {
-                RobotStatus::Recovering
-            } else if track.silent {
-                RobotStatus::Lost
-            } else {
-                RobotStatus::Online
-            };
-            let packet =
-                CommandPacket::from_list(track.id.0, i as u32 + 1, &track.command_list(map));
-            RobotSnapshot {
-                id: track.id,
-                status,
-                done: track.done,
-                step: (track.current + 1).min(track.steps.len()),
-                steps: track.steps.len(),
-                node: track.node,
-                next_goal: track.goals.first().copied(),
-                goals: track.goals.clone(),
-                motion: Default::default(),
-                wheel_left_mps: 0.0,
-                wheel_right_mps: 0.0,
-                pose: track.pose,
-                path: path_of(track),
-                packet: packet.to_string(),
-                association: lost
-                    .iter()
-                    .find(|l| l.robot == track.id)
-                    .map(|l| FaultAssociation {
-                        fault: l.fault,
-                        entry: l.entry,
-                        path: l.path.clone(),
-                        estimated_exit: l.estimated_exit,
-                    }),
-                seen_s: track.seen_s,
-                recovery_deadline_s: timer.and_then(|t| t.deadline_s),
-                offline_since_s: None,
-            }
-        })
+    (0..central.robots().len())
+        .filter_map(|i| RobotSnapshot::as_the_central_sees_it(central, i))
         .collect()
 }
 

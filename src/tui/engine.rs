@@ -6,14 +6,13 @@
 
 use super::events::{cause_text, describe};
 use super::snapshot::{
-    EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
-    Snapshot, Speed, ZoneSnapshot,
+    EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus, Snapshot, Speed,
+    ZoneSnapshot,
 };
 use crate::central::{Central, CentralEvent, ReplanCause};
 use crate::control::LinkMode;
 use crate::map::{Map, NodeIdx, StationId};
 use crate::mission::{load_mission, Mission, RobotId};
-use crate::proto::command::CommandPacket;
 use crate::sim::{load_faults, Activity, FaultSet, FaultZone, World, WorldConfig, ZoneArea};
 use crate::sim::{ZoneKind, CONTROL_PERIOD_MS, TICK_MS};
 use anyhow::{Context, Result};
@@ -517,60 +516,24 @@ impl Engine {
     pub fn snapshot(&mut self) -> Snapshot {
         let central = self.world.central();
         let map = central.map();
-        let lost = central.communication().lost();
         let views: Vec<_> = self.world.robot_views().collect();
-        let robots = central
-            .robots()
-            .iter()
-            .enumerate()
-            .map(|(i, track)| {
-                let view = views.iter().find(|v| v.id == track.id);
-                let timer = central.recovery_timer(track.id);
-                let recovering = timer.is_some_and(|t| t.active);
-                let offline_since_s = match view.map(|v| v.link) {
-                    Some(LinkMode::Offline { since_s }) => Some(since_s),
-                    _ => None,
-                };
-                let status = if recovering {
-                    RobotStatus::Recovering
-                } else if track.silent {
-                    RobotStatus::Lost
-                } else if offline_since_s.is_some() {
-                    RobotStatus::Offline
-                } else {
-                    RobotStatus::Online
-                };
-                let association =
-                    lost.iter()
-                        .find(|l| l.robot == track.id)
-                        .map(|l| FaultAssociation {
-                            fault: l.fault,
-                            entry: l.entry,
-                            path: l.path.clone(),
-                            estimated_exit: l.estimated_exit,
-                        });
-                let packet =
-                    CommandPacket::from_list(track.id.0, i as u32 + 1, &track.command_list(map));
-                RobotSnapshot {
-                    id: track.id,
-                    status,
-                    done: track.done,
-                    step: (track.current + 1).min(track.steps.len()),
-                    steps: track.steps.len(),
-                    node: track.node,
-                    next_goal: track.goals.first().copied(),
-                    goals: track.goals.clone(),
-                    motion: view.map(|v| v.motion).unwrap_or_default(),
-                    wheel_left_mps: view.map_or(0.0, |v| v.wheels.left_mps),
-                    wheel_right_mps: view.map_or(0.0, |v| v.wheels.right_mps),
-                    pose: view.map_or(track.pose, |v| v.pose),
-                    path: path_of(track),
-                    packet: packet.to_string(),
-                    association,
-                    seen_s: track.seen_s,
-                    recovery_deadline_s: timer.and_then(|t| t.deadline_s),
-                    offline_since_s,
+        let robots = (0..central.robots().len())
+            .filter_map(|i| RobotSnapshot::as_the_central_sees_it(central, i))
+            .map(|mut robot| {
+                // The simulator knows the robot's side too: its body, wheels and link.
+                if let Some(view) = views.iter().find(|v| v.id == robot.id) {
+                    robot.motion = view.motion;
+                    robot.wheel_left_mps = view.wheels.left_mps;
+                    robot.wheel_right_mps = view.wheels.right_mps;
+                    robot.pose = view.pose;
+                    if let LinkMode::Offline { since_s } = view.link {
+                        robot.offline_since_s = Some(since_s);
+                        if robot.status == RobotStatus::Online {
+                            robot.status = RobotStatus::Offline;
+                        }
+                    }
                 }
+                robot
             })
             .collect();
         let node_states = central.communication().node_states(map);

@@ -126,6 +126,60 @@ pub struct RobotSnapshot {
     pub offline_since_s: Option<f64>,
 }
 
+impl RobotSnapshot {
+    /// Robot `i` of `central` as the central sees it: its last localisation for a pose, and
+    /// nothing of the robot's own side (wheels, Velocity Control state, offline mode), which
+    /// the embedded engine fills in from the simulator.
+    pub fn as_the_central_sees_it(central: &crate::central::Central, i: usize) -> Option<Self> {
+        let map = central.map();
+        let track = central.robots().get(i)?;
+        let timer = central.recovery_timer(track.id);
+        let status = if timer.is_some_and(|t| t.active) {
+            RobotStatus::Recovering
+        } else if track.silent {
+            RobotStatus::Lost
+        } else {
+            RobotStatus::Online
+        };
+        let association = central
+            .communication()
+            .lost()
+            .iter()
+            .find(|l| l.robot == track.id)
+            .map(|l| FaultAssociation {
+                fault: l.fault,
+                entry: l.entry,
+                path: l.path.clone(),
+                estimated_exit: l.estimated_exit,
+            });
+        let packet = crate::proto::command::CommandPacket::from_list(
+            track.id.0,
+            i as u32 + 1,
+            &track.command_list(map),
+        );
+        Some(Self {
+            id: track.id,
+            status,
+            done: track.done,
+            step: (track.current + 1).min(track.steps.len()),
+            steps: track.steps.len(),
+            node: track.node,
+            next_goal: track.goals.first().copied(),
+            goals: track.goals.clone(),
+            motion: MotionState::default(),
+            wheel_left_mps: 0.0,
+            wheel_right_mps: 0.0,
+            pose: track.pose,
+            path: super::engine::path_of(track),
+            packet: packet.to_string(),
+            association,
+            seen_s: track.seen_s,
+            recovery_deadline_s: timer.and_then(|t| t.deadline_s),
+            offline_since_s: None,
+        })
+    }
+}
+
 /// A communication dead spot of the simulated floor (from the fault file or injected).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ZoneSnapshot {
