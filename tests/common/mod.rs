@@ -6,6 +6,7 @@
 #![allow(dead_code)]
 
 pub mod fleet;
+pub mod tmux;
 
 use agv_supervisor::geometry::Heading;
 use agv_supervisor::map::{read_map, Map, StationId};
