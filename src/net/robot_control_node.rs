@@ -61,7 +61,7 @@ pub struct RobotControlNode {
     bus: SocketAddr,
     wheel_seq: SeqCounter,
     key: Option<AuthKey>,
-    pub stats: RobotControlStats,
+    stats: RobotControlStats,
 }
 
 impl RobotControlNode {
@@ -191,12 +191,20 @@ impl RobotControlNode {
             ));
         }
         self.stats.wheel_commands += out.len() as u64;
-        self.stats.own_recoveries = self
-            .robots
-            .iter()
-            .filter_map(|r| r.controller.recovery())
-            .map(|r| r.log.len() as u64)
-            .sum();
         out
+    }
+
+    /// The counters, with the recovery paths the robots planned so far (read from their logs
+    /// when asked, not every cycle).
+    pub fn stats(&self) -> RobotControlStats {
+        RobotControlStats {
+            own_recoveries: self
+                .robots
+                .iter()
+                .filter_map(|r| r.controller.recovery())
+                .map(|r| r.log.len() as u64)
+                .sum(),
+            ..self.stats.clone()
+        }
     }
 }

@@ -218,7 +218,7 @@ pub async fn run_robot_control(
             _ = &mut shutdown => break,
         }
     }
-    Ok(node.stats)
+    Ok(node.stats())
 }
 
 /// `agv sim-fleet`: until a signal.
