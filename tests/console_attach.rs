@@ -342,14 +342,22 @@ fn a_zone_injected_from_an_attached_console_silences_a_robot() {
             && said(s, "select nodes first")
             && said(s, "injected zone Z1 = {35, 36}")
     });
-    let lost = client.state_until(Duration::from_secs(60), |s| {
-        s["robots"]
-            .as_array()
-            .unwrap()
+    // Lost in the zone: a stall of a loaded machine can also silence a robot for a moment
+    // (that loss is taken back), so wait for the loss at the zone's door or inside it.
+    let in_the_zone = |s: &Value| {
+        ["34", "35", "36"]
             .iter()
-            .any(|r| r["status"] == "lost")
+            .any(|n| said(s, &format!("R1 lost at node {n}")))
+    };
+    let lost = client.state_until(Duration::from_secs(60), |s| {
+        in_the_zone(s)
+            && s["robots"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|r| r["status"] == "lost")
     });
-    assert!(said(&lost, "lost at node"), "{}", lost["events"]);
+    assert!(in_the_zone(&lost), "{}", lost["events"]);
     client.send("{\"command\":\"clear_zones\"}\n");
     client.state_until(Duration::from_secs(60), |s| {
         s["robots"]
