@@ -37,7 +37,7 @@ pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
 use crate::mission::{Mission, RobotId, SupervisorConfig, SupervisorMode};
 use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
 use crate::supervise::association::associate;
-use crate::supervise::communication::{CommEvent, CommState, CommunicationSupervisor};
+use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
 use crate::supervise::planning::{self, RobotProgress, Trigger};
 use crate::supervise::recovery::RecoveryRules;
 use std::collections::BTreeSet;
@@ -240,9 +240,6 @@ pub struct Central {
     locked: Vec<NodeIdx>,
     /// Robots not heard since the central resumed from its journal (see `journal`).
     restart_holds: std::collections::BTreeMap<RobotId, Hold>,
-    /// The Communication Supervision as it was just before the one robot now silent was lost,
-    /// while nobody else is silent: taken back if that loss proves false (`FalseLoss`).
-    before_loss: Option<(RobotId, CommState)>,
     false_losses: u32,
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
@@ -324,7 +321,6 @@ impl Central {
             free_stations,
             locked: Vec::new(),
             restart_holds: std::collections::BTreeMap::new(),
-            before_loss: None,
             false_losses: 0,
             identity,
             events: Vec::new(),
@@ -439,26 +435,25 @@ impl Central {
             if recovery.active {
                 self.recovered_robots.insert(robot);
             }
-            match self.before_loss.take() {
-                // Random datagram loss makes a few losses an hour (3 frames in a row go at
-                // 10 % loss about 20 times an hour): heard again this soon, it never left
-                // radio, so its loss maps no fault and costs its node nothing (eq. 4.2).
-                Some((lost, before)) if lost == robot && silent_s <= FALSE_LOSS_WITHIN_S => {
-                    match CommunicationSupervisor::from_state(&self.map, before) {
-                        Ok(restored) => {
-                            self.comm = restored;
-                            self.false_losses += 1;
-                            self.events.push(CentralEvent::FalseLoss {
-                                t_s: now_s,
-                                robot,
-                                silent_s,
-                            });
-                            self.comm.observe_connected(robot, node)
-                        }
-                        Err(_) => self.comm.robot_found(robot, node),
-                    }
+            // Random datagram loss makes a few losses an hour (3 frames in a row go at 10 %
+            // loss about 20 times an hour): heard again this soon, it never left radio, so its
+            // loss maps no fault and costs its node nothing (eq. 4.2), whoever else is silent.
+            let taken_back = if silent_s <= FALSE_LOSS_WITHIN_S {
+                self.comm.take_back(robot, node)
+            } else {
+                None
+            };
+            match taken_back {
+                Some(events) => {
+                    self.false_losses += 1;
+                    self.events.push(CentralEvent::FalseLoss {
+                        t_s: now_s,
+                        robot,
+                        silent_s,
+                    });
+                    events
                 }
-                _ => self.comm.robot_found(robot, node),
+                None => self.comm.robot_found(robot, node),
             }
         } else {
             self.comm.observe_connected(robot, node)
@@ -820,6 +815,10 @@ impl Central {
     fn detect_losses(&mut self, now_s: f64) -> Vec<RobotId> {
         let mut lost = Vec::new();
         for (i, track) in self.robots.iter_mut().enumerate() {
+            if track.silent && now_s - track.seen_s > FALSE_LOSS_WITHIN_S {
+                // Silent too long for lost datagrams: its loss stands.
+                self.comm.settle(track.id);
+            }
             // A robot held since a restart is silent already; unheard for as long after the
             // restart, it is lost as any other (the central is back, so the silence is a fault).
             let unheard = match self.restart_holds.get(&track.id) {
@@ -842,9 +841,6 @@ impl Central {
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
-            // Only a loss while every other robot is heard can be taken back whole.
-            self.before_loss =
-                (!self.comm.any_lost() && lost.is_empty()).then(|| (track.id, self.comm.state()));
             let events = self.comm.robot_lost(track.id, track.node, &path);
             for event in events {
                 self.events
@@ -891,8 +887,8 @@ impl Central {
         };
         recovery.active = true;
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
-        // Its path joins the fault: no longer a loss that could be taken back whole.
-        self.before_loss = None;
+        // Its path joins the fault: no longer a loss that could be taken back.
+        self.comm.settle(robot);
         self.recovery_activations += 1;
         // The robot cannot hear that a connected robot was sent to this station since the
         // mission began; the connected one can be told, so it is the one that moves.

@@ -93,6 +93,20 @@ fn write_journal(path: &Path, central: &Central, now_s: f64) -> Result<()> {
     Ok(())
 }
 
+/// Hands the datagrams already waiting in `socket` to `receive`, without waiting for more; at
+/// most `DRAIN_MAX`, so a flood cannot hold the cycle back.
+fn drain(socket: &UdpSocket, buffer: &mut [u8], mut receive: impl FnMut(&[u8])) {
+    for _ in 0..DRAIN_MAX {
+        let Ok((n, _)) = socket.try_recv_from(buffer) else {
+            return;
+        };
+        receive(&buffer[..n]);
+    }
+}
+
+/// Datagrams one late cycle reads before it runs.
+const DRAIN_MAX: usize = 1024;
+
 /// `agv central`: until the mission is done (with `exit_when_done`) or a signal.
 pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result<CentralStats> {
     let (mission, map) = load_mission(&options.mission, None)?;
@@ -147,6 +161,9 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
                 }
             }
             _ = tick.tick() => {
+                // Woken late, the cycle judges silence on what has arrived, not on what still
+                // waits in the socket: a stalled central must not take every robot for lost.
+                drain(&socket, &mut buffer, |bytes| node.receive(bytes, clock.now_s()));
                 let now_s = clock.now_s();
                 for (to, bytes) in node.cycle(now_s) {
                     // A full socket buffer or an unreachable robot loses this list; the next
@@ -211,6 +228,8 @@ pub async fn run_robot_control(
                 }
             }
             _ = tick.tick() => {
+                // As the central: a late cycle first reads what has arrived.
+                drain(&socket, &mut buffer, |bytes| node.receive(bytes, clock.now_s()));
                 for (to, bytes) in node.cycle(clock.now_s()) {
                     let _ = socket.send_to(&bytes, to).await;
                 }

@@ -43,7 +43,7 @@ pub struct Stay {
 /// Everything the sub-module has learned, as plain data, so the central's journal
 /// (`central::journal`) can carry it across a restart: the fault map with its ids, the node
 /// states and the counts of eq. 4.2's estimator. The adjacency is the map's and is not in it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct CommState {
     /// Per node, whether a connected robot was seen there.
     pub unfaulted: Vec<bool>,
@@ -196,6 +196,42 @@ pub struct CommunicationSupervisor {
     stays: Vec<Stay>,
     /// Each node's neighbours, by index.
     adjacency: Vec<Vec<NodeIdx>>,
+    /// The losses that may still prove false, and what it takes to undo one of them.
+    provisional: Option<Box<Provisional>>,
+}
+
+/// A change the central made to the fault map, kept while a loss may still prove false.
+#[derive(Clone, Debug, PartialEq)]
+enum Change {
+    Connected {
+        robot: RobotId,
+        node: NodeIdx,
+    },
+    Lost {
+        robot: RobotId,
+        entry: NodeIdx,
+        path: Vec<NodeIdx>,
+    },
+    RecoveryPath {
+        robot: RobotId,
+        path: Vec<NodeIdx>,
+    },
+    Found {
+        robot: RobotId,
+        exit: NodeIdx,
+    },
+}
+
+/// Losses that may still be taken back (`take_back`): the state before the first of them and
+/// every change since, so that one robot's loss can be undone exactly while the others'
+/// losses, and everything the connected robots showed meanwhile, stand. Two robots that go
+/// silent together (a late camera frame, a stalled central) are each taken back alone.
+#[derive(Clone, Debug, PartialEq)]
+struct Provisional {
+    before: CommState,
+    changes: Vec<Change>,
+    /// Each robot whose loss may still prove false, with the index of its `Lost` change.
+    pending: std::collections::BTreeMap<RobotId, usize>,
 }
 
 fn map_adjacent(adjacency: &[Vec<NodeIdx>], a: NodeIdx, b: NodeIdx) -> bool {
@@ -216,10 +252,12 @@ impl CommunicationSupervisor {
             adjacency: (0..n)
                 .map(|i| map.neighbours(NodeIdx(i as u32)).map(|(m, _)| m).collect())
                 .collect(),
+            provisional: None,
         }
     }
 
-    /// What the sub-module has learned (see `CommState`).
+    /// What the sub-module has learned (see `CommState`). Losses that may still prove false
+    /// are in it as losses: a central restored from it can no longer take them back.
     pub fn state(&self) -> CommState {
         CommState {
             unfaulted: self.unfaulted.clone(),
@@ -414,6 +452,168 @@ impl CommunicationSupervisor {
     /// A connected robot is on `node` (a fresh localisation). The node has communication:
     /// it is unfaulted, and a fault that had it as faulted is wrong or gone (thesis 4.2.2).
     pub fn observe_connected(&mut self, robot: RobotId, node: NodeIdx) -> Vec<CommEvent> {
+        if self.on_map(&[node]) {
+            self.record(Change::Connected { robot, node });
+        }
+        self.apply_connected(robot, node)
+    }
+
+    /// `robot` went silent; it was last seen on `entry` and its plan still had to visit `path`
+    /// (in order, the entry itself excluded). Estimates the fault and associates it with the
+    /// mapped ones (thesis 4.2.1). The loss may still prove false (`take_back`) until the
+    /// central `settle`s it.
+    pub fn robot_lost(
+        &mut self,
+        robot: RobotId,
+        entry: NodeIdx,
+        path: &[NodeIdx],
+    ) -> Vec<CommEvent> {
+        if self.is_lost(robot) || !self.on_map(&[entry]) || !self.on_map(path) {
+            return Vec::new();
+        }
+        let state = self.provisional.is_none().then(|| self.state());
+        let provisional = self.provisional.get_or_insert_with(|| {
+            Box::new(Provisional {
+                before: state.unwrap_or_default(),
+                changes: Vec::new(),
+                pending: Default::default(),
+            })
+        });
+        provisional.pending.insert(robot, provisional.changes.len());
+        provisional.changes.push(Change::Lost {
+            robot,
+            entry,
+            path: path.to_vec(),
+        });
+        let events = self.apply_lost(robot, entry, path);
+        if !self.is_lost(robot) {
+            // Not a loss after all (a node off the map): nothing to take back.
+            self.settle(robot);
+        }
+        events
+    }
+
+    /// Recovery Mode gave the silent `robot` a new path (thesis 5.1): its nodes that are not
+    /// known to have communication join the robot's fault.
+    pub fn add_recovery_path(&mut self, robot: RobotId, path: &[NodeIdx]) -> Vec<CommEvent> {
+        if self.is_lost(robot) && self.on_map(path) {
+            self.record(Change::RecoveryPath {
+                robot,
+                path: path.to_vec(),
+            });
+        }
+        self.apply_recovery_path(robot, path)
+    }
+
+    /// The silent `robot` is seen again, on `exit`. Corrects its fault (thesis 4.2.1, Fig.
+    /// 4.5d): the nodes of its estimate after the exit go back to not mapped, the exit becomes
+    /// an entry/exit node; the nodes it crossed while silent count as lost stays. Its loss is
+    /// settled first: it was a fault, not lost datagrams.
+    pub fn robot_found(&mut self, robot: RobotId, exit: NodeIdx) -> Vec<CommEvent> {
+        self.settle(robot);
+        if self.is_lost(robot) && self.on_map(&[exit]) {
+            self.record(Change::Found { robot, exit });
+        }
+        self.apply_found(robot, exit)
+    }
+
+    /// `robot`'s loss can no longer prove false (it stayed silent too long, or Recovery Mode
+    /// moved it): it stands, and is never taken back.
+    pub fn settle(&mut self, robot: RobotId) {
+        if let Some(provisional) = &mut self.provisional {
+            provisional.pending.remove(&robot);
+            if provisional.pending.is_empty() {
+                self.provisional = None;
+            }
+        }
+    }
+
+    /// Whether `robot`'s loss may still be taken back.
+    pub fn is_provisional(&self, robot: RobotId) -> bool {
+        self.provisional
+            .as_ref()
+            .is_some_and(|p| p.pending.contains_key(&robot))
+    }
+
+    /// `robot`, silent, is heard again on `node` so soon that it never left radio: its loss
+    /// was lost datagrams, not a fault. The fault map becomes what it would be had the robot
+    /// never been lost (every other change since stands, other robots' losses too), and the
+    /// robot is seen connected on `node`. `None` if its loss is not provisional.
+    pub fn take_back(&mut self, robot: RobotId, node: NodeIdx) -> Option<Vec<CommEvent>> {
+        let provisional = self.provisional.take()?;
+        let Some(&lost_at) = provisional.pending.get(&robot) else {
+            self.provisional = Some(provisional);
+            return None;
+        };
+        let Provisional {
+            before,
+            changes,
+            pending,
+        } = *provisional;
+        let mut rebuilt = Self {
+            unfaulted: before.unfaulted.clone(),
+            faults: before.faults.clone(),
+            next_id: before.next_id,
+            lost: before.lost.clone(),
+            losses: before.losses.clone(),
+            visits: before.visits.clone(),
+            stays: before.stays.clone(),
+            adjacency: std::mem::take(&mut self.adjacency),
+            provisional: None,
+        };
+        // Replayed without the loss and what followed from it; indices of the other pending
+        // losses shift past the dropped changes.
+        let mut kept = Vec::with_capacity(changes.len());
+        let mut new_index = vec![0; changes.len()];
+        for (i, change) in changes.into_iter().enumerate() {
+            let from_this_loss = i == lost_at
+                || (i > lost_at
+                    && matches!(&change, Change::RecoveryPath { robot: r, .. } if *r == robot));
+            new_index[i] = kept.len();
+            if from_this_loss {
+                continue;
+            }
+            rebuilt.apply(&change);
+            kept.push(change);
+        }
+        let pending: std::collections::BTreeMap<RobotId, usize> = pending
+            .into_iter()
+            .filter(|(r, _)| *r != robot)
+            .map(|(r, at)| (r, new_index[at]))
+            .collect();
+        if !pending.is_empty() {
+            rebuilt.provisional = Some(Box::new(Provisional {
+                before,
+                changes: kept,
+                pending,
+            }));
+        }
+        *self = rebuilt;
+        Some(self.observe_connected(robot, node))
+    }
+
+    fn on_map(&self, nodes: &[NodeIdx]) -> bool {
+        nodes.iter().all(|n| n.index() < self.unfaulted.len())
+    }
+
+    /// Keeps `change` while some loss may still be taken back.
+    fn record(&mut self, change: Change) {
+        if let Some(provisional) = &mut self.provisional {
+            provisional.changes.push(change);
+        }
+    }
+
+    fn apply(&mut self, change: &Change) {
+        // The events were told when the change was first made.
+        let _ = match change {
+            Change::Connected { robot, node } => self.apply_connected(*robot, *node),
+            Change::Lost { robot, entry, path } => self.apply_lost(*robot, *entry, path),
+            Change::RecoveryPath { robot, path } => self.apply_recovery_path(*robot, path),
+            Change::Found { robot, exit } => self.apply_found(*robot, *exit),
+        };
+    }
+
+    fn apply_connected(&mut self, robot: RobotId, node: NodeIdx) -> Vec<CommEvent> {
         if node.index() >= self.unfaulted.len() {
             return Vec::new();
         }
@@ -464,15 +664,7 @@ impl CommunicationSupervisor {
         events
     }
 
-    /// `robot` went silent; it was last seen on `entry` and its plan still had to visit `path`
-    /// (in order, the entry itself excluded). Estimates the fault and associates it with the
-    /// mapped ones (thesis 4.2.1).
-    pub fn robot_lost(
-        &mut self,
-        robot: RobotId,
-        entry: NodeIdx,
-        path: &[NodeIdx],
-    ) -> Vec<CommEvent> {
+    fn apply_lost(&mut self, robot: RobotId, entry: NodeIdx, path: &[NodeIdx]) -> Vec<CommEvent> {
         let n = self.unfaulted.len();
         if self.is_lost(robot) || entry.index() >= n || path.iter().any(|p| p.index() >= n) {
             return Vec::new();
@@ -592,9 +784,7 @@ impl CommunicationSupervisor {
         events
     }
 
-    /// Recovery Mode gave the silent `robot` a new path (thesis 5.1): its nodes that are not
-    /// known to have communication join the robot's fault.
-    pub fn add_recovery_path(&mut self, robot: RobotId, path: &[NodeIdx]) -> Vec<CommEvent> {
+    fn apply_recovery_path(&mut self, robot: RobotId, path: &[NodeIdx]) -> Vec<CommEvent> {
         if path.iter().any(|p| p.index() >= self.unfaulted.len()) {
             return Vec::new();
         }
@@ -623,10 +813,7 @@ impl CommunicationSupervisor {
         events
     }
 
-    /// The silent `robot` is seen again, on `exit`. Corrects its fault (thesis 4.2.1, Fig.
-    /// 4.5d): the nodes of its estimate after the exit go back to not mapped, the exit becomes
-    /// an entry/exit node; the nodes it crossed while silent count as lost stays.
-    pub fn robot_found(&mut self, robot: RobotId, exit: NodeIdx) -> Vec<CommEvent> {
+    fn apply_found(&mut self, robot: RobotId, exit: NodeIdx) -> Vec<CommEvent> {
         if exit.index() >= self.unfaulted.len() {
             return Vec::new();
         }

@@ -929,3 +929,65 @@ fn out_of_range_node_is_ignored_by_observe_connected() {
     assert_eq!(cs.observe_connected(R2, NodeIdx(u32::MAX)), vec![]);
     assert_eq!(cs, before);
 }
+
+/// Two robots silent at once (a late camera frame): each loss is taken back alone, and the
+/// fault map ends as if neither had been lost, with what the scout showed meanwhile.
+#[test]
+fn two_overlapping_losses_are_each_taken_back() {
+    let map = grid();
+    let mut cs = CommunicationSupervisor::new(&map);
+    cross(&mut cs, R1, &[0, 1]);
+    cross(&mut cs, R2, &[10, 11]);
+    cross(&mut cs, SCOUT, &[4]);
+    let mut expected = CommunicationSupervisor::new(&map);
+    cross(&mut expected, R1, &[0, 1]);
+    cross(&mut expected, R2, &[10, 11]);
+    cross(&mut expected, SCOUT, &[4]);
+
+    assert!(!cs.robot_lost(R1, n(1), &ns(&[2, 3])).is_empty());
+    cross(&mut cs, SCOUT, &[9]);
+    assert!(!cs.robot_lost(R2, n(11), &ns(&[12, 13])).is_empty());
+    assert!(cs.is_provisional(R1) && cs.is_provisional(R2));
+    assert!(cs.take_back(R1, n(1)).is_some());
+    assert!(cs.is_lost(R2) && !cs.is_lost(R1));
+    assert_eq!(cs.faulted_nodes(), set(&[12, 13]), "R2's loss still stands");
+    assert!(cs.take_back(R2, n(11)).is_some());
+    cross(&mut expected, SCOUT, &[9]);
+    cross(&mut expected, R1, &[1]);
+    cross(&mut expected, R2, &[11]);
+    assert_eq!(cs.state(), expected.state());
+    assert!(!cs.is_provisional(R1) && !cs.is_provisional(R2));
+}
+
+/// A settled loss stands: it cannot be taken back, and taking back another robot's loss made
+/// after it keeps it.
+#[test]
+fn a_settled_loss_stands_when_a_later_one_is_taken_back() {
+    let map = grid();
+    let mut cs = CommunicationSupervisor::new(&map);
+    cross(&mut cs, R1, &[0, 1]);
+    cross(&mut cs, R2, &[10, 11]);
+    cs.robot_lost(R1, n(1), &ns(&[2, 3]));
+    cs.robot_lost(R2, n(11), &ns(&[12, 13]));
+    cs.settle(R1);
+    assert_eq!(cs.take_back(R1, n(1)), None, "settled");
+    assert!(cs.take_back(R2, n(11)).is_some());
+    assert!(cs.is_lost(R1) && !cs.is_lost(R2));
+    assert_eq!(cs.faulted_nodes(), set(&[2, 3]));
+    assert!(!cs.is_provisional(R1));
+    // Found later, it corrects its fault as any robot heard again does.
+    assert!(!cs.robot_found(R1, n(2)).is_empty());
+    assert!(!cs.is_lost(R1));
+}
+
+/// A robot heard again too late is found, not taken back; its loss settles with it.
+#[test]
+fn a_robot_found_is_no_longer_provisional() {
+    let map = grid();
+    let mut cs = CommunicationSupervisor::new(&map);
+    cross(&mut cs, R1, &[0, 1]);
+    cs.robot_lost(R1, n(1), &ns(&[2, 3]));
+    cs.robot_found(R1, n(3));
+    assert!(!cs.is_provisional(R1));
+    assert_eq!(cs.take_back(R1, n(3)), None);
+}
