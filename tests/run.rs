@@ -5,6 +5,8 @@ use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 
+/// `agv run ARGS`: the JSON report. It exits 0 when every run completed and 3 when some did
+/// not, and the report agrees.
 fn agv_run(args: &[&str]) -> Value {
     let out = Command::new(env!("CARGO_BIN_EXE_agv"))
         .arg("run")
@@ -12,12 +14,13 @@ fn agv_run(args: &[&str]) -> Value {
         .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")))
         .output()
         .expect("agv runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON report")
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let report: Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("JSON report ({e}): {stderr}"));
+    let failed = report["summary"]["failed"].as_u64().expect("failed count");
+    let expected = if failed == 0 { 0 } else { 3 };
+    assert_eq!(out.status.code(), Some(expected), "{stderr}");
+    report
 }
 
 /// The report without its wall-clock planning time, the one figure that is not a function of
@@ -51,7 +54,7 @@ fn agv_run_recorded(args: &[&str]) -> (Value, Vec<Value>) {
     (report, events)
 }
 
-const KEYS: [&str; 13] = [
+const KEYS: [&str; 15] = [
     "collisions",
     "deadlocks",
     "exec_time_s",
@@ -59,11 +62,13 @@ const KEYS: [&str; 13] = [
     "interventions",
     "interventions_communication",
     "interventions_planning",
+    "outcome",
     "recovered_robots",
     "recovery_activations",
     "replan_us_max",
     "safety_stops",
     "seed",
+    "stuck_robots",
     "tasks_completed",
 ];
 
@@ -100,14 +105,123 @@ fn test_a_runs_safely_and_reports_every_key() {
             states.len() >= 10 && states.values().all(|s| s == "unfaulted"),
             "{run}"
         );
-        assert_eq!(run["collisions"].as_f64(), Some(0.0), "{run}");
-        assert_eq!(run["deadlocks"].as_f64(), Some(0.0), "{run}");
+        assert_eq!(
+            run["collisions"].as_u64(),
+            Some(0),
+            "counts are integers: {run}"
+        );
+        assert_eq!(run["deadlocks"].as_u64(), Some(0), "{run}");
+        assert_eq!(run["outcome"], "complete", "{run}");
+        assert_eq!(run["stuck_robots"].as_array().map(Vec::len), Some(0));
         assert_eq!(run["tasks_completed"].as_f64(), Some(1.0), "{run}");
         let minutes = run["exec_time_s"].as_f64().unwrap() / 60.0;
         // Thesis Table 4.3: Test A took about two minutes on the real floor.
         assert!((1.0..4.0).contains(&minutes), "{run}");
     }
-    assert_eq!(report["summary"]["runs"].as_u64(), Some(2));
+    let summary = &report["summary"];
+    assert_eq!(summary["runs"].as_u64(), Some(2));
+    assert_eq!(summary["failed"].as_u64(), Some(0));
+    assert_eq!(summary["outcomes"]["complete"].as_u64(), Some(2));
+    let times: Vec<f64> = runs
+        .iter()
+        .map(|r| r["exec_time_s"].as_f64().unwrap())
+        .collect();
+    let spread = &summary["exec_time_s"];
+    assert_eq!(
+        spread["min"].as_f64(),
+        times.iter().copied().reduce(f64::min)
+    );
+    assert_eq!(
+        spread["max"].as_f64(),
+        times.iter().copied().reduce(f64::max)
+    );
+    let mean = (times[0] + times[1]) / 2.0;
+    assert!((spread["mean"].as_f64().unwrap() - mean).abs() < 1e-9);
+    let sd = (times[0] - times[1]).abs() / 2.0;
+    assert!(
+        (spread["sd"].as_f64().unwrap() - sd).abs() < 1e-9,
+        "{spread}"
+    );
+}
+
+/// Every run's outcome agrees with what its robots did: `complete` exactly when every robot
+/// finished, a failed run lists each unfinished robot, the summary lists the failed seeds, and
+/// `agv run` exits 3 (checked in `agv_run`). Test G on seeds 170-179 includes seed 173, where
+/// robot 2 stood on node 2 from 101 s on while the table said its tasks were all done.
+#[test]
+fn outcomes_agree_with_the_robots_and_failures_are_listed_by_seed() {
+    let report = agv_run(&[
+        "--mission",
+        "missions/test-g.toml",
+        "--runs",
+        "10",
+        "--seed",
+        "170",
+        "--format",
+        "json",
+    ]);
+    let mut failed = Vec::new();
+    for run in report["runs"].as_array().unwrap() {
+        let unfinished: Vec<u64> = run["robot_done_s"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(_, t)| t.is_null())
+            .map(|(id, _)| id.parse().unwrap())
+            .collect();
+        let named: Vec<u64> = run["stuck_robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["id"].as_u64().unwrap())
+            .collect();
+        if run["outcome"] == "complete" {
+            assert!(unfinished.is_empty() && named.is_empty(), "{run}");
+            assert_eq!(run["tasks_completed"].as_f64(), Some(1.0), "{run}");
+        } else {
+            failed.push(run["seed"].as_u64().unwrap());
+            assert!(unfinished.iter().all(|r| named.contains(r)), "{run}");
+            assert!(run["tasks_completed"].as_f64().unwrap() < 1.0, "{run}");
+        }
+    }
+    let listed: Vec<u64> = report["summary"]["failed_seeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_u64().unwrap())
+        .collect();
+    assert_eq!(listed, failed);
+}
+
+/// The table has a seed and an outcome per run and a failures line.
+#[test]
+fn the_table_names_seeds_outcomes_and_failures() {
+    let out = Command::new(env!("CARGO_BIN_EXE_agv"))
+        .args([
+            "run",
+            "--mission",
+            "missions/test-a.toml",
+            "--runs",
+            "2",
+            "--seed",
+            "41",
+        ])
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let table = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<&str> = table.lines().collect();
+    assert!(
+        rows[1].contains("Seed") && rows[1].contains("Outcome"),
+        "{table}"
+    );
+    assert!(
+        rows[2].contains(" 41 ") && rows[2].ends_with("complete"),
+        "{table}"
+    );
+    assert!(rows[3].contains(" 42 "), "{table}");
+    assert_eq!(rows.last(), Some(&"failures: none of 2 runs"), "{table}");
 }
 
 #[test]

@@ -262,7 +262,8 @@ fn emit(text: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs the command line; exit code 2 on bad input or an infeasible mission.
+/// Runs the command line; exit code 2 on bad input or an infeasible mission, 3 when `agv run`
+/// had runs that did not complete.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::Console {
@@ -385,6 +386,11 @@ pub fn run() -> ExitCode {
                 .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) =>
         {
             ExitCode::SUCCESS
+        }
+        // Runs that did not complete: the report is out, the exit code says so.
+        Err(e) if e.downcast_ref::<run::RunsFailed>().is_some() => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(3)
         }
         Err(e) => {
             eprintln!("error: {e:#}");

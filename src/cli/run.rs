@@ -8,7 +8,7 @@ use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::mission::{load_mission, SupervisorMode};
 use crate::sim::scanner::ScannerParams;
-use crate::sim::{load_faults, World, WorldConfig};
+use crate::sim::{load_faults, Outcome, World, WorldConfig};
 use crate::supervise::communication::{CommEvent, NodeState};
 use crate::supervise::planning::Trigger;
 use anyhow::{Context, Result};
@@ -18,27 +18,58 @@ use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-/// The figures of a run, or their means over runs (the JSON layout other tools read).
+/// The figures of one run (the JSON layout other tools read); counts are integers.
 #[derive(Serialize, Clone, Default)]
 struct Figures {
-    interventions: f64,
-    interventions_planning: f64,
-    interventions_communication: f64,
+    interventions: u32,
+    interventions_planning: u32,
+    interventions_communication: u32,
     exec_time_s: f64,
-    collisions: f64,
-    deadlocks: f64,
+    collisions: u64,
+    deadlocks: u32,
+    /// Workstations visited and rest arrivals of finished robots, over all of them.
     tasks_completed: f64,
-    fault_crossings: f64,
-    recovery_activations: f64,
-    recovered_robots: f64,
+    fault_crossings: u32,
+    recovery_activations: u32,
+    recovered_robots: u32,
     /// Times a robot's safety scanner cut its drives.
-    safety_stops: f64,
-    replan_us_max: f64,
+    safety_stops: u32,
+    replan_us_max: u64,
+}
+
+/// The figures' names and values, in the order the summary lists them.
+impl Figures {
+    fn values(&self) -> [(&'static str, f64); 12] {
+        [
+            ("interventions", f64::from(self.interventions)),
+            (
+                "interventions_planning",
+                f64::from(self.interventions_planning),
+            ),
+            (
+                "interventions_communication",
+                f64::from(self.interventions_communication),
+            ),
+            ("exec_time_s", self.exec_time_s),
+            ("collisions", self.collisions as f64),
+            ("deadlocks", f64::from(self.deadlocks)),
+            ("tasks_completed", self.tasks_completed),
+            ("fault_crossings", f64::from(self.fault_crossings)),
+            ("recovery_activations", f64::from(self.recovery_activations)),
+            ("recovered_robots", f64::from(self.recovered_robots)),
+            ("safety_stops", f64::from(self.safety_stops)),
+            ("replan_us_max", self.replan_us_max as f64),
+        ]
+    }
 }
 
 #[derive(Serialize, Clone)]
 struct RunReport {
     seed: u64,
+    /// `complete`, or the failure: `collision`, `stranded`, `deadlock`, `timeout`.
+    outcome: &'static str,
+    /// The robots that had not finished, with where and since when, and why.
+    stuck_robots: Vec<StuckReport>,
     #[serde(flatten)]
     figures: Figures,
     /// The final fault map: `[{"id": 1, "nodes": [...], "entry_exit": [...]}]`, node ids.
@@ -47,6 +78,18 @@ struct RunReport {
     node_states: BTreeMap<u32, &'static str>,
     /// When each robot finished its mission, by robot id (null if it did not).
     robot_done_s: BTreeMap<u32, Option<f64>>,
+    #[serde(skip)]
+    failed: bool,
+}
+
+#[derive(Serialize, Clone)]
+struct StuckReport {
+    id: u32,
+    /// Node id.
+    node: u32,
+    since_s: f64,
+    /// `silent` or `no_progress`.
+    reason: &'static str,
 }
 
 #[derive(Serialize, Clone)]
@@ -62,11 +105,51 @@ struct Report {
     summary: Summary,
 }
 
+/// Over all runs: how many failed and which, how many ended each way, and each figure's
+/// spread, so a rare failure shows as itself and not as a fraction of a mean.
 #[derive(Serialize)]
 struct Summary {
     runs: usize,
+    failed: usize,
+    failed_seeds: Vec<u64>,
+    outcomes: BTreeMap<&'static str, usize>,
     #[serde(flatten)]
-    figures: Figures,
+    figures: BTreeMap<&'static str, Spread>,
+}
+
+#[derive(Serialize, Clone, Copy, Default, PartialEq, Debug)]
+struct Spread {
+    mean: f64,
+    /// The population standard deviation.
+    sd: f64,
+    min: f64,
+    max: f64,
+}
+
+impl Spread {
+    fn of(values: &[f64]) -> Self {
+        if values.is_empty() {
+            return Self::default();
+        }
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+        Self {
+            mean,
+            sd: variance.sqrt(),
+            min: values.iter().copied().fold(f64::INFINITY, f64::min),
+            max: values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
+
+/// Some runs did not complete: `agv run` exits 3 (after its report), so scripts can gate on it.
+#[derive(Debug, thiserror::Error)]
+#[error("{failed} of {runs} runs did not complete (seeds {seeds})")]
+pub struct RunsFailed {
+    pub failed: usize,
+    pub runs: usize,
+    pub seeds: String,
 }
 
 pub struct RunArgs<'a> {
@@ -198,8 +281,6 @@ pub fn run(args: RunArgs) -> Result<()> {
             }
         }
         let s = world.summary();
-        let planning = f64::from(s.interventions_planning);
-        let communication = f64::from(s.interventions_communication);
         let comm = world.central().communication();
         let faults = comm
             .faults()
@@ -226,24 +307,37 @@ pub fn run(args: RunArgs) -> Result<()> {
             .iter()
             .map(|r| (r.id.0, r.done_at_s))
             .collect();
+        let stuck_robots = s
+            .stuck
+            .iter()
+            .map(|stuck| StuckReport {
+                id: stuck.robot.0,
+                node: map.id(stuck.node).0,
+                since_s: stuck.since_s,
+                reason: stuck.reason.name(),
+            })
+            .collect();
         runs.push(RunReport {
             seed,
+            outcome: s.outcome.name(),
+            failed: s.outcome.is_failure(),
+            stuck_robots,
             faults,
             node_states,
             robot_done_s,
             figures: Figures {
-                interventions: planning + communication,
-                interventions_planning: planning,
-                interventions_communication: communication,
+                interventions: s.interventions_planning + s.interventions_communication,
+                interventions_planning: s.interventions_planning,
+                interventions_communication: s.interventions_communication,
                 exec_time_s: s.exec_time_s,
-                collisions: s.collisions as f64,
-                deadlocks: f64::from(s.deadlocks),
+                collisions: s.collisions,
+                deadlocks: s.deadlocks,
                 tasks_completed: s.tasks_completed,
-                fault_crossings: f64::from(s.fault_crossings),
-                recovery_activations: f64::from(s.recovery_activations),
-                recovered_robots: f64::from(s.recovered_robots),
-                safety_stops: f64::from(s.safety_stops),
-                replan_us_max: replan_us_max as f64,
+                fault_crossings: s.fault_crossings,
+                recovery_activations: s.recovery_activations,
+                recovered_robots: s.recovered_robots,
+                safety_stops: s.safety_stops,
+                replan_us_max: replan_us_max as u64,
             },
         });
         if show_progress && started.elapsed().as_secs_f64() > 1.0 {
@@ -256,42 +350,58 @@ pub fn run(args: RunArgs) -> Result<()> {
     if let Some(mut out) = record {
         out.flush()?;
     }
+    let summary = summarise(&runs);
+    let failed = (summary.failed > 0).then(|| RunsFailed {
+        failed: summary.failed,
+        runs: summary.runs,
+        seeds: seed_list(&summary.failed_seeds),
+    });
     let text = match args.format {
         RunFormat::Json => format!(
             "{}\n",
-            serde_json::to_string_pretty(&Report {
-                summary: summarise(&runs),
-                runs
-            })?
+            serde_json::to_string_pretty(&Report { summary, runs })?
         ),
-        RunFormat::Table => table(&mission.name, &runs),
+        RunFormat::Table => table(&mission.name, &runs, &summary),
     };
-    super::emit(&text)
+    super::emit(&text)?;
+    match failed {
+        Some(failed) => Err(failed.into()),
+        None => Ok(()),
+    }
+}
+
+/// At most 20 seeds, then how many more.
+fn seed_list(seeds: &[u64]) -> String {
+    let mut text: Vec<String> = seeds.iter().take(20).map(u64::to_string).collect();
+    if seeds.len() > 20 {
+        text.push(format!("and {} more", seeds.len() - 20));
+    }
+    text.join(", ")
 }
 
 fn summarise(runs: &[RunReport]) -> Summary {
-    let n = runs.len().max(1) as f64;
-    let mean = |f: fn(&Figures) -> f64| runs.iter().map(|r| f(&r.figures)).sum::<f64>() / n;
+    let failed_seeds: Vec<u64> = runs.iter().filter(|r| r.failed).map(|r| r.seed).collect();
+    let mut outcomes: BTreeMap<&'static str, usize> =
+        Outcome::ALL.iter().map(|o| (o.name(), 0)).collect();
+    for run in runs {
+        *outcomes.entry(run.outcome).or_default() += 1;
+    }
+    let per_run: Vec<_> = runs.iter().map(|r| r.figures.values()).collect();
+    let figures = Figures::default()
+        .values()
+        .iter()
+        .enumerate()
+        .map(|(i, (name, _))| {
+            let values: Vec<f64> = per_run.iter().map(|v| v[i].1).collect();
+            (*name, Spread::of(&values))
+        })
+        .collect();
     Summary {
         runs: runs.len(),
-        figures: Figures {
-            interventions: mean(|f| f.interventions),
-            interventions_planning: mean(|f| f.interventions_planning),
-            interventions_communication: mean(|f| f.interventions_communication),
-            exec_time_s: mean(|f| f.exec_time_s),
-            collisions: mean(|f| f.collisions),
-            deadlocks: mean(|f| f.deadlocks),
-            tasks_completed: mean(|f| f.tasks_completed),
-            fault_crossings: mean(|f| f.fault_crossings),
-            recovery_activations: mean(|f| f.recovery_activations),
-            recovered_robots: mean(|f| f.recovered_robots),
-            safety_stops: mean(|f| f.safety_stops),
-            // The worst replan of all runs, not a mean.
-            replan_us_max: runs
-                .iter()
-                .map(|r| r.figures.replan_us_max)
-                .fold(0.0, f64::max),
-        },
+        failed: failed_seeds.len(),
+        failed_seeds,
+        outcomes,
+        figures,
     }
 }
 
@@ -301,42 +411,74 @@ fn minutes(seconds: f64) -> String {
     format!("{}:{:02}", total / 60, total % 60)
 }
 
-/// The thesis's table layout (Tables 4.2-4.11): one row per run and an average row.
-fn table(name: &str, runs: &[RunReport]) -> String {
+/// The thesis's table layout (Tables 4.2-4.11): one row per run with its seed and outcome,
+/// an average row, and a line naming the runs that failed.
+fn table(name: &str, runs: &[RunReport], summary: &Summary) -> String {
     use std::fmt::Write as _;
     let mut out = String::new();
     let _ = writeln!(out, "{name}");
     let _ = writeln!(
         out,
-        "{:>4}  {:>23}  {:>16}  {:>22}  {:>15}",
+        "{:>4}  {:>6}  {:>23}  {:>16}  {:>22}  {:>15}  Outcome",
         "#",
+        "Seed",
         "Supervisor Intervention",
         "Exec. Time (min.)",
         "Deadlocks & Collisions",
-        "Tasks Completed"
+        "Tasks Completed",
     );
     for (i, run) in runs.iter().enumerate() {
         let r = &run.figures;
         let _ = writeln!(
             out,
-            "{:>4}  {:>23}  {:>16}  {:>22}  {:>14.0}%",
+            "{:>4}  {:>6}  {:>23}  {:>16}  {:>22}  {:>14.0}%  {}",
             i + 1,
+            run.seed,
             r.interventions,
             minutes(r.exec_time_s),
-            r.deadlocks + r.collisions,
-            r.tasks_completed * 100.0
+            u64::from(r.deadlocks) + r.collisions,
+            r.tasks_completed * 100.0,
+            run.outcome
         );
     }
-    let s = summarise(runs).figures;
+    let mean = |name: &str| summary.figures.get(name).map_or(0.0, |s| s.mean);
     let _ = writeln!(
         out,
-        "{:>4}  {:>23.1}  {:>16}  {:>22.1}  {:>14.0}%",
+        "{:>4}  {:>6}  {:>23.1}  {:>16}  {:>22.2}  {:>14.0}%",
         "avg",
-        s.interventions,
-        minutes(s.exec_time_s),
-        s.deadlocks + s.collisions,
-        s.tasks_completed * 100.0
+        "",
+        mean("interventions"),
+        minutes(mean("exec_time_s")),
+        mean("deadlocks") + mean("collisions"),
+        mean("tasks_completed") * 100.0
     );
+    if summary.failed == 0 {
+        let _ = writeln!(out, "failures: none of {} runs", summary.runs);
+    } else {
+        let counts: Vec<String> = summary
+            .outcomes
+            .iter()
+            .filter(|(name, n)| **name != Outcome::Complete.name() && **n > 0)
+            .map(|(name, n)| format!("{n} {name}"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "failures: {} of {} runs ({}), seeds {}",
+            summary.failed,
+            summary.runs,
+            counts.join(", "),
+            seed_list(&summary.failed_seeds)
+        );
+    }
+    for run in runs.iter().filter(|r| r.failed) {
+        for stuck in &run.stuck_robots {
+            let _ = writeln!(
+                out,
+                "  seed {}: R{} on node {} since {:.1} s ({})",
+                run.seed, stuck.id, stuck.node, stuck.since_s, stuck.reason
+            );
+        }
+    }
     out
 }
 

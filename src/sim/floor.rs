@@ -114,6 +114,8 @@ struct FloorRobot {
     zone: Option<usize>,
     /// The zone the body centre last left, and when.
     left_zone: Option<(usize, f64)>,
+    /// Its drives have failed (`Floor::break_down`): it stands where it is, radio on.
+    broken_down: bool,
 }
 
 pub struct Floor {
@@ -152,6 +154,7 @@ impl Floor {
                     odometry: Odometry::default(),
                     zone: None,
                     left_zone: None,
+                    broken_down: false,
                 }
             })
             .collect();
@@ -180,6 +183,16 @@ impl Floor {
     pub fn set_wheels(&mut self, robot: RobotId, cmd: WheelCommand) -> Result<(), UnknownRobot> {
         let i = self.index(robot).ok_or(UnknownRobot(robot))?;
         self.set_wheels_at(i, cmd);
+        Ok(())
+    }
+
+    /// A mechanical breakdown, for tests of what the fleet does about a robot that cannot move:
+    /// from the next tick `robot`'s drives stop for good, whatever it is commanded; its radio
+    /// and its camera marker keep working.
+    pub fn break_down(&mut self, robot: RobotId) -> Result<(), UnknownRobot> {
+        let i = self.index(robot).ok_or(UnknownRobot(robot))?;
+        self.robots[i].broken_down = true;
+        self.set_wheels_at(i, WheelCommand::STOP);
         Ok(())
     }
 
@@ -360,7 +373,12 @@ impl Floor {
     }
 
     pub(super) fn set_wheels_at(&mut self, i: usize, cmd: WheelCommand) {
-        self.robots[i].wheels = cmd;
+        let robot = &mut self.robots[i];
+        robot.wheels = if robot.broken_down {
+            WheelCommand::STOP
+        } else {
+            cmd
+        };
     }
 
     pub(super) fn odometry_at(&self, i: usize) -> &Odometry {

@@ -14,6 +14,7 @@ pub mod floor;
 pub mod footprint;
 pub mod kinematics;
 pub mod noise;
+pub mod outcome;
 pub mod scanner;
 pub mod world;
 
@@ -28,4 +29,5 @@ pub use kinematics::{
     integrate_arc, Body, BodyParams, WheelCommand, WheelDisturbance, NOMINAL_WHEEL_SPEED_MPS,
 };
 pub use noise::{Noise, NoiseParams};
+pub use outcome::{Outcome, StuckReason, StuckRobot};
 pub use world::{RunSummary, TickOutcome, World, WorldConfig};

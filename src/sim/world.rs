@@ -30,6 +30,7 @@ use super::faults::{FaultSet, FaultZone, PacketFaults, PacketShim};
 use super::floor::{Floor, FloorConfig, FloorTick};
 use super::kinematics::{integrate_arc, BodyParams, WheelCommand};
 use super::noise::NoiseParams;
+use super::outcome::{Outcome, StuckReason, StuckRobot};
 use super::scanner::ScannerParams;
 use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::control::recovery::RobotRecovery;
@@ -211,6 +212,10 @@ pub struct RunSummary {
     pub robot_recoveries: u32,
     /// Times a robot's safety scanner cut its drives (`WorldConfig::scanner`).
     pub safety_stops: u32,
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// The robots that had not finished, in mission order.
+    pub stuck: Vec<StuckRobot>,
 }
 
 pub struct World {
@@ -220,10 +225,14 @@ pub struct World {
     robots: Vec<SimRobot>,
     config: WorldConfig,
     goals_total: u32,
+    /// Each robot's tasks: its workstations and its rest arrival, in mission order.
+    goals_per_robot: Vec<u32>,
     /// When a robot last completed a plan step.
     progress_s: f64,
     /// Each robot's body pose when progress was last seen.
     progress_poses: Vec<Pose>,
+    /// When each robot (in mission order) last completed a plan step.
+    last_step_s: Vec<f64>,
     deadlocked: bool,
     /// Whether ticks report localisations and command lists (for `--record` and replay).
     recording: bool,
@@ -255,11 +264,12 @@ impl World {
                 motion: MotionState::Stop,
             })
             .collect::<Vec<_>>();
-        let goals_total = mission
+        let goals_per_robot: Vec<u32> = mission
             .robots
             .iter()
             .map(|t| t.workstations.len() as u32 + 1)
-            .sum();
+            .collect();
+        let goals_total = goals_per_robot.iter().sum();
         let central_config = CentralConfig {
             one_step_robust: config.one_step_robust,
             ..CentralConfig::from_mission(mission, &map)
@@ -274,9 +284,11 @@ impl World {
             floor,
             central,
             recoveries_checked: vec![0; robots.len()],
+            last_step_s: vec![0.0; robots.len()],
             robots,
             config,
             goals_total,
+            goals_per_robot,
             progress_s: 0.0,
             progress_poses,
             deadlocked: false,
@@ -290,6 +302,11 @@ impl World {
     /// The physical floor: bodies, camera, zones.
     pub fn floor(&self) -> &Floor {
         &self.floor
+    }
+
+    /// The physical floor, for tests that break it (`Floor::break_down`).
+    pub fn floor_mut(&mut self) -> &mut Floor {
+        &mut self.floor
     }
 
     /// Adds a communication dead spot from now on (the console's operator-injected zones),
@@ -473,6 +490,13 @@ impl World {
                 pose.position().distance_m(p.position()) >= DEADLOCK_MOVE_M
                     || wrap_angle_rad(pose.theta_rad - p.theta_rad).abs() >= DEADLOCK_TURN_RAD
             });
+        for event in &outcome.events {
+            if let CentralEvent::StepDone { robot, .. } = event {
+                if let Some(i) = self.robots.iter().position(|r| r.id == *robot) {
+                    self.last_step_s[i] = now_s;
+                }
+            }
+        }
         let step_time_s = self.config.executor.step_time_s;
         let silent_on_schedule = self.central.robots().iter().any(|t| {
             t.silent && now_s < t.schedule_start_s + t.remaining_steps() as f64 * step_time_s
@@ -586,6 +610,29 @@ impl World {
         });
     }
 
+    /// The share of the tasks done: each workstation, and each robot's arrival at rest, is one
+    /// task. A robot counts its rest arrival only once its mission is done, and never more
+    /// goals than it was given (Recovery Mode's new rest station is one goal more).
+    fn tasks_completed(&self) -> f64 {
+        if self.goals_total == 0 {
+            return 1.0;
+        }
+        let done: u32 = self
+            .central
+            .robots()
+            .iter()
+            .zip(&self.goals_per_robot)
+            .map(|(t, &tasks)| {
+                if t.done && !t.silent {
+                    tasks
+                } else {
+                    t.goals_reached.min(tasks.saturating_sub(1))
+                }
+            })
+            .sum();
+        f64::from(done) / f64::from(self.goals_total)
+    }
+
     /// Runs to the end (every robot done, a deadlock, or the time limit).
     pub fn run(&mut self) -> RunSummary {
         while !self.is_over() {
@@ -595,18 +642,39 @@ impl World {
     }
 
     pub fn summary(&self) -> RunSummary {
-        let reached: u32 = self.central.robots().iter().map(|r| r.goals_reached).sum();
+        let tracks = self.central.robots();
+        let collisions = self.floor.collisions();
+        let outcome = Outcome::judge(
+            collisions,
+            self.central.all_done(),
+            tracks.iter().any(|t| t.silent),
+            self.deadlocked,
+        );
+        let stuck: Vec<StuckRobot> = tracks
+            .iter()
+            .zip(&self.last_step_s)
+            .filter(|(t, _)| !t.done || t.silent)
+            .map(|(t, &last_step_s)| StuckRobot {
+                robot: t.id,
+                node: t.node,
+                since_s: if t.silent { t.seen_s } else { last_step_s },
+                reason: if t.silent {
+                    StuckReason::Silent
+                } else if self.deadlocked {
+                    StuckReason::NoProgress
+                } else {
+                    StuckReason::Unfinished
+                },
+            })
+            .collect();
         RunSummary {
+            outcome,
+            stuck,
             interventions_planning: self.central.planning_interventions(),
             exec_time_s: self.time_s(),
-            collisions: self.floor.collisions(),
+            collisions,
             deadlocks: u32::from(self.deadlocked),
-            tasks_completed: if self.goals_total == 0 {
-                1.0
-            } else {
-                // A recovered robot's shift of rest station is one goal more than assigned.
-                (f64::from(reached) / f64::from(self.goals_total)).min(1.0)
-            },
+            tasks_completed: self.tasks_completed(),
             finished: self.central.all_done(),
             interventions_communication: self.central.communication_interventions(),
             recovery_activations: self.central.recovery_activations(),

@@ -272,11 +272,7 @@ impl Engine {
         }
         if self.world.is_over() && !self.paused {
             self.paused = true;
-            let why = if self.world.central().all_done() {
-                "every robot finished its mission"
-            } else {
-                "the run stopped (deadlock or time limit)"
-            };
+            let why = run_over_in_words(&self.world);
             self.log(t_s, Module::Mission, format!("run over: {why}"));
         }
         TickReport {
@@ -615,4 +611,59 @@ pub fn planned_paths(central: &Central) -> Vec<PlannedPath> {
             nodes: path_of(t),
         })
         .collect()
+}
+
+/// How the run ended, for the event log: every robot finished, or the failure with each robot
+/// that kept it from completing, its node and why (`sim::outcome`).
+fn run_over_in_words(world: &World) -> String {
+    let summary = world.summary();
+    if !summary.outcome.is_failure() {
+        return "every robot finished its mission".into();
+    }
+    let map = world.central().map();
+    let robots: Vec<String> = summary
+        .stuck
+        .iter()
+        .map(|stuck| stuck.describe(map.id(stuck.node).0))
+        .collect();
+    let why = match summary.outcome {
+        crate::sim::Outcome::Collision => "a collision",
+        crate::sim::Outcome::Stranded => "a robot left silent",
+        crate::sim::Outcome::Deadlock => "deadlock, no step completed for the deadlock time",
+        crate::sim::Outcome::Timeout | crate::sim::Outcome::Complete => "the time limit",
+    };
+    if robots.is_empty() {
+        why.to_string()
+    } else {
+        format!("{why}: {}", robots.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The run-over line names the robot that kept the run from completing, its node and why.
+    #[test]
+    fn a_failed_run_names_its_stuck_robot_node_and_reason() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (mission, map) = load_mission(&root.join("missions/test-a.toml"), None).unwrap();
+        let mut world =
+            World::new(map.clone(), &mission, WorldConfig::new(&mission, &map, 1)).unwrap();
+        assert_eq!(
+            run_over_in_words(&world).split(':').next(),
+            Some("the time limit")
+        );
+        while world.time_s() < 20.0 {
+            world.tick();
+        }
+        world.floor_mut().break_down(RobotId(2)).unwrap();
+        world.run();
+        let words = run_over_in_words(&world);
+        let r2 = world.central().robots()[1].node;
+        let expected = format!("R2 on node {} since", map.id(r2).0);
+        assert!(words.starts_with("deadlock"), "{words}");
+        assert!(words.contains(&expected), "{words}");
+        assert!(words.contains("(no step completed)"), "{words}");
+    }
 }

@@ -1,0 +1,103 @@
+//! Every run ends in one honest outcome, with the robots that kept it from completing: a robot
+//! forced to stand still is reported as a deadlock naming it, a robot left silent as stranded,
+//! a run out of time as a timeout; and a completed run has every robot done.
+
+use agv_supervisor::map::Map;
+use agv_supervisor::mission::{load_mission, Mission, RobotId};
+use agv_supervisor::sim::{
+    FaultSet, Outcome, RunSummary, StuckReason, StuckRobot, World, WorldConfig,
+};
+use std::path::Path;
+
+fn mission(name: &str) -> (Mission, Map) {
+    load_mission(&Path::new(env!("CARGO_MANIFEST_DIR")).join(name), None).unwrap()
+}
+
+fn stuck(summary: &RunSummary, robot: u32) -> Option<&StuckRobot> {
+    summary.stuck.iter().find(|s| s.robot == RobotId(robot))
+}
+
+#[test]
+fn a_completed_run_has_no_stuck_robot_and_every_task_done() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let mut world = World::new(map.clone(), &mission, WorldConfig::new(&mission, &map, 3)).unwrap();
+    let summary = world.run();
+    assert_eq!(summary.outcome, Outcome::Complete, "{summary:?}");
+    assert!(summary.stuck.is_empty());
+    assert_eq!(summary.tasks_completed, 1.0);
+}
+
+/// Robot 2's drives fail 20 s into Test A, radio on: it stands on its node for good. The run
+/// must end as a deadlock naming robot 2, where it stands, since its last step, and must not
+/// count its tasks done.
+#[test]
+fn a_robot_that_breaks_down_is_reported_as_a_deadlock_naming_it() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let mut world = World::new(map.clone(), &mission, WorldConfig::new(&mission, &map, 1)).unwrap();
+    while world.time_s() < 20.0 {
+        world.tick();
+    }
+    world.floor_mut().break_down(RobotId(2)).unwrap();
+    let summary = world.run();
+    assert_eq!(summary.outcome, Outcome::Deadlock, "{summary:?}");
+    assert_eq!(summary.collisions, 0);
+    let r2 = stuck(&summary, 2).expect("robot 2 is named");
+    assert_eq!(r2.reason, StuckReason::NoProgress);
+    assert!(
+        r2.since_s <= 26.0,
+        "its last step was before it broke: {r2:?}"
+    );
+    let track = world
+        .central()
+        .robots()
+        .iter()
+        .find(|t| t.id == RobotId(2))
+        .unwrap();
+    assert_eq!(r2.node, track.node);
+    assert!(!track.done);
+    assert!(summary.tasks_completed < 1.0, "{summary:?}");
+}
+
+/// A whole-floor fault from 30 s on: nobody is heard again, the run stops at its time limit
+/// with every unfinished robot silent.
+#[test]
+fn robots_silent_at_the_end_are_stranded() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let config = WorldConfig {
+        max_time_s: 60.0,
+        ..WorldConfig::new(&mission, &map, 1)
+    };
+    let mut world = World::new(map.clone(), &mission, config).unwrap();
+    while world.time_s() < 30.0 {
+        world.tick();
+    }
+    let zone = FaultSet::whole_floor(&map).zones.remove(0);
+    world.inject_zone(zone);
+    let summary = world.run();
+    assert_eq!(summary.outcome, Outcome::Stranded, "{summary:?}");
+    assert!(!summary.stuck.is_empty());
+    for s in &summary.stuck {
+        assert_eq!(s.reason, StuckReason::Silent, "{s:?}");
+        assert!(
+            (29.0..31.0).contains(&s.since_s),
+            "last heard at 30 s: {s:?}"
+        );
+    }
+}
+
+#[test]
+fn a_run_out_of_time_is_a_timeout_with_the_unfinished_robots() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let config = WorldConfig {
+        max_time_s: 30.0,
+        ..WorldConfig::new(&mission, &map, 1)
+    };
+    let mut world = World::new(map.clone(), &mission, config).unwrap();
+    let summary = world.run();
+    assert_eq!(summary.outcome, Outcome::Timeout, "{summary:?}");
+    assert_eq!(summary.stuck.len(), mission.robots.len());
+    assert!(summary
+        .stuck
+        .iter()
+        .all(|s| s.reason == StuckReason::Unfinished && s.since_s > 0.0));
+}
