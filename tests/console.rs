@@ -226,7 +226,9 @@ fn the_picker_switches_mission_and_a_bad_file_keeps_the_run() {
 
 #[test]
 fn history_steps_back_and_forward_through_the_replans() {
-    let mut engine = faulted_test_a(12.0);
+    // R1's loss at 7.4 s, its return from the zone at 21 s, then the first intervention of
+    // the Planning Supervision.
+    let mut engine = faulted_test_a(26.0);
     let mut app = app(&mut engine, Palette::Ansi16);
     let len = app.snapshot.history.len();
     assert!(len >= 3, "{len} replans");

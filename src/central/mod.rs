@@ -63,14 +63,19 @@ pub struct CentralConfig {
     /// A robot not localised for this long is inside a communication fault (thesis 4.2: three
     /// localisation cycles, 3 x 170 ms).
     pub lost_after_s: f64,
+    /// A connected robot with goals and no plan to them is planned again this often
+    /// (`ReplanCause::Stalled`): one step time.
+    pub stall_retry_s: f64,
 }
 
 impl CentralConfig {
     pub fn from_mission(mission: &Mission, map: &Map) -> Self {
+        let step_time_s = step_time_s(map, mission.kinematics.linear_speed_mps);
         Self {
             supervisor: mission.supervisor.clone(),
             fault_cost: mission.planner.fault_cost,
-            step_time_s: step_time_s(map, mission.kinematics.linear_speed_mps),
+            step_time_s,
+            stall_retry_s: step_time_s,
             arrived_within_m: 0.04,
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
@@ -123,6 +128,9 @@ pub enum ReplanCause {
     LockWindow,
     /// An operator asked for it at the console.
     Operator,
+    /// A connected robot with goals has had no plan to them (it was planned without them,
+    /// cut off by locks or held nodes) since `since_s`: the central tries again.
+    Stalled { robot: RobotId, since_s: f64 },
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -241,6 +249,8 @@ pub struct Central {
     /// Robots not heard since the central resumed from its journal (see `journal`).
     restart_holds: std::collections::BTreeMap<RobotId, Hold>,
     false_losses: u32,
+    /// No stall retry (`stalled`) before this time.
+    stall_retry_at_s: f64,
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
@@ -322,6 +332,7 @@ impl Central {
             locked: Vec::new(),
             restart_holds: std::collections::BTreeMap::new(),
             false_losses: 0,
+            stall_retry_at_s: 0.0,
             identity,
             events: Vec::new(),
         }
@@ -558,6 +569,10 @@ impl Central {
                 self.planning_interventions += 1;
                 // A failed replan keeps the old plans; the next cycle asks again.
                 let _ = self.replan(ReplanCause::Planning(triggers), now_s);
+            } else if let Some(cause) = self.stalled(now_s) {
+                self.planning_interventions += 1;
+                self.stall_retry_at_s = now_s + self.config.stall_retry_s;
+                let _ = self.replan(cause, now_s);
             }
         }
         // Beyond the thesis: a move starts only once the node ahead is clear of every other
@@ -579,6 +594,33 @@ impl Central {
                 (r.id, list)
             })
             .collect()
+    }
+
+    /// The first connected robot that has done every step of its plan with goals left, for
+    /// `stall_retry_s` and since the last retry: a plan to its goals may be possible now (a
+    /// lock lifted, a robot moved off its goal). The Planning Supervision does not see such a
+    /// robot (`RobotProgress::plan_over`), so without this it would wait for good.
+    fn stalled(&self, now_s: f64) -> Option<ReplanCause> {
+        // While a robot is silent, its loss, its return and its Recovery Mode replan anyway;
+        // retries then made robots' own recovery paths differ from the central's prediction
+        // (random fault case 91 of `tests/fault_safety.rs`).
+        if now_s < self.stall_retry_at_s || self.robots.iter().any(|t| t.silent) {
+            return None;
+        }
+        self.robots
+            .iter()
+            .find(|t| {
+                t.heard
+                    && !t.silent
+                    && !t.done
+                    && !t.goals.is_empty()
+                    && t.current >= t.steps.len()
+                    && now_s - t.step_started_s >= self.config.stall_retry_s
+            })
+            .map(|t| ReplanCause::Stalled {
+                robot: t.id,
+                since_s: t.step_started_s,
+            })
     }
 
     /// Whether robot `i` is about to begin a move into a node that another robot's body, as
@@ -780,9 +822,10 @@ impl Central {
 
     fn install(&mut self, plan: &FleetPlan, now_s: f64) {
         self.planned_around_restart_holds();
-        for robot_plan in &plan.robots {
-            if let Some(track) = self.robots.iter_mut().find(|t| t.id == robot_plan.id) {
-                track.install(robot_plan, now_s);
+        for track in &mut self.robots {
+            match plan.robots.iter().find(|p| p.id == track.id) {
+                Some(robot_plan) => track.install(robot_plan, now_s),
+                None => track.rebase(),
             }
         }
     }

@@ -91,6 +91,21 @@ impl RobotTrack {
         }
     }
 
+    /// The plan it keeps through a replan that did not plan it (silent, cut off by locks, or
+    /// unroutable now), re-based on that replan: the step it is on becomes step 1, as the
+    /// first step after the start is for every robot the replan planned (thesis 4.1: plans
+    /// restart at k = 0). Without this the Planning Supervision would compare its old step
+    /// count with the others' fresh ones and replan at every cycle. Its nodes and their order
+    /// are unchanged; the steps already done are dropped but the last.
+    pub fn rebase(&mut self) {
+        let from = self.current.saturating_sub(1).min(self.steps.len());
+        self.steps.drain(..from);
+        self.current -= from;
+        for (k, step) in self.steps.iter_mut().enumerate() {
+            step.k = Step(k as u32);
+        }
+    }
+
     /// A robot only past the middle of the link to its next goal belongs to the goal's node but
     /// has not reached it: a start step on its next goal stays current (the robot drives there)
     /// until the robot has arrived.
@@ -240,6 +255,7 @@ impl RobotTrack {
             position: self.pose.position(),
             node: self.node,
             done: self.done,
+            plan_over: !self.done && self.current >= self.steps.len(),
         }
     }
 
@@ -317,6 +333,7 @@ mod tests {
             association_jump_m: 0.3,
             one_step_robust: true,
             lost_after_s: 0.51,
+            stall_retry_s: 5.0,
         }
     }
 
@@ -354,6 +371,42 @@ mod tests {
 
     fn at(t: &mut RobotTrack, x_m: f64, theta_rad: f64) {
         t.pose = Pose::new(x_m, 0.0, theta_rad);
+    }
+
+    /// A plan kept through a replan is re-based on it: the last step done becomes k = 0 and the
+    /// current one k = 1, as for a robot the replan planned; what is left to do is unchanged.
+    #[test]
+    fn a_kept_plan_is_re_based_on_the_replan() {
+        let map = row();
+        let mut t = track(
+            &map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (2, 2, Action::Wait),
+                (3, 2, Action::Move),
+            ],
+        );
+        at(&mut t, 0.2, 0.0);
+        t.advance(&map, &config(), 0.1);
+        t.advance(&map, &config(), 6.0);
+        assert_eq!(t.current, 3, "start, move to 2 and the wait are done");
+        let (before, list) = (t.remaining_nodes(), t.command_list(&map));
+        t.rebase();
+        assert_eq!(t.current, 1);
+        assert_eq!(t.steps.len(), 2);
+        let ks: Vec<u32> = t.steps.iter().map(|s| s.k.0).collect();
+        assert_eq!(ks, [0, 1]);
+        assert_eq!(t.remaining_nodes(), before);
+        let after = t.command_list(&map);
+        assert_eq!(after.steps.len(), list.steps.len());
+        assert_eq!((after.steps[0].x_m, after.steps[0].index), (0.4, 1));
+        // Nothing done yet: nothing is dropped.
+        let mut fresh = track(&map, &[3], &[(1, 2, Action::Start), (2, 2, Action::Move)]);
+        fresh.current = 0;
+        fresh.rebase();
+        assert_eq!((fresh.current, fresh.steps.len()), (0, 2));
     }
 
     #[test]

@@ -593,6 +593,9 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             "kind": "communication", "what": "lock_window",
         }),
         ReplanCause::Operator => serde_json::json!({"kind": "operator"}),
+        ReplanCause::Stalled { robot, since_s } => serde_json::json!({
+            "kind": "stalled", "robots": [robot.0], "since_s": since_s,
+        }),
     };
     let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     let value = match event {

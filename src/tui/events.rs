@@ -73,6 +73,10 @@ pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
             "the window lock freed or took entry nodes".into(),
         ),
         ReplanCause::Operator => (Module::Operator, "asked by the operator".into()),
+        ReplanCause::Stalled { robot, since_s } => (
+            Module::Planning,
+            format!("{robot} has had no plan to its goals since {since_s:.1} s"),
+        ),
     }
 }
 
