@@ -101,3 +101,32 @@ fn a_run_out_of_time_is_a_timeout_with_the_unfinished_robots() {
         .iter()
         .all(|s| s.reason == StuckReason::Unfinished && s.since_s > 0.0));
 }
+
+/// A robot that Recovery Mode moved and that was heard again is no longer recovering once its
+/// link is trusted: at the end of a Test G run every robot heard is shown online (the console
+/// used to show a robot back from its fault as `recovering` after the run was over).
+#[test]
+fn a_robot_heard_again_after_recovery_is_no_longer_recovering() {
+    let (mission, map) = mission("missions/test-g.toml");
+    let faults = agv_supervisor::sim::load_faults(mission.faults_path.as_deref().unwrap(), &map)
+        .unwrap();
+    let mut recovered = 0;
+    for seed in 1..=10 {
+        let config = WorldConfig {
+            faults: Some(faults.clone()),
+            ..WorldConfig::new(&mission, &map, seed)
+        };
+        let mut world = World::new(map.clone(), &mission, config).unwrap();
+        let summary = world.run();
+        recovered += summary.recovered_robots;
+        for track in world.central().robots() {
+            let timer = world.central().recovery_timer(track.id).unwrap();
+            assert!(
+                track.silent || !timer.active,
+                "seed {seed}: R{} heard but still recovering",
+                track.id.0
+            );
+        }
+    }
+    assert!(recovered >= 1, "some robot came back from Recovery Mode");
+}

@@ -850,6 +850,9 @@ impl Central {
             track.relink_confirm_at_s = None;
             track.relink_reserved.clear();
             recovery.tried.clear();
+            // Its Recovery Mode is over: the robot takes the central's lists again, and the
+            // console no longer shows it recovering.
+            recovery.active = false;
         }
     }
 

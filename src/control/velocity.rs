@@ -209,6 +209,13 @@ fn next_state(
         MotionState::FinalRot if errors.final_heading_rad.abs() < params.theta_da_rad => {
             Some(MotionState::Stop)
         }
+        // Ours, not in Fig. 3.9: stopped farther than DIST_DA from its target, the robot is not
+        // where it thought it stopped (a fresh camera pose corrected an estimate that drifted
+        // offline, or it was pushed): it approaches again. Within DIST_DA, Stop holds whatever
+        // the pose noise says. Without this the same target, resent every cycle, left it
+        // stopped short for good, and the central waited for its arrival (fault-mission seed
+        // 1346: 10.6 cm short of node 21).
+        MotionState::Stop if errors.distance_m > params.dist_da_m => Some(MotionState::Rotate),
         _ => None,
     }
 }

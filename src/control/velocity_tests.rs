@@ -172,9 +172,15 @@ fn final_rotation_stops_within_theta_da() {
         Some(MotionState::Stop)
     );
     assert_eq!(next(MotionState::FinalRot, not_yet, target), None);
-    // Stop holds whatever the errors say, until a new target.
+    // Stop holds near the target whatever the heading says; farther than DIST_DA it is not
+    // where it stopped, and approaches again.
+    let near = Pose::new(0.65, 0.4, 0.0);
+    assert_eq!(next(MotionState::Stop, near, target), None);
     let far = Pose::new(0.0, 0.0, 0.0);
-    assert_eq!(next(MotionState::Stop, far, target), None);
+    assert_eq!(
+        next(MotionState::Stop, far, target),
+        Some(MotionState::Rotate)
+    );
 }
 
 #[test]
@@ -237,7 +243,7 @@ fn resending_the_same_target_keeps_the_state() {
 }
 
 #[test]
-fn stop_holds_until_a_new_target() {
+fn stop_holds_near_its_target_and_far_from_it_approaches_again() {
     let p = params();
     let mut control = VelocityControl::new();
     let target = Pose::new(0.4, 0.28, 0.0);
@@ -246,13 +252,20 @@ fn stop_holds_until_a_new_target() {
         control.update(Pose::new(0.4, 0.28, 0.0), &p).state,
         MotionState::Stop
     );
-    // Pushed away: still Stop, still still.
-    let cmd = control.update(Pose::new(0.5, 0.2, 1.0), &p);
+    // Nudged within DIST_DA (pose noise, a push): still Stop, still still.
+    let cmd = control.update(Pose::new(0.45, 0.26, 1.0), &p);
     assert_eq!(
         (cmd.state, cmd.linear_mps, cmd.angular_radps),
         (MotionState::Stop, 0.0, 0.0)
     );
     control.set_target(target);
+    assert_eq!(control.state(), MotionState::Stop);
+    // Found 10 cm off (its estimate drifted while it was offline): it turns to approach again.
+    let cmd = control.update(Pose::new(0.4, 0.38, 0.0), &p);
+    assert_eq!(cmd.state, MotionState::Rotate);
+    assert!(cmd.angular_radps != 0.0);
+    control.set_target(Pose::new(0.4, 0.38, 0.0));
+    control.update(Pose::new(0.4, 0.38, 0.0), &p);
     assert_eq!(control.state(), MotionState::Stop);
     control.clear();
     assert_eq!(control.target(), None);
