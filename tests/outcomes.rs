@@ -2,6 +2,7 @@
 //! forced to stand still is reported as a deadlock naming it, a robot left silent as stranded,
 //! a run out of time as a timeout; and a completed run has every robot done.
 
+use agv_supervisor::central::{CentralEvent, ReplanCause};
 use agv_supervisor::map::Map;
 use agv_supervisor::mission::{load_mission, Mission, RobotId};
 use agv_supervisor::sim::{
@@ -108,8 +109,8 @@ fn a_run_out_of_time_is_a_timeout_with_the_unfinished_robots() {
 #[test]
 fn a_robot_heard_again_after_recovery_is_no_longer_recovering() {
     let (mission, map) = mission("missions/test-g.toml");
-    let faults = agv_supervisor::sim::load_faults(mission.faults_path.as_deref().unwrap(), &map)
-        .unwrap();
+    let faults =
+        agv_supervisor::sim::load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
     let mut recovered = 0;
     for seed in 1..=10 {
         let config = WorldConfig {
@@ -129,4 +130,54 @@ fn a_robot_heard_again_after_recovery_is_no_longer_recovering() {
         }
     }
     assert!(recovered >= 1, "some robot came back from Recovery Mode");
+}
+
+/// The progress watchdog: robot 2, broken down 20 s into Test A, raises one alarm (it never
+/// completes a step again) naming its node, a watchdog time after its last step and well
+/// before the run's deadlock rule, and the central replans with it first.
+#[test]
+fn a_robot_that_completes_no_step_raises_one_alarm_and_a_watchdog_replan() {
+    let (mission, map) = mission("missions/test-a.toml");
+    let config = WorldConfig::new(&mission, &map, 1);
+    let deadlock_after_s = config.deadlock_after_s;
+    let mut world = World::new(map.clone(), &mission, config).unwrap();
+    while world.time_s() < 20.0 {
+        world.tick();
+    }
+    world.floor_mut().break_down(RobotId(2)).unwrap();
+    let (mut alarms, mut watchdog_replans) = (Vec::new(), 0);
+    while !world.is_over() {
+        for event in world.tick().events {
+            match event {
+                CentralEvent::Alarm {
+                    t_s,
+                    robot: RobotId(2),
+                    node,
+                    since_s,
+                } => alarms.push((t_s, node, since_s)),
+                CentralEvent::Replanned {
+                    cause:
+                        ReplanCause::Watchdog {
+                            robot: RobotId(2), ..
+                        },
+                    ..
+                } => watchdog_replans += 1,
+                _ => {}
+            }
+        }
+    }
+    assert_eq!(alarms.len(), 1, "{alarms:?}");
+    let (t_s, node, since_s) = alarms[0];
+    let watchdog_s = world.central().config().watchdog_s;
+    assert!(since_s <= 26.0, "{alarms:?}");
+    assert!((t_s - since_s - watchdog_s).abs() < 0.1, "{alarms:?}");
+    assert!(watchdog_s < deadlock_after_s);
+    let track = world
+        .central()
+        .robots()
+        .iter()
+        .find(|t| t.id == RobotId(2))
+        .unwrap();
+    assert_eq!(node, track.node);
+    assert!(watchdog_replans >= 1);
 }

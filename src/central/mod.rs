@@ -66,6 +66,10 @@ pub struct CentralConfig {
     /// A connected robot with goals and no plan to them is planned again this often
     /// (`ReplanCause::Stalled`): one step time.
     pub stall_retry_s: f64,
+    /// A connected robot with goals that completes no step for this long raises an alarm and
+    /// is replanned first (`CentralEvent::Alarm`): 6 step times, half the time that makes a
+    /// deadlock of the run (`sim::world::DEADLOCK_AFTER_STEPS`).
+    pub watchdog_s: f64,
 }
 
 impl CentralConfig {
@@ -76,6 +80,7 @@ impl CentralConfig {
             fault_cost: mission.planner.fault_cost,
             step_time_s,
             stall_retry_s: step_time_s,
+            watchdog_s: WATCHDOG_STEPS * step_time_s,
             arrived_within_m: 0.04,
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
@@ -84,6 +89,16 @@ impl CentralConfig {
         }
     }
 }
+
+/// The progress watchdog of one robot.
+#[derive(Clone, Copy, Debug, Default)]
+struct Watch {
+    since_s: f64,
+    alarmed: bool,
+}
+
+/// Step times without a completed step that raise the progress watchdog's alarm.
+pub const WATCHDOG_STEPS: f64 = 6.0;
 
 /// A node is clear for a robot to move into once every other robot's centre is this far from
 /// it: a body length (11 cm, thesis 3.2.1) and 2 cm, so the two bodies cannot touch there.
@@ -131,6 +146,9 @@ pub enum ReplanCause {
     /// A connected robot with goals has had no plan to them (it was planned without them,
     /// cut off by locks or held nodes) since `since_s`: the central tries again.
     Stalled { robot: RobotId, since_s: f64 },
+    /// The progress watchdog raised an alarm for `robot` (`CentralEvent::Alarm`): it is
+    /// planned first.
+    Watchdog { robot: RobotId, since_s: f64 },
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -185,6 +203,15 @@ pub enum CentralEvent {
     RecoveryImpossible {
         t_s: f64,
         robot: RobotId,
+    },
+    /// The progress watchdog: a connected robot with goals has completed no step since
+    /// `since_s` (`CentralConfig::watchdog_s`); the central replans with it raised to the
+    /// front (`ReplanCause::Watchdog`). Raised once per stall.
+    Alarm {
+        t_s: f64,
+        robot: RobotId,
+        node: NodeIdx,
+        since_s: f64,
     },
     /// A rest station inside a mapped fault was moved to the closest one with communication
     /// (thesis 5.1, after a robot exits a fault).
@@ -251,6 +278,11 @@ pub struct Central {
     false_losses: u32,
     /// No stall retry (`stalled`) before this time.
     stall_retry_at_s: f64,
+    /// Per robot (mission order), the progress watchdog: since when it has completed no step,
+    /// and whether its alarm for that stall was raised.
+    watch: Vec<Watch>,
+    /// The robot the next replan plans first (the watchdog's escalation).
+    raise_next: Option<RobotId>,
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
@@ -333,6 +365,8 @@ impl Central {
             restart_holds: std::collections::BTreeMap::new(),
             false_losses: 0,
             stall_retry_at_s: 0.0,
+            watch: vec![Watch::default(); mission.robots.len()],
+            raise_next: None,
             identity,
             events: Vec::new(),
         }
@@ -340,6 +374,11 @@ impl Central {
 
     pub fn robots(&self) -> &[RobotTrack] {
         &self.robots
+    }
+
+    /// The cycle's parameters.
+    pub fn config(&self) -> &CentralConfig {
+        &self.config
     }
 
     pub fn planning_interventions(&self) -> u32 {
@@ -477,6 +516,14 @@ impl Central {
 
     /// Records the steps `robot` completed, with the goals and mission ends among them.
     fn push_steps_done(&mut self, robot: RobotId, steps: &[StepDone], now_s: f64) {
+        if let Some(i) = self.robots.iter().position(|r| r.id == robot) {
+            if !steps.is_empty() {
+                self.watch[i] = Watch {
+                    since_s: now_s,
+                    alarmed: false,
+                };
+            }
+        }
         for &done in steps {
             self.events.push(CentralEvent::StepDone {
                 t_s: now_s,
@@ -525,8 +572,17 @@ impl Central {
                 communication_cause = Some(ReplanCause::LockWindow);
             }
         }
-        for track in self.robots.iter_mut().filter(|t| !t.silent) {
+        for (track, watch) in self
+            .robots
+            .iter_mut()
+            .zip(&mut self.watch)
+            .filter(|(t, _)| !t.silent)
+        {
             for done in track.advance(&self.map, &self.config, now_s) {
+                *watch = Watch {
+                    since_s: now_s,
+                    alarmed: false,
+                };
                 self.events.push(CentralEvent::StepDone {
                     t_s: now_s,
                     robot: track.id,
@@ -575,6 +631,17 @@ impl Central {
                 let _ = self.replan(cause, now_s);
             }
         }
+        if let Some(robot) = self.watchdog(now_s) {
+            self.planning_interventions += 1;
+            self.raise_next = Some(robot.0);
+            let _ = self.replan(
+                ReplanCause::Watchdog {
+                    robot: robot.0,
+                    since_s: robot.1,
+                },
+                now_s,
+            );
+        }
         // Beyond the thesis: a move starts only once the node ahead is clear of every other
         // robot heard. A plan lets a robot enter a node one step after another left it, and
         // the Planning Supervision lets the other run a step late (condition 2); a move takes
@@ -594,6 +661,36 @@ impl Central {
                 (r.id, list)
             })
             .collect()
+    }
+
+    /// The progress watchdog: the first connected robot with goals that has completed no step
+    /// for `watchdog_s` since its last step (or since it was last silent, done or resumed)
+    /// raises its alarm, once per stall; returns it with the start of its stall. Thesis 4.1's
+    /// conditions watch robots against each other; this watches each against the clock, so a
+    /// robot that the others wait for cannot be forgotten.
+    fn watchdog(&mut self, now_s: f64) -> Option<(RobotId, f64)> {
+        let mut alarm = None;
+        for (track, watch) in self.robots.iter().zip(&mut self.watch) {
+            if track.silent || track.done || track.goals.is_empty() || !track.heard {
+                *watch = Watch {
+                    since_s: now_s,
+                    alarmed: false,
+                };
+                continue;
+            }
+            if watch.alarmed || now_s - watch.since_s < self.config.watchdog_s {
+                continue;
+            }
+            watch.alarmed = true;
+            self.events.push(CentralEvent::Alarm {
+                t_s: now_s,
+                robot: track.id,
+                node: track.node,
+                since_s: watch.since_s,
+            });
+            alarm.get_or_insert((track.id, watch.since_s));
+        }
+        alarm
     }
 
     /// The first connected robot that has done every step of its plan with goals left, for
@@ -653,6 +750,7 @@ impl Central {
     /// planned around their reserved nodes and the locked faults. So does a robot the planner
     /// cannot route now.
     fn replan(&mut self, cause: ReplanCause, now_s: f64) -> Result<(), PlanError> {
+        let raise = self.raise_next.take();
         let stale: Vec<bool> = self
             .robots
             .iter()
@@ -699,7 +797,8 @@ impl Central {
                     node: r.node,
                     heading: Heading::nearest(r.pose.theta_rad),
                     goals: if r.done { Vec::new() } else { r.goals.clone() },
-                    priority: i as u32 + 1,
+                    // The watchdog's robot first (priority 0), the others in mission order.
+                    priority: if raise == Some(r.id) { 0 } else { i as u32 + 1 },
                     ignore_faults: false,
                 })
                 .collect(),

@@ -334,6 +334,7 @@ mod tests {
             one_step_robust: true,
             lost_after_s: 0.51,
             stall_retry_s: 5.0,
+            watchdog_s: 30.0,
         }
     }
 

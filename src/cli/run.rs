@@ -596,6 +596,9 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
         ReplanCause::Stalled { robot, since_s } => serde_json::json!({
             "kind": "stalled", "robots": [robot.0], "since_s": since_s,
         }),
+        ReplanCause::Watchdog { robot, since_s } => serde_json::json!({
+            "kind": "watchdog", "robots": [robot.0], "since_s": since_s,
+        }),
     };
     let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     let value = match event {
@@ -644,6 +647,15 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
         }),
         CentralEvent::Locks { t_s, nodes } => serde_json::json!({
             "seed": seed, "t_s": t_s, "event": "locks", "nodes": ids(nodes),
+        }),
+        CentralEvent::Alarm {
+            t_s,
+            robot,
+            node,
+            since_s,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "alarm", "robot": robot.0,
+            "node": map.id(*node).0, "since_s": since_s,
         }),
         CentralEvent::RecoveryImpossible { t_s, robot } => serde_json::json!({
             "seed": seed, "t_s": t_s, "event": "recovery_impossible", "robot": robot.0,

@@ -77,6 +77,10 @@ pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
             Module::Planning,
             format!("{robot} has had no plan to its goals since {since_s:.1} s"),
         ),
+        ReplanCause::Watchdog { robot, since_s } => (
+            Module::Planning,
+            format!("watchdog: {robot} planned first, no step since {since_s:.1} s"),
+        ),
     }
 }
 
@@ -170,6 +174,19 @@ pub fn module_and_text(
             Module::Recovery,
             format!("no station to send {robot} to: it waits"),
         ),
+        CentralEvent::Alarm {
+            robot,
+            node,
+            since_s,
+            t_s,
+        } => (
+            Module::Planning,
+            format!(
+                "ALARM {robot} on node {} has completed no step for {:.0} s (since {since_s:.1} s)",
+                map.id(*node),
+                t_s - since_s
+            ),
+        ),
         CentralEvent::RestReassigned {
             robot, from, to, ..
         } => (
@@ -255,5 +272,31 @@ pub fn comm_text(
             "{robot}'s recovery path joins F{fault}: {}",
             node_set(map, added)
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::load_mission;
+    use std::path::Path;
+
+    /// The watchdog's alarm, as the operator reads it in the event log: the robot, its node
+    /// (by id), how long and since when.
+    #[test]
+    fn an_alarm_names_the_robot_its_node_and_how_long_it_has_stood() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (_, map) = load_mission(&root.join("missions/test-a.toml"), None).unwrap();
+        let node = map.index_of(crate::map::NodeId(2)).unwrap();
+        let event = CentralEvent::Alarm {
+            t_s: 131.6,
+            robot: RobotId(2),
+            node,
+            since_s: 101.4,
+        };
+        assert_eq!(
+            describe(&map, &event),
+            "ALARM R2 on node 2 has completed no step for 30 s (since 101.4 s)"
+        );
     }
 }
