@@ -14,14 +14,31 @@ fn mission(name: &str) -> (Mission, Map) {
     load_mission(&Path::new(env!("CARGO_MANIFEST_DIR")).join(name), None).unwrap()
 }
 
+/// Test A's world on `seed`, with `max_time_s` if given.
+fn test_a(seed: u64, max_time_s: Option<f64>) -> (World, Mission, Map) {
+    let (mission, map) = mission("missions/test-a.toml");
+    let defaults = WorldConfig::new(&mission, &map, seed);
+    let config = WorldConfig {
+        max_time_s: max_time_s.unwrap_or(defaults.max_time_s),
+        ..defaults
+    };
+    let world = World::new(map.clone(), &mission, config).unwrap();
+    (world, mission, map)
+}
+
+fn run_until(world: &mut World, t_s: f64) {
+    while world.time_s() < t_s {
+        world.tick();
+    }
+}
+
 fn stuck(summary: &RunSummary, robot: u32) -> Option<&StuckRobot> {
     summary.stuck.iter().find(|s| s.robot == RobotId(robot))
 }
 
 #[test]
 fn a_completed_run_has_no_stuck_robot_and_every_task_done() {
-    let (mission, map) = mission("missions/test-a.toml");
-    let mut world = World::new(map.clone(), &mission, WorldConfig::new(&mission, &map, 3)).unwrap();
+    let (mut world, _, _) = test_a(3, None);
     let summary = world.run();
     assert_eq!(summary.outcome, Outcome::Complete, "{summary:?}");
     assert!(summary.stuck.is_empty());
@@ -33,11 +50,8 @@ fn a_completed_run_has_no_stuck_robot_and_every_task_done() {
 /// count its tasks done.
 #[test]
 fn a_robot_that_breaks_down_is_reported_as_a_deadlock_naming_it() {
-    let (mission, map) = mission("missions/test-a.toml");
-    let mut world = World::new(map.clone(), &mission, WorldConfig::new(&mission, &map, 1)).unwrap();
-    while world.time_s() < 20.0 {
-        world.tick();
-    }
+    let (mut world, _, _) = test_a(1, None);
+    run_until(&mut world, 20.0);
     world.floor_mut().break_down(RobotId(2)).unwrap();
     let summary = world.run();
     assert_eq!(summary.outcome, Outcome::Deadlock, "{summary:?}");
@@ -63,15 +77,8 @@ fn a_robot_that_breaks_down_is_reported_as_a_deadlock_naming_it() {
 /// with every unfinished robot silent.
 #[test]
 fn robots_silent_at_the_end_are_stranded() {
-    let (mission, map) = mission("missions/test-a.toml");
-    let config = WorldConfig {
-        max_time_s: 60.0,
-        ..WorldConfig::new(&mission, &map, 1)
-    };
-    let mut world = World::new(map.clone(), &mission, config).unwrap();
-    while world.time_s() < 30.0 {
-        world.tick();
-    }
+    let (mut world, _, map) = test_a(1, Some(60.0));
+    run_until(&mut world, 30.0);
     let zone = FaultSet::whole_floor(&map).zones.remove(0);
     world.inject_zone(zone);
     let summary = world.run();
@@ -88,12 +95,7 @@ fn robots_silent_at_the_end_are_stranded() {
 
 #[test]
 fn a_run_out_of_time_is_a_timeout_with_the_unfinished_robots() {
-    let (mission, map) = mission("missions/test-a.toml");
-    let config = WorldConfig {
-        max_time_s: 30.0,
-        ..WorldConfig::new(&mission, &map, 1)
-    };
-    let mut world = World::new(map.clone(), &mission, config).unwrap();
+    let (mut world, mission, _) = test_a(1, Some(30.0));
     let summary = world.run();
     assert_eq!(summary.outcome, Outcome::Timeout, "{summary:?}");
     assert_eq!(summary.stuck.len(), mission.robots.len());
@@ -137,13 +139,9 @@ fn a_robot_heard_again_after_recovery_is_no_longer_recovering() {
 /// before the run's deadlock rule, and the central replans with it first.
 #[test]
 fn a_robot_that_completes_no_step_raises_one_alarm_and_a_watchdog_replan() {
-    let (mission, map) = mission("missions/test-a.toml");
-    let config = WorldConfig::new(&mission, &map, 1);
-    let deadlock_after_s = config.deadlock_after_s;
-    let mut world = World::new(map.clone(), &mission, config).unwrap();
-    while world.time_s() < 20.0 {
-        world.tick();
-    }
+    let (mut world, mission, map) = test_a(1, None);
+    let deadlock_after_s = WorldConfig::new(&mission, &map, 1).deadlock_after_s;
+    run_until(&mut world, 20.0);
     world.floor_mut().break_down(RobotId(2)).unwrap();
     let (mut alarms, mut watchdog_replans) = (Vec::new(), 0);
     while !world.is_over() {
