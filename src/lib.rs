@@ -16,6 +16,7 @@ pub mod net;
 pub mod plan;
 pub mod proto;
 pub mod sim;
+pub mod soak;
 pub mod supervise;
 pub mod toml_position;
 pub mod tui;

@@ -32,27 +32,19 @@ mod common;
 
 use agv_supervisor::central::CentralEvent;
 use agv_supervisor::map::{Map, NodeIdx};
-use agv_supervisor::mission::{parse_mission, Mission};
+use agv_supervisor::mission::parse_mission;
 use agv_supervisor::sim::{
     parse_faults, FaultInjector, FaultSet, RunSummary, World, WorldConfig, ZoneKind,
 };
-use common::{map, map_path, random_mission, Rng};
+use agv_supervisor::soak::Case;
+use common::{map, map_path};
 use std::collections::BTreeSet;
-use std::fmt::{self, Write};
+use std::fmt;
 use std::path::Path;
 
 /// Mixed into the case number to seed the generator, so the cases differ from `tests/safety.rs`
 /// (which uses `case ^ 0x5EED`).
 const GENERATOR_SALT: u64 = 0xFA17_5AFE;
-
-/// One random scenario, as the files that replay it.
-struct Case {
-    number: u64,
-    /// The world's seed (noise, random zone periods, packet faults): `agv run --seed`.
-    seed: u64,
-    mission_toml: String,
-    faults_toml: String,
-}
 
 /// What one run showed, beyond its summary.
 #[derive(Default)]
@@ -147,170 +139,6 @@ impl fmt::Display for Tally {
 
 /// The mission as a mission file (the format `agv run` reads); the run parses it back, so the
 /// text printed for a failing case is the very input of the run.
-fn mission_toml(mission: &Mission, map: &Map, map_file: &Path, number: u64) -> String {
-    let mut s = format!(
-        "name = \"fault-safety case {number}\"\nmap = \"{}\"\n",
-        map_file.display()
-    );
-    for task in &mission.robots {
-        let start = map
-            .station_at(task.start)
-            .expect("robots start on stations");
-        let workstations: Vec<String> = task.workstations.iter().map(|w| w.0.to_string()).collect();
-        write!(
-            s,
-            "\n[[robots]]\nid = {}\nstart = {}\nheading_deg = {}\nworkstations = [{}]\nrest = {}\n",
-            task.id.0,
-            start.0,
-            task.heading.to_degrees(),
-            workstations.join(", "),
-            task.rest.0,
-        )
-        .unwrap();
-    }
-    s
-}
-
-/// Nodes a zone may be centred on, by how likely a zone there is to matter.
-struct Anchors {
-    /// Rest station nodes: a dead rest station is what sends a robot to Recovery Mode.
-    rests: Vec<NodeIdx>,
-    /// Nodes of the first plan's routes but no robot's start: a zone on a start silences a
-    /// robot from t = 0, a case worth having but rarer (it comes from the any-node draw, or a
-    /// zone grown into it).
-    routes: Vec<NodeIdx>,
-}
-
-impl Anchors {
-    fn pick(&self, map: &Map, rng: &mut Rng) -> NodeIdx {
-        let r = rng.uniform(0.0, 1.0);
-        if r < 0.35 {
-            self.rests[rng.below(self.rests.len())]
-        } else if r < 0.8 && !self.routes.is_empty() {
-            self.routes[rng.below(self.routes.len())]
-        } else {
-            NodeIdx(rng.below(map.node_count()) as u32)
-        }
-    }
-}
-
-/// 1-3 zones, each 1-3 adjacent nodes (sometimes a small polygon around a node), each
-/// persistent, sporadic in windows or sporadic at seeded random; sometimes a lossy radio too.
-fn random_faults(map: &Map, anchors: &Anchors, rng: &mut Rng) -> String {
-    let mut s = String::new();
-    for z in 0..1 + rng.below(3) {
-        let anchor = anchors.pick(map, rng);
-        let area = if rng.chance(0.15) {
-            // One corner per quadrant around the node: a simple (not self-intersecting)
-            // quadrilateral with the node inside.
-            let c = map.position(anchor);
-            let corners: Vec<String> = (0..4)
-                .map(|q| {
-                    let angle = (f64::from(q) * 90.0 + rng.uniform(15.0, 75.0)).to_radians();
-                    let radius = rng.uniform(0.05, 0.15);
-                    format!(
-                        "[{:.3}, {:.3}]",
-                        c.x_m + radius * angle.cos(),
-                        c.y_m + radius * angle.sin()
-                    )
-                })
-                .collect();
-            format!("polygon = [{}]", corners.join(", "))
-        } else {
-            // Grown from the anchor one linked node at a time, so the nodes are adjacent.
-            let mut nodes = vec![anchor];
-            for _ in 0..rng.below(3) {
-                let from = nodes[rng.below(nodes.len())];
-                let fresh: Vec<NodeIdx> = map
-                    .neighbours(from)
-                    .map(|(n, _)| n)
-                    .filter(|n| !nodes.contains(n))
-                    .collect();
-                if !fresh.is_empty() {
-                    nodes.push(fresh[rng.below(fresh.len())]);
-                }
-            }
-            let ids: Vec<String> = nodes.iter().map(|&n| map.id(n).0.to_string()).collect();
-            format!("nodes = [{}]", ids.join(", "))
-        };
-        let (kind, activity) = match rng.below(3) {
-            0 => ("persistent", String::new()),
-            1 => {
-                // Windows one after another over the first minutes, while most runs are busy.
-                let mut t = rng.uniform(0.0, 60.0);
-                let windows: Vec<String> = (0..1 + rng.below(3))
-                    .map(|_| {
-                        let start = t;
-                        let end = start + rng.uniform(10.0, 60.0);
-                        t = end + rng.uniform(10.0, 60.0);
-                        format!("[{start:.1}, {end:.1}]")
-                    })
-                    .collect();
-                ("sporadic", format!("windows = [{}]\n", windows.join(", ")))
-            }
-            _ => (
-                "sporadic",
-                format!(
-                    "mean_on_s = {:.1}\nmean_off_s = {:.1}\n",
-                    rng.uniform(10.0, 40.0),
-                    rng.uniform(15.0, 60.0)
-                ),
-            ),
-        };
-        writeln!(
-            s,
-            "[[zones]]\nname = \"zone {z}\"\nkind = \"{kind}\"\n{area}\n{activity}"
-        )
-        .unwrap();
-    }
-    if rng.chance(0.2) {
-        writeln!(
-            s,
-            "[packets]\nloss = {:.3}\ndelay_s = {:.2}\nduplicate = {:.3}",
-            rng.uniform(0.0, 0.05),
-            rng.uniform(0.0, 0.1),
-            rng.uniform(0.0, 0.02)
-        )
-        .unwrap();
-    }
-    s
-}
-
-/// Draws case `number`, or `None` when its mission has no plan up front.
-fn draw_case(map: &Map, map_file: &Path, number: u64, max_robots: usize) -> Option<Case> {
-    let mut rng = Rng(number ^ GENERATOR_SALT);
-    let mission = random_mission(map, &mut rng, max_robots);
-    // The first plan, made without faults (they cannot change it), shows where robots go.
-    let plain = World::new(
-        map.clone(),
-        &mission,
-        WorldConfig::new(&mission, map, number),
-    )
-    .ok()?;
-    let starts: BTreeSet<NodeIdx> = mission.robots.iter().map(|t| t.start).collect();
-    let routes: BTreeSet<NodeIdx> = plain
-        .central()
-        .robots()
-        .iter()
-        .flat_map(|r| r.steps.iter().map(|s| s.node))
-        .filter(|n| !starts.contains(n))
-        .collect();
-    let anchors = Anchors {
-        rests: mission
-            .robots
-            .iter()
-            .filter_map(|t| map.station_node(t.rest))
-            .collect(),
-        routes: routes.into_iter().collect(),
-    };
-    Some(Case {
-        number,
-        seed: number,
-        mission_toml: mission_toml(&mission, map, map_file, number),
-        faults_toml: random_faults(map, &anchors, &mut rng),
-    })
-}
-
 /// Runs a case to the end, watching losses, zone entries and where each robot's mission ends.
 fn run_case(case: &Case, map: &Map) -> (RunSummary, Observed) {
     let file = parse_mission(&case.mission_toml, Path::new("case.toml")).unwrap();
@@ -493,7 +321,9 @@ fn run_cases(map_name: &'static str, cases: u64, max_robots: usize) -> Outcome {
     let mut tally = Tally::default();
     let (mut failures, mut details) = (Vec::new(), Vec::new());
     for number in 0..cases {
-        let Some(case) = draw_case(&map, &map_file, number, max_robots) else {
+        let Some(case) =
+            agv_supervisor::soak::draw_case(&map, &map_file, number, max_robots, GENERATOR_SALT)
+        else {
             tally.skipped += 1;
             continue;
         };

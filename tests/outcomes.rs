@@ -2,7 +2,7 @@
 //! forced to stand still is reported as a deadlock naming it, a robot left silent as stranded,
 //! a run out of time as a timeout; and a completed run has every robot done.
 
-use agv_supervisor::central::{CentralEvent, ReplanCause};
+use agv_supervisor::central::CentralEvent;
 use agv_supervisor::map::Map;
 use agv_supervisor::mission::{load_mission, Mission, RobotId};
 use agv_supervisor::sim::{
@@ -136,31 +136,24 @@ fn a_robot_heard_again_after_recovery_is_no_longer_recovering() {
 
 /// The progress watchdog: robot 2, broken down 20 s into Test A, raises one alarm (it never
 /// completes a step again) naming its node, a watchdog time after its last step and well
-/// before the run's deadlock rule, and the central replans with it first.
+/// before the run's deadlock rule.
 #[test]
-fn a_robot_that_completes_no_step_raises_one_alarm_and_a_watchdog_replan() {
+fn a_robot_that_completes_no_step_raises_one_alarm() {
     let (mut world, mission, map) = test_a(1, None);
     let deadlock_after_s = WorldConfig::new(&mission, &map, 1).deadlock_after_s;
     run_until(&mut world, 20.0);
     world.floor_mut().break_down(RobotId(2)).unwrap();
-    let (mut alarms, mut watchdog_replans) = (Vec::new(), 0);
+    let mut alarms = Vec::new();
     while !world.is_over() {
         for event in world.tick().events {
-            match event {
-                CentralEvent::Alarm {
-                    t_s,
-                    robot: RobotId(2),
-                    node,
-                    since_s,
-                } => alarms.push((t_s, node, since_s)),
-                CentralEvent::Replanned {
-                    cause:
-                        ReplanCause::Watchdog {
-                            robot: RobotId(2), ..
-                        },
-                    ..
-                } => watchdog_replans += 1,
-                _ => {}
+            if let CentralEvent::Alarm {
+                t_s,
+                robot: RobotId(2),
+                node,
+                since_s,
+            } = event
+            {
+                alarms.push((t_s, node, since_s));
             }
         }
     }
@@ -177,5 +170,4 @@ fn a_robot_that_completes_no_step_raises_one_alarm_and_a_watchdog_replan() {
         .find(|t| t.id == RobotId(2))
         .unwrap();
     assert_eq!(node, track.node);
-    assert!(watchdog_replans >= 1);
 }

@@ -66,8 +66,8 @@ pub struct CentralConfig {
     /// A connected robot with goals and no plan to them is planned again this often
     /// (`ReplanCause::Stalled`): one step time.
     pub stall_retry_s: f64,
-    /// A connected robot with goals that completes no step for this long raises an alarm and
-    /// is replanned first (`CentralEvent::Alarm`): 6 step times, half the time that makes a
+    /// A connected robot with goals that completes no step for this long raises an alarm
+    /// (`CentralEvent::Alarm`): 6 step times, half the time that makes a
     /// deadlock of the run (`sim::world::DEADLOCK_AFTER_STEPS`).
     pub watchdog_s: f64,
 }
@@ -146,9 +146,6 @@ pub enum ReplanCause {
     /// A connected robot with goals has had no plan to them (it was planned without them,
     /// cut off by locks or held nodes) since `since_s`: the central tries again.
     Stalled { robot: RobotId, since_s: f64 },
-    /// The progress watchdog raised an alarm for `robot` (`CentralEvent::Alarm`): it is
-    /// planned first.
-    Watchdog { robot: RobotId, since_s: f64 },
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -205,8 +202,7 @@ pub enum CentralEvent {
         robot: RobotId,
     },
     /// The progress watchdog: a connected robot with goals has completed no step since
-    /// `since_s` (`CentralConfig::watchdog_s`); the central replans with it raised to the
-    /// front (`ReplanCause::Watchdog`). Raised once per stall.
+    /// `since_s` (`CentralConfig::watchdog_s`). Raised once per stall, for the operator.
     Alarm {
         t_s: f64,
         robot: RobotId,
@@ -281,8 +277,7 @@ pub struct Central {
     /// Per robot (mission order), the progress watchdog: since when it has completed no step,
     /// and whether its alarm for that stall was raised.
     watch: Vec<Watch>,
-    /// The robot the next replan plans first (the watchdog's escalation).
-    raise_next: Option<RobotId>,
+
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
@@ -366,7 +361,6 @@ impl Central {
             false_losses: 0,
             stall_retry_at_s: 0.0,
             watch: vec![Watch::default(); mission.robots.len()],
-            raise_next: None,
             identity,
             events: Vec::new(),
         }
@@ -631,17 +625,10 @@ impl Central {
                 let _ = self.replan(cause, now_s);
             }
         }
-        if let Some(robot) = self.watchdog(now_s) {
-            self.planning_interventions += 1;
-            self.raise_next = Some(robot.0);
-            let _ = self.replan(
-                ReplanCause::Watchdog {
-                    robot: robot.0,
-                    since_s: robot.1,
-                },
-                now_s,
-            );
-        }
+        // The watchdog only raises its alarm for now: replanning with the stalled robot planned
+        // first made the random fault runs worse (`AGV_FAULT_CASES=1000`: 32 failures of 1009
+        // against 29 without), so the escalation is left to the fallback planner.
+        self.watchdog(now_s);
         // Beyond the thesis: a move starts only once the node ahead is clear of every other
         // robot heard. A plan lets a robot enter a node one step after another left it, and
         // the Planning Supervision lets the other run a step late (condition 2); a move takes
@@ -663,13 +650,11 @@ impl Central {
             .collect()
     }
 
-    /// The progress watchdog: the first connected robot with goals that has completed no step
-    /// for `watchdog_s` since its last step (or since it was last silent, done or resumed)
-    /// raises its alarm, once per stall; returns it with the start of its stall. Thesis 4.1's
-    /// conditions watch robots against each other; this watches each against the clock, so a
-    /// robot that the others wait for cannot be forgotten.
-    fn watchdog(&mut self, now_s: f64) -> Option<(RobotId, f64)> {
-        let mut alarm = None;
+    /// The progress watchdog: every connected robot with goals that has completed no step for
+    /// `watchdog_s` since its last step (or since it was last silent, done or resumed) raises
+    /// its alarm, once per stall. Thesis 4.1's conditions watch robots against each other; this
+    /// watches each against the clock, so a robot the others wait for is not forgotten.
+    fn watchdog(&mut self, now_s: f64) {
         for (track, watch) in self.robots.iter().zip(&mut self.watch) {
             if track.silent || track.done || track.goals.is_empty() || !track.heard {
                 *watch = Watch {
@@ -688,15 +673,13 @@ impl Central {
                 node: track.node,
                 since_s: watch.since_s,
             });
-            alarm.get_or_insert((track.id, watch.since_s));
         }
-        alarm
     }
 
     /// The first connected robot that has done every step of its plan with goals left, for
     /// `stall_retry_s` and since the last retry: a plan to its goals may be possible now (a
-    /// lock lifted, a robot moved off its goal). The Planning Supervision does not see such a
-    /// robot (`RobotProgress::plan_over`), so without this it would wait for good.
+    /// lock lifted, a robot moved off its goal). Without this it waits until the Planning
+    /// Supervision happens to replan.
     fn stalled(&self, now_s: f64) -> Option<ReplanCause> {
         // While a robot is silent, its loss, its return and its Recovery Mode replan anyway;
         // retries then made robots' own recovery paths differ from the central's prediction
@@ -750,7 +733,6 @@ impl Central {
     /// planned around their reserved nodes and the locked faults. So does a robot the planner
     /// cannot route now.
     fn replan(&mut self, cause: ReplanCause, now_s: f64) -> Result<(), PlanError> {
-        let raise = self.raise_next.take();
         let stale: Vec<bool> = self
             .robots
             .iter()
@@ -797,8 +779,7 @@ impl Central {
                     node: r.node,
                     heading: Heading::nearest(r.pose.theta_rad),
                     goals: if r.done { Vec::new() } else { r.goals.clone() },
-                    // The watchdog's robot first (priority 0), the others in mission order.
-                    priority: if raise == Some(r.id) { 0 } else { i as u32 + 1 },
+                    priority: i as u32 + 1,
                     ignore_faults: false,
                 })
                 .collect(),

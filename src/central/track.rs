@@ -255,7 +255,6 @@ impl RobotTrack {
             position: self.pose.position(),
             node: self.node,
             done: self.done,
-            plan_over: !self.done && self.current >= self.steps.len(),
         }
     }
 

@@ -6,6 +6,7 @@ mod map;
 mod net;
 mod plan;
 mod run;
+mod soak;
 mod vision;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -73,6 +74,28 @@ enum Command {
         /// what the plans and the supervisors do alone).
         #[arg(long, value_enum, default_value_t = Switch::On)]
         scanner: Switch,
+    },
+    /// The seeded campaign: random missions with random communication faults on a map, each
+    /// run in the simulator and judged (no collision, every robot done); each failure is
+    /// printed with the `agv run` line that replays it. Exits 3 when a case failed.
+    Soak {
+        /// How many cases (case numbers S, S+1, ...).
+        #[arg(long, default_value_t = 100)]
+        missions: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Cases run at once (default: the machine's cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// The map the missions are drawn on.
+        #[arg(long, default_value = "maps/shopfloor.xml")]
+        map: PathBuf,
+        /// Robots per mission, at most (2 at least).
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(2..=64))]
+        max_robots: u64,
+        /// Where the files of failing cases go (default: a folder in the temporary directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// The operator console: the simulated fleet in the terminal, with fault injection and
     /// the replan history (also what `agv` alone opens).
@@ -321,6 +344,23 @@ pub fn run() -> ExitCode {
             map,
             format,
         } => plan::run(&mission, map.as_deref(), format),
+        Command::Soak {
+            missions,
+            seed,
+            jobs,
+            map,
+            max_robots,
+            out,
+        } => soak::soak(soak::SoakArgs {
+            missions,
+            seed,
+            jobs: jobs.unwrap_or_else(|| {
+                std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+            }),
+            map: &map,
+            max_robots: max_robots as usize,
+            out: out.as_deref(),
+        }),
         Command::Run {
             mission,
             map,
@@ -388,7 +428,10 @@ pub fn run() -> ExitCode {
             ExitCode::SUCCESS
         }
         // Runs that did not complete: the report is out, the exit code says so.
-        Err(e) if e.downcast_ref::<run::RunsFailed>().is_some() => {
+        Err(e)
+            if e.downcast_ref::<run::RunsFailed>().is_some()
+                || e.downcast_ref::<soak::SoakFailed>().is_some() =>
+        {
             eprintln!("error: {e:#}");
             ExitCode::from(3)
         }

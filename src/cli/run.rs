@@ -596,9 +596,6 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
         ReplanCause::Stalled { robot, since_s } => serde_json::json!({
             "kind": "stalled", "robots": [robot.0], "since_s": since_s,
         }),
-        ReplanCause::Watchdog { robot, since_s } => serde_json::json!({
-            "kind": "watchdog", "robots": [robot.0], "since_s": since_s,
-        }),
     };
     let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     let value = match event {

@@ -28,10 +28,6 @@ pub struct RobotProgress<'a> {
     pub node: NodeIdx,
     /// Its mission is over: it rests on its final node.
     pub done: bool,
-    /// Every step of its plan is done, its mission is not (a robot planned without its goals,
-    /// cut off by locks): it holds its node for every later step, so it is neither behind nor
-    /// ahead of anyone. Watched by the central's stall retry, not by conditions 1 and 2.
-    pub plan_over: bool,
 }
 
 impl RobotProgress<'_> {
@@ -80,7 +76,7 @@ impl Trigger {
 
 /// Every condition that holds for the fleet now, in the thesis's order; empty means no replan.
 pub fn check(map: &Map, config: &SupervisorConfig, fleet: &[RobotProgress]) -> Vec<Trigger> {
-    let active: Vec<&RobotProgress> = fleet.iter().filter(|r| !r.done && !r.plan_over).collect();
+    let active: Vec<&RobotProgress> = fleet.iter().filter(|r| !r.done).collect();
     let mut triggers = Vec::new();
     if config.mode == SupervisorMode::Off || active.is_empty() {
         return triggers;
@@ -216,7 +212,6 @@ mod tests {
             position,
             node: map.nearest_node(position),
             done: false,
-            plan_over: false,
         }
     }
 
@@ -256,36 +251,6 @@ mod tests {
             ),
             "{triggers:?}"
         );
-    }
-
-    /// A robot that has done every step of a one-step plan (planned without its goals) holds
-    /// its node for every later step: a robot crossing far beyond step 0, or many steps on, is
-    /// not ahead of it. Without this, the central replanned at every cycle while it waited.
-    #[test]
-    fn a_robot_whose_plan_is_over_is_neither_behind_nor_ahead() {
-        let map = row();
-        let one = plan(&map, &[1, 2, 3, 4]);
-        let two = plan(&map, &[6]);
-        let waiting = RobotProgress {
-            plan_over: true,
-            ..progress(&map, 2, &two, 0, 1.0)
-        };
-        let fleet = [progress(&map, 1, &one, 3, 0.5), waiting];
-        assert_eq!(check(&map, &critical(), &fleet), vec![]);
-        // Still in the fleet for condition 3: heading for its node is heading for trouble.
-        let to_six = plan(&map, &[4, 5, 6]);
-        let fleet = [progress(&map, 1, &to_six, 2, 0.9), waiting];
-        let triggers = check(&map, &critical(), &fleet);
-        assert!(
-            triggers.iter().all(|t| t.condition() == "condition 3") && !triggers.is_empty(),
-            "{triggers:?}"
-        );
-        // The same robot counted at step 0 of its plan, as before: conditions 1 and 2 fire.
-        let fleet = [
-            progress(&map, 1, &one, 3, 0.5),
-            progress(&map, 2, &two, 0, 1.0),
-        ];
-        assert!(!check(&map, &critical(), &fleet).is_empty());
     }
 
     #[test]

@@ -77,10 +77,6 @@ pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
             Module::Planning,
             format!("{robot} has had no plan to its goals since {since_s:.1} s"),
         ),
-        ReplanCause::Watchdog { robot, since_s } => (
-            Module::Planning,
-            format!("watchdog: {robot} planned first, no step since {since_s:.1} s"),
-        ),
     }
 }
 

@@ -1,0 +1,135 @@
+//! The seeded campaign (`agv soak`): random missions with random communication faults on a
+//! map, each run in the embedded simulator and judged, so that a failure of safety or of
+//! liveness shows with the one command that replays it.
+//!
+//! Pure core: a case is drawn from its number alone (`case`), run on a `World` and checked here;
+//! the command line writes the files and runs cases on threads.
+//!
+//! Checks: at every tick, no new contact between two bodies (safety); at the end, the run's
+//! outcome (`sim::Outcome`: every robot done and heard, else the failure with its stuck robots)
+//! and every recovery path a robot planned for itself equal to the central's prediction.
+
+pub mod case;
+pub mod rng;
+
+pub use case::{draw_case, random_mission, Case};
+pub use rng::Rng;
+
+use crate::map::Map;
+use crate::mission::parse_mission;
+use crate::sim::{parse_faults, Outcome, RunSummary, World, WorldConfig};
+use std::path::Path;
+
+/// Mixed into the case number to seed the generator, so `agv soak`'s cases differ from those
+/// of `tests/fault_safety.rs`.
+pub const SOAK_SALT: u64 = 0x50A4_0000_0000;
+
+/// What a case did.
+#[derive(Clone, Debug)]
+pub struct Verdict {
+    pub summary: RunSummary,
+    /// The first tick at which two bodies touched, if any.
+    pub first_contact_s: Option<f64>,
+    /// Why the case failed; empty when it passed.
+    pub problems: Vec<String>,
+}
+
+impl Verdict {
+    pub fn passed(&self) -> bool {
+        self.problems.is_empty()
+    }
+}
+
+/// Runs `case` on `map` to the end and judges it; an error if its files do not load (a case
+/// the generator made always loads).
+pub fn run_case(case: &Case, map: &Map) -> Result<Verdict, String> {
+    let file =
+        parse_mission(&case.mission_toml, Path::new("case.toml")).map_err(|e| e.to_string())?;
+    let mission = file.resolve(map).map_err(|e| e.to_string())?;
+    let faults = parse_faults(&case.faults_toml, Path::new("faults.toml"), map)
+        .map_err(|e| e.to_string())?;
+    let config = WorldConfig {
+        faults: Some(faults),
+        ..WorldConfig::new(&mission, map, case.seed)
+    };
+    let mut world = World::new(map.clone(), &mission, config).map_err(|e| e.to_string())?;
+    let mut first_contact_s = None;
+    while !world.is_over() {
+        let tick = world.tick();
+        if first_contact_s.is_none() && !tick.new_contacts.is_empty() {
+            first_contact_s = Some(tick.t_s);
+        }
+    }
+    let summary = world.summary();
+    let mut problems = Vec::new();
+    if let Some(t_s) = first_contact_s {
+        problems.push(format!("collision at {t_s:.2} s"));
+    }
+    if summary.outcome != Outcome::Complete && summary.outcome != Outcome::Collision {
+        let stuck: Vec<String> = summary
+            .stuck
+            .iter()
+            .map(|s| s.describe(map.id(s.node).0))
+            .collect();
+        problems.push(format!("{}: {}", summary.outcome.name(), stuck.join("; ")));
+    }
+    if summary.recovery_mismatches > 0 {
+        problems.push(format!(
+            "{} recovery paths differ from the central's prediction",
+            summary.recovery_mismatches
+        ));
+    }
+    Ok(Verdict {
+        summary,
+        first_contact_s,
+        problems,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::read_map;
+
+    fn shop_floor() -> (Map, std::path::PathBuf) {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
+        (read_map(&path).unwrap(), path)
+    }
+
+    #[test]
+    fn a_case_is_drawn_from_its_number_alone_and_loads() {
+        let (map, path) = shop_floor();
+        let a = draw_case(&map, &path, 17, 8, SOAK_SALT).expect("case 17 plans");
+        let b = draw_case(&map, &path, 17, 8, SOAK_SALT).unwrap();
+        assert_eq!(a, b);
+        assert_ne!(draw_case(&map, &path, 18, 8, SOAK_SALT), Some(a.clone()));
+        assert!(a.faults_toml.contains("[[zones]]"), "{}", a.faults_toml);
+        let verdict = run_case(&a, &map).unwrap();
+        assert_eq!(verdict.summary.collisions, 0);
+        assert_eq!(
+            verdict.passed(),
+            verdict.summary.outcome == Outcome::Complete
+        );
+    }
+
+    #[test]
+    fn a_case_that_does_not_load_is_an_error_not_a_panic() {
+        let (map, _) = shop_floor();
+        let case = Case {
+            number: 0,
+            seed: 0,
+            mission_toml:
+                "name = \"x\"\nmap = \"m.xml\"\n[[robots]]\nid = 1\nstart = 999\nrest = 1\n".into(),
+            faults_toml: String::new(),
+        };
+        assert!(run_case(&case, &map).is_err());
+    }
+
+    #[test]
+    fn a_map_with_few_stations_gets_few_robots() {
+        let (map, _) = shop_floor();
+        let stations = map.stations().len();
+        let mission = random_mission(&map, &mut Rng(3), stations + 10);
+        assert!(mission.robots.len() <= stations);
+    }
+}
