@@ -378,3 +378,64 @@ fn fault_zones_are_counted_and_recorded() {
     ]);
     assert_ne!(strip(elsewhere), strip(report));
 }
+
+/// `agv soak`: the same cases give the same report (but for its time), every failure names a
+/// replay line, the replay fails the same way under `agv run` (exit 3), and the last line
+/// counts what ran; a failed case makes the exit code 3.
+#[test]
+fn soak_reports_each_failure_with_a_line_that_replays_it() {
+    let out_dir = std::env::temp_dir().join(format!("agv-soak-test-{}", std::process::id()));
+    let soak = || {
+        let out = Command::new(env!("CARGO_BIN_EXE_agv"))
+            .args(["soak", "--missions", "25", "--seed", "1", "--jobs", "2"])
+            .arg("--out")
+            .arg(&out_dir)
+            .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")))
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).to_string();
+        // The last line ends with the wall time it took.
+        let without_time = text
+            .rsplit_once(" in ")
+            .map_or(text.clone(), |(a, _)| a.to_owned());
+        (out.status.code(), text, without_time)
+    };
+    let (code, text, first) = soak();
+    let (_, _, second) = soak();
+    assert_eq!(first, second, "the same cases, the same report");
+    let last = text.lines().last().unwrap();
+    let number_before = |word: &str| -> usize {
+        let at = last
+            .find(word)
+            .unwrap_or_else(|| panic!("{word} in {last}"));
+        last[..at]
+            .split_whitespace()
+            .last()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(
+        number_before(" cases ran") + number_before(" skipped"),
+        25,
+        "{last}"
+    );
+    let replays: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("replay: agv "))
+        .collect();
+    let failed = text.lines().filter(|l| l.starts_with("case ")).count();
+    assert!(last.contains(&format!(", {failed} failed")), "{text}");
+    assert_eq!(code, Some(if failed == 0 { 0 } else { 3 }), "{text}");
+    assert_eq!(replays.len(), failed, "{text}");
+    if let Some(replay) = replays.first() {
+        let args: Vec<&str> = replay.split_whitespace().collect();
+        let out = Command::new(env!("CARGO_BIN_EXE_agv"))
+            .args(&args)
+            .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(3), "{replay} replays a failure");
+    }
+    let _ = std::fs::remove_dir_all(&out_dir);
+}
