@@ -171,3 +171,39 @@ fn a_robot_that_completes_no_step_raises_one_alarm() {
         .unwrap();
     assert_eq!(node, track.node);
 }
+
+/// Runs that used to end stuck, now complete: the fault mission's seeds of issue 14 (robots
+/// stranded or deadlocked), 1346 (a robot stopped 10.6 cm short of node 21 after its estimate
+/// drifted offline) and Test G seed 173 (robot 2 stood on node 2 from 101 s on).
+#[test]
+fn runs_that_used_to_end_stuck_complete() {
+    let cases = [
+        ("missions/fault-mission.toml", 1011),
+        ("missions/fault-mission.toml", 1060),
+        ("missions/fault-mission.toml", 1095),
+        ("missions/fault-mission.toml", 1109),
+        ("missions/fault-mission.toml", 1142),
+        ("missions/fault-mission.toml", 1196),
+        ("missions/fault-mission.toml", 1287),
+        ("missions/fault-mission.toml", 1346),
+        ("missions/test-g.toml", 173),
+    ];
+    for (name, seed) in cases {
+        let (mission, map) = mission(name);
+        let faults = mission
+            .faults_path
+            .as_deref()
+            .map(|path| agv_supervisor::sim::load_faults(path, &map).unwrap());
+        let config = WorldConfig {
+            faults,
+            ..WorldConfig::new(&mission, &map, seed)
+        };
+        let summary = World::new(map.clone(), &mission, config).unwrap().run();
+        assert_eq!(
+            summary.outcome,
+            Outcome::Complete,
+            "{name} seed {seed}: {summary:?}"
+        );
+        assert_eq!(summary.collisions, 0);
+    }
+}
