@@ -32,6 +32,12 @@ fn run_until(world: &mut World, t_s: f64) {
     }
 }
 
+/// Robot `id` as the central has it.
+fn track(world: &World, id: u32) -> &agv_supervisor::central::RobotTrack {
+    let robots = world.central().robots();
+    robots.iter().find(|t| t.id == RobotId(id)).unwrap()
+}
+
 fn stuck(summary: &RunSummary, robot: u32) -> Option<&StuckRobot> {
     summary.stuck.iter().find(|s| s.robot == RobotId(robot))
 }
@@ -62,12 +68,7 @@ fn a_robot_that_breaks_down_is_reported_as_a_deadlock_naming_it() {
         r2.since_s <= 26.0,
         "its last step was before it broke: {r2:?}"
     );
-    let track = world
-        .central()
-        .robots()
-        .iter()
-        .find(|t| t.id == RobotId(2))
-        .unwrap();
+    let track = track(&world, 2);
     assert_eq!(r2.node, track.node);
     assert!(!track.done);
     assert!(summary.tasks_completed < 1.0, "{summary:?}");
@@ -163,12 +164,7 @@ fn a_robot_that_completes_no_step_raises_one_alarm() {
     assert!(since_s <= 26.0, "{alarms:?}");
     assert!((t_s - since_s - watchdog_s).abs() < 0.1, "{alarms:?}");
     assert!(watchdog_s < deadlock_after_s);
-    let track = world
-        .central()
-        .robots()
-        .iter()
-        .find(|t| t.id == RobotId(2))
-        .unwrap();
+    let track = track(&world, 2);
     assert_eq!(node, track.node);
 }
 

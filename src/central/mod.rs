@@ -274,10 +274,10 @@ pub struct Central {
     false_losses: u32,
     /// No stall retry (`stalled`) before this time.
     stall_retry_at_s: f64,
-    /// Per robot (mission order), the progress watchdog: since when it has completed no step,
-    /// and whether its alarm for that stall was raised.
+    /// Per robot (mission order), the progress watchdog: since when it has completed no step
+    /// (its last step, or when it was last silent, done or resumed), and whether its alarm for
+    /// that stall was raised.
     watch: Vec<Watch>,
-
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
@@ -510,14 +510,6 @@ impl Central {
 
     /// Records the steps `robot` completed, with the goals and mission ends among them.
     fn push_steps_done(&mut self, robot: RobotId, steps: &[StepDone], now_s: f64) {
-        if let Some(i) = self.robots.iter().position(|r| r.id == robot) {
-            if !steps.is_empty() {
-                self.watch[i] = Watch {
-                    since_s: now_s,
-                    alarmed: false,
-                };
-            }
-        }
         for &done in steps {
             self.events.push(CentralEvent::StepDone {
                 t_s: now_s,
@@ -566,17 +558,8 @@ impl Central {
                 communication_cause = Some(ReplanCause::LockWindow);
             }
         }
-        for (track, watch) in self
-            .robots
-            .iter_mut()
-            .zip(&mut self.watch)
-            .filter(|(t, _)| !t.silent)
-        {
+        for track in self.robots.iter_mut().filter(|t| !t.silent) {
             for done in track.advance(&self.map, &self.config, now_s) {
-                *watch = Watch {
-                    since_s: now_s,
-                    alarmed: false,
-                };
                 self.events.push(CentralEvent::StepDone {
                     t_s: now_s,
                     robot: track.id,
@@ -662,6 +645,12 @@ impl Central {
                     alarmed: false,
                 };
                 continue;
+            }
+            if track.last_step_s > watch.since_s {
+                *watch = Watch {
+                    since_s: track.last_step_s,
+                    alarmed: false,
+                };
             }
             if watch.alarmed || now_s - watch.since_s < self.config.watchdog_s {
                 continue;

@@ -37,6 +37,9 @@ pub struct RobotTrack {
     pub done_at_s: Option<f64>,
     /// Goals reached so far (for the report's tasks completed).
     pub goals_reached: u32,
+    /// When it last completed a step it was seen to make (`advance`, `catch_up`; not the start
+    /// step a new plan completes at once).
+    pub last_step_s: f64,
     /// Not localised for a while: inside a communication fault (thesis 4.2).
     pub silent: bool,
     /// Localised at least once (a robot silent from the start never got a command list).
@@ -67,6 +70,7 @@ impl RobotTrack {
             done,
             done_at_s: done.then_some(0.0),
             goals_reached: 0,
+            last_step_s: 0.0,
             silent: false,
             heard: false,
             schedule_start_s: 0.0,
@@ -133,6 +137,9 @@ impl RobotTrack {
                 break;
             }
             done.push(self.complete_current(now_s));
+        }
+        if !done.is_empty() {
+            self.last_step_s = now_s;
         }
         done
     }
@@ -243,6 +250,9 @@ impl RobotTrack {
                 break;
             }
             done.push(self.complete_current(now_s));
+        }
+        if !done.is_empty() {
+            self.last_step_s = now_s;
         }
         done
     }

@@ -231,8 +231,6 @@ pub struct World {
     progress_s: f64,
     /// Each robot's body pose when progress was last seen.
     progress_poses: Vec<Pose>,
-    /// When each robot (in mission order) last completed a plan step.
-    last_step_s: Vec<f64>,
     deadlocked: bool,
     /// Whether ticks report localisations and command lists (for `--record` and replay).
     recording: bool,
@@ -284,7 +282,6 @@ impl World {
             floor,
             central,
             recoveries_checked: vec![0; robots.len()],
-            last_step_s: vec![0.0; robots.len()],
             robots,
             config,
             goals_total,
@@ -490,13 +487,6 @@ impl World {
                 pose.position().distance_m(p.position()) >= DEADLOCK_MOVE_M
                     || wrap_angle_rad(pose.theta_rad - p.theta_rad).abs() >= DEADLOCK_TURN_RAD
             });
-        for event in &outcome.events {
-            if let CentralEvent::StepDone { robot, .. } = event {
-                if let Some(i) = self.robots.iter().position(|r| r.id == *robot) {
-                    self.last_step_s[i] = now_s;
-                }
-            }
-        }
         let step_time_s = self.config.executor.step_time_s;
         let silent_on_schedule = self.central.robots().iter().any(|t| {
             t.silent && now_s < t.schedule_start_s + t.remaining_steps() as f64 * step_time_s
@@ -652,12 +642,11 @@ impl World {
         );
         let stuck: Vec<StuckRobot> = tracks
             .iter()
-            .zip(&self.last_step_s)
-            .filter(|(t, _)| !t.done || t.silent)
-            .map(|(t, &last_step_s)| StuckRobot {
+            .filter(|t| !t.done || t.silent)
+            .map(|t| StuckRobot {
                 robot: t.id,
                 node: t.node,
-                since_s: if t.silent { t.seen_s } else { last_step_s },
+                since_s: if t.silent { t.seen_s } else { t.last_step_s },
                 reason: if t.silent {
                     StuckReason::Silent
                 } else if self.deadlocked {

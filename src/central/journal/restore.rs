@@ -208,8 +208,9 @@ impl Central {
         let mut central = Central::unplanned(map, mission, config);
         central.robots = tracks;
         // The progress watchdog starts afresh: the central was away, not the robots stalled.
-        for watch in &mut central.watch {
+        for (watch, track) in central.watch.iter_mut().zip(&mut central.robots) {
             watch.since_s = now_s;
+            track.last_step_s = now_s;
         }
         for (recovery, (tried, active, deadline_s)) in central.recovery.iter_mut().zip(recoveries) {
             recovery.tried = tried;
