@@ -273,7 +273,7 @@ impl CommunicationSupervisor {
     /// The sub-module on `map` with what it had learned, checked against the map: every node
     /// index on it, one entry per node, counts finite and not negative, fault ids unique.
     pub fn from_state(map: &Map, state: CommState) -> Result<Self, CommStateError> {
-        let mut supervisor = Self::new(map);
+        let supervisor = Self::new(map);
         let nodes = map.node_count();
         for (field, len) in [
             ("unfaulted", state.unfaulted.len()),
@@ -344,14 +344,23 @@ impl CommunicationSupervisor {
                 return Err(CommStateError::Count { field, value });
             }
         }
-        supervisor.unfaulted = state.unfaulted;
-        supervisor.faults = state.faults;
-        supervisor.next_id = state.next_id;
-        supervisor.lost = state.lost;
-        supervisor.losses = state.losses;
-        supervisor.visits = state.visits;
-        supervisor.stays = state.stays;
-        Ok(supervisor)
+        Ok(Self::with_state(supervisor.adjacency, state))
+    }
+
+    /// The sub-module with `state` on a map of this `adjacency`, unchecked: for states it made
+    /// itself (`from_state` checks the others first).
+    fn with_state(adjacency: Vec<Vec<NodeIdx>>, state: CommState) -> Self {
+        Self {
+            unfaulted: state.unfaulted,
+            faults: state.faults,
+            next_id: state.next_id,
+            lost: state.lost,
+            losses: state.losses,
+            visits: state.visits,
+            stays: state.stays,
+            adjacency,
+            provisional: None,
+        }
     }
 
     pub fn faults(&self) -> &[Fault] {
@@ -550,17 +559,7 @@ impl CommunicationSupervisor {
             changes,
             pending,
         } = *provisional;
-        let mut rebuilt = Self {
-            unfaulted: before.unfaulted.clone(),
-            faults: before.faults.clone(),
-            next_id: before.next_id,
-            lost: before.lost.clone(),
-            losses: before.losses.clone(),
-            visits: before.visits.clone(),
-            stays: before.stays.clone(),
-            adjacency: std::mem::take(&mut self.adjacency),
-            provisional: None,
-        };
+        let mut rebuilt = Self::with_state(std::mem::take(&mut self.adjacency), before.clone());
         // Replayed without the loss and what followed from it; indices of the other pending
         // losses shift past the dropped changes.
         let mut kept = Vec::with_capacity(changes.len());
