@@ -27,7 +27,7 @@ pub struct SoakFailed {
     pub ran: usize,
 }
 
-enum Result1 {
+enum CaseResult {
     /// No plan up front: nothing to judge.
     Skipped,
     Judged(Box<Case>, Verdict),
@@ -45,7 +45,7 @@ pub fn soak(args: SoakArgs) -> Result<()> {
     };
     let started = Instant::now();
     let next = AtomicU64::new(0);
-    let results: Mutex<Vec<(u64, Result1)>> = Mutex::new(Vec::new());
+    let results: Mutex<Vec<(u64, CaseResult)>> = Mutex::new(Vec::new());
     let progress = std::io::stderr().is_terminal();
     std::thread::scope(|scope| {
         for _ in 0..args.jobs.max(1) {
@@ -56,10 +56,10 @@ pub fn soak(args: SoakArgs) -> Result<()> {
                 }
                 let number = args.seed.wrapping_add(i);
                 let result = match draw_case(&map, &map_file, number, args.max_robots, SOAK_SALT) {
-                    None => Result1::Skipped,
+                    None => CaseResult::Skipped,
                     Some(case) => match run_case(&case, &map) {
-                        Ok(verdict) => Result1::Judged(Box::new(case), verdict),
-                        Err(e) => Result1::Broken(number, e),
+                        Ok(verdict) => CaseResult::Judged(Box::new(case), verdict),
+                        Err(e) => CaseResult::Broken(number, e),
                     },
                 };
                 let mut all = results.lock().unwrap_or_else(|e| e.into_inner());
@@ -78,12 +78,12 @@ pub fn soak(args: SoakArgs) -> Result<()> {
     let (mut ran, mut skipped, mut failed) = (0usize, 0usize, Vec::new());
     for (_, result) in &results {
         match result {
-            Result1::Skipped => skipped += 1,
-            Result1::Broken(number, error) => {
+            CaseResult::Skipped => skipped += 1,
+            CaseResult::Broken(number, error) => {
                 ran += 1;
                 failed.push(format!("case {number}: does not load: {error}"));
             }
-            Result1::Judged(case, verdict) => {
+            CaseResult::Judged(case, verdict) => {
                 ran += 1;
                 if !verdict.passed() {
                     let replay = write_case(&out_dir, case)?;
