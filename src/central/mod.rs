@@ -612,6 +612,7 @@ impl Central {
         // first made the random fault runs worse (`AGV_FAULT_CASES=1000`: 32 failures of 1009
         // against 29 without), so the escalation is left to the fallback planner.
         self.watchdog(now_s);
+        self.stop_short_of_unplanned_drives();
         // Beyond the thesis: a move starts only once the node ahead is clear of every other
         // robot heard. A plan lets a robot enter a node one step after another left it, and
         // the Planning Supervision lets the other run a step late (condition 2); a move takes
@@ -631,6 +632,63 @@ impl Central {
                 (r.id, list)
             })
             .collect()
+    }
+
+    /// A connected robot whose plan was kept through a replan (cut off on a locked node, see
+    /// `replan`) was planned with the silent robots' lists as they were. Replans keep every
+    /// robot out of the nodes held for silent robots, as they are locked; a kept plan is
+    /// stopped short of them here, and the robot holds where it is until the silent robot is
+    /// heard again:
+    /// - always short of where a silent robot drives as no plan foresaw: the path of one in
+    ///   Recovery Mode (it planned that path alone, thesis 5.1), or the start of one never
+    ///   heard (it got no list; soak case 91);
+    /// - short of the nodes of a silent robot's list, which it runs at its own pace (thesis
+    ///   3.4.3; soak case 474). A robot standing on a node of that list is in the silent
+    ///   robot's way: its kept plan, made with that list, is its way out, so it is stopped
+    ///   only short of the nodes the silent robot passes before reaching it, where the two
+    ///   would meet head on (soak case 31).
+    fn stop_short_of_unplanned_drives(&mut self) {
+        let mut unforeseen = BTreeSet::new();
+        // Per silent robot running its list: each node it holds, with the place in its list
+        // where it reaches it (0: where it is, or held from before).
+        let mut lists: Vec<std::collections::BTreeMap<NodeIdx, usize>> = Vec::new();
+        for (track, recovery) in self.robots.iter().zip(&self.recovery) {
+            if !track.silent {
+                continue;
+            }
+            if recovery.active {
+                unforeseen.insert(track.node);
+                unforeseen.extend(track.remaining_nodes());
+            } else if !track.heard {
+                unforeseen.insert(track.node);
+            } else {
+                let mut order = std::collections::BTreeMap::from([(track.node, 0)]);
+                for (place, n) in track.remaining_nodes().into_iter().enumerate() {
+                    order.entry(n).or_insert(place + 1);
+                }
+                for n in track.reserved_nodes() {
+                    order.entry(n).or_insert(0);
+                }
+                lists.push(order);
+            }
+        }
+        if unforeseen.is_empty() && lists.is_empty() {
+            return;
+        }
+        let within_m = self.config.arrived_within_m;
+        for track in self.robots.iter_mut().filter(|t| !t.silent) {
+            let mut avoid = unforeseen.clone();
+            for order in &lists {
+                let reached_at = order.get(&track.node).copied().unwrap_or(usize::MAX);
+                avoid.extend(
+                    order
+                        .iter()
+                        .filter(|&(_, &place)| place < reached_at)
+                        .map(|(&n, _)| n),
+                );
+            }
+            track.stop_short_of(&avoid, &self.map, within_m);
+        }
     }
 
     /// The progress watchdog: every connected robot with goals that has completed no step for

@@ -8,6 +8,7 @@ use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::plan::{Action, PlanStep, RobotPlan, Step};
 use crate::supervise::planning::RobotProgress;
+use std::collections::BTreeSet;
 
 /// A step the robot completed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,6 +109,30 @@ impl RobotTrack {
         for (k, step) in self.steps.iter_mut().enumerate() {
             step.k = Step(k as u32);
         }
+    }
+
+    /// Cuts the plan short before the first step still to come onto one of `avoid`, so the
+    /// robot holds where it is. A move already begun (the robot has left the node before) is
+    /// left to finish: stopping between nodes would hold the link. Returns the node it now
+    /// stops short of, if the plan was cut.
+    pub fn stop_short_of(
+        &mut self,
+        avoid: &BTreeSet<NodeIdx>,
+        map: &Map,
+        within_m: f64,
+    ) -> Option<NodeIdx> {
+        if self.done {
+            return None;
+        }
+        let begun = self.current < self.steps.len()
+            && self.move_not_begun_if_heard(map, within_m).is_none()
+            && self.steps[self.current].action == Action::Move;
+        let from = self.current + usize::from(begun);
+        let cut = (from..self.steps.len())
+            .find(|&i| self.steps[i].node != self.node && avoid.contains(&self.steps[i].node))?;
+        let node = self.steps[cut].node;
+        self.steps.truncate(cut);
+        Some(node)
     }
 
     /// A robot only past the middle of the link to its next goal belongs to the goal's node but
@@ -417,6 +442,34 @@ mod tests {
         fresh.current = 0;
         fresh.rebase();
         assert_eq!((fresh.current, fresh.steps.len()), (0, 2));
+    }
+
+    /// A kept plan is cut short before the first node to avoid; a move already under way is
+    /// left to finish (stopping on the link would hold it), and the cut comes after it.
+    #[test]
+    fn a_plan_stops_short_of_nodes_to_avoid_but_finishes_a_move_under_way() {
+        let map = row();
+        let n = |id| map.index_of(NodeId(id)).unwrap();
+        let path = [
+            (1, 2, Action::Start),
+            (2, 2, Action::Move),
+            (3, 2, Action::Move),
+        ];
+        let plan = |at_x: f64, avoid: u32| {
+            let mut t = track(&map, &[3], &path);
+            at(&mut t, 0.0, 0.0);
+            t.advance(&map, &config(), 0.1);
+            at(&mut t, at_x, 0.0);
+            let cut = t.stop_short_of(&BTreeSet::from([n(avoid)]), &map, 0.04);
+            (cut, t.steps.len(), t.remaining_nodes())
+        };
+        assert_eq!(plan(0.0, 3), (Some(n(3)), 2, vec![n(2)]));
+        assert_eq!(plan(0.0, 2), (Some(n(2)), 1, vec![]));
+        // Halfway to node 2: that move goes on; nothing after it is avoided.
+        assert_eq!(plan(0.08, 2), (None, 3, vec![n(2), n(3)]));
+        assert_eq!(plan(0.08, 3), (Some(n(3)), 2, vec![n(2)]));
+        // The node it stands on is never a reason to stop.
+        assert_eq!(plan(0.0, 1), (None, 3, vec![n(2), n(3)]));
     }
 
     #[test]
