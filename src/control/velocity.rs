@@ -19,6 +19,11 @@ use crate::geometry::{wrap_angle_rad, Pose};
 /// state machine.
 const SAME_TARGET_TOLERANCE: f64 = 1e-9;
 
+/// A heading error above this (20 degrees) while driving to a target farther than DIST_DA sends
+/// the robot back to Rotate. Far above what GoForward leaves (MAX_ETF and the bearing drift of a
+/// straight drive), so only a jump of the pose or the target meets it.
+pub const REALIGN_ABOVE_RAD: f64 = 0.35;
+
 /// The states of Fig. 3.9.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum MotionState {
@@ -189,6 +194,12 @@ fn next_state(
     // Overshoot guard (ours, not in Fig. 3.9): a target behind a translating robot means it drove
     // past; the forward laws would carry it further away while they turn, so rotate in place.
     let target_behind = errors.heading_rad.abs() > FRAC_PI_2;
+    // Ours too: a target well off the bow and farther than DIST_DA (a fresh camera pose after an
+    // estimate drifted offline) is turned to on the spot first. Arcing to it at WNOM swings the
+    // tail a body's width off the link (soak case 437: back from a silence 5 cm off its line,
+    // a robot arced into a neighbour resting on the next node).
+    let off_the_bow =
+        errors.heading_rad.abs() > REALIGN_ABOVE_RAD && errors.distance_m > params.dist_da_m;
     match state {
         // Checked first: at the target the bearing is meaningless, so a rotate-only plan step
         // (target at the robot's own position) goes straight to the final rotation.
@@ -201,7 +212,9 @@ fn next_state(
                 MotionState::GoForward
             })
         }
-        MotionState::GoForward | MotionState::Decelerate if !arrived && target_behind => {
+        MotionState::GoForward | MotionState::Decelerate
+            if !arrived && (target_behind || off_the_bow) =>
+        {
             Some(MotionState::Rotate)
         }
         MotionState::GoForward if within_da => Some(MotionState::Decelerate),

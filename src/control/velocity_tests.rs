@@ -282,3 +282,26 @@ fn thesis_state_names() {
     );
     assert_eq!(MotionState::GoForward.to_string(), "Go_Forward");
 }
+
+/// A target well off the bow and beyond DIST_DA (a pose jump after an offline drift) sends a
+/// driving robot back to Rotate, so it turns on the spot instead of arcing its tail off the
+/// link; the small errors of a straight drive and the last DIST_DA do not.
+#[test]
+fn a_target_well_off_the_bow_is_turned_to_on_the_spot() {
+    let p = params();
+    let off = REALIGN_ABOVE_RAD + 0.05;
+    for state in [MotionState::GoForward, MotionState::Decelerate] {
+        let far = errors(off, p.dist_da_m + 0.03, 0.0);
+        assert_eq!(next_state(state, &far, &p), Some(MotionState::Rotate));
+        let near = errors(off, p.dist_da_m - 0.01, 0.0);
+        assert_ne!(next_state(state, &near, &p), Some(MotionState::Rotate));
+        let small = errors(REALIGN_ABOVE_RAD - 0.05, p.dist_da_m + 0.03, 0.0);
+        assert_ne!(next_state(state, &small, &p), Some(MotionState::Rotate));
+    }
+    const {
+        assert!(
+            REALIGN_ABOVE_RAD > crate::control::params::MAX_ETF_RAD
+                && REALIGN_ABOVE_RAD < FRAC_PI_2
+        )
+    };
+}
