@@ -23,6 +23,18 @@ impl Point {
     pub fn distance_m(self, other: Point) -> f64 {
         (self.x_m - other.x_m).hypot(self.y_m - other.y_m)
     }
+
+    /// The distance to the nearest point of the segment from `a` to `b`.
+    pub fn distance_to_segment_m(self, a: Point, b: Point) -> f64 {
+        let (dx, dy) = (b.x_m - a.x_m, b.y_m - a.y_m);
+        let length_sq = dx * dx + dy * dy;
+        if length_sq <= f64::EPSILON {
+            return self.distance_m(a);
+        }
+        let along =
+            (((self.x_m - a.x_m) * dx + (self.y_m - a.y_m) * dy) / length_sq).clamp(0.0, 1.0);
+        self.distance_m(Point::new(a.x_m + along * dx, a.y_m + along * dy))
+    }
 }
 
 /// A robot pose in the map frame: position in metres, orientation in radians in the thesis
@@ -179,6 +191,15 @@ pub fn format_decimal(value: f64, places: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn distance_to_a_segment_is_to_its_nearest_point() {
+        let (a, b) = (Point::new(0.0, 0.0), Point::new(0.2, 0.0));
+        assert!((Point::new(0.1, 0.05).distance_to_segment_m(a, b) - 0.05).abs() < 1e-12);
+        assert!((Point::new(-0.03, 0.04).distance_to_segment_m(a, b) - 0.05).abs() < 1e-12);
+        assert!((Point::new(0.23, -0.04).distance_to_segment_m(a, b) - 0.05).abs() < 1e-12);
+        assert!((Point::new(0.03, 0.04).distance_to_segment_m(a, a) - 0.05).abs() < 1e-12);
+    }
 
     #[test]
     fn thesis_compass_values() {

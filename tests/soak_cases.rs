@@ -4,19 +4,36 @@
 //! every recovery path as the central predicted.
 
 use agv_supervisor::map::read_map;
-use agv_supervisor::soak::{draw_case, run_case, SOAK_SALT};
+use agv_supervisor::sim::Outcome;
+use agv_supervisor::soak::{draw_case, run_case, Verdict, SOAK_SALT};
 use std::path::Path;
 
-fn case_passes(number: u64) {
+fn verdict(number: u64) -> Verdict {
     let map_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
     let map = read_map(&map_file).unwrap();
     let case = draw_case(&map, &map_file, number, 8, SOAK_SALT).expect("the case has a plan");
-    let verdict = run_case(&case, &map).unwrap();
+    run_case(&case, &map).unwrap()
+}
+
+fn case_passes(number: u64) {
+    let verdict = verdict(number);
     assert!(
         verdict.passed(),
         "soak case {number}: {:?} (replay: agv soak --seed {number} --missions 1)",
         verdict.problems
     );
+}
+
+/// For a case whose liveness is still an open failure: no two bodies ever touch, and the run is
+/// not judged a collision.
+fn case_never_collides(number: u64) {
+    let verdict = verdict(number);
+    assert_eq!(
+        verdict.first_contact_s, None,
+        "soak case {number}: {:?} (replay: agv soak --seed {number} --missions 1)",
+        verdict.problems
+    );
+    assert_ne!(verdict.summary.outcome, Outcome::Collision);
 }
 
 /// A robot never heard goes into Recovery Mode; a connected robot cut off on a locked node kept
@@ -38,4 +55,27 @@ fn case_474_a_kept_plan_waits_for_a_silent_robot_running_late() {
 #[test]
 fn case_31_a_robot_in_a_silent_robots_way_takes_its_way_out() {
     case_passes(31);
+}
+
+/// A robot unheard for a moment (one lost frame) had only its node locked: the replan sent
+/// another robot onto the next node of the list it was still driving.
+#[test]
+fn case_480_a_robot_unheard_for_a_moment_keeps_its_path_locked() {
+    case_passes(480);
+}
+
+/// Back from a silence 5 cm off its line, a robot arced to its node and swung its tail into a
+/// neighbour resting 3 cm off the next node; it now turns on the spot first. (Its recovery
+/// paths still differ from the central's prediction: that failure is open.)
+#[test]
+fn case_437_a_robot_back_off_its_line_turns_before_it_drives() {
+    case_never_collides(437);
+}
+
+/// A robot left 10 cm off its node, 12.5 cm from a link, was clipped by a robot driving that
+/// link; the move now waits for a body beside the link ahead. (The two then hold each other:
+/// that deadlock is open.)
+#[test]
+fn case_747_a_move_waits_for_a_body_beside_the_link() {
+    case_never_collides(747);
 }

@@ -191,6 +191,17 @@ pub enum CentralEvent {
         station: NodeIdx,
         steps: Vec<PlanStep>,
     },
+    /// A robot fell silent before any pose showed it had the list it was last sent (installed
+    /// after its last pose, through a radio that may already have been cut): it may run the
+    /// list before, whose Recovery Mode would take it from `from` to `station` along `steps`
+    /// when that list's timer runs out. Those nodes are held as a recovery path's are.
+    RecoveryForeseen {
+        t_s: f64,
+        robot: RobotId,
+        from: NodeIdx,
+        station: NodeIdx,
+        steps: Vec<PlanStep>,
+    },
     /// The nodes locked for the plans changed (thesis 4.2.1 locking; empty = all unlocked).
     Locks {
         t_s: f64,
@@ -751,7 +762,7 @@ impl Central {
     }
 
     /// Whether robot `i` is about to begin a move into a node that another robot's body, as
-    /// last seen, is still within `NODE_CLEAR_M` of.
+    /// last seen, is still within `NODE_CLEAR_M` of, or that takes it past such a body.
     fn node_ahead_taken(&self, i: usize) -> bool {
         // Part of the supervision: `mode = "off"` runs the plans unwatched, as the thesis's
         // supervisor-off comparison does.
@@ -770,8 +781,18 @@ impl Central {
             return false;
         };
         let at = self.map.position(ahead);
+        let here = track.pose.position();
+        let to_go_m = here.distance_m(at);
         self.robots.iter().enumerate().any(|(j, other)| {
-            j != i && other.heard && other.pose.position().distance_m(at) < NODE_CLEAR_M
+            let there = other.pose.position();
+            // On the node ahead, or beside the link there, ahead of this robot: a body left off
+            // its node (stopped short, or drifted while silent) is passed within reach (soak
+            // case 747: a robot 10 cm off its node, 12.5 cm from the link, was clipped).
+            j != i
+                && other.heard
+                && (there.distance_m(at) < NODE_CLEAR_M
+                    || (there.distance_to_segment_m(here, at) < NODE_CLEAR_M
+                        && there.distance_m(at) < to_go_m))
         })
     }
 
@@ -793,6 +814,10 @@ impl Central {
             if stale {
                 locked.insert(track.node);
                 locked.extend(track.reserved_nodes());
+                // A robot unheard for a moment (a lost frame) is no silent robot: nothing is
+                // reserved for it, but it drives on along its list all the same (soak case 480:
+                // only its node was locked, and the replan sent another robot onto its next).
+                locked.extend(track.remaining_nodes());
             }
         }
         match self.config.supervisor.lock_mode {
@@ -987,6 +1012,7 @@ impl Central {
     /// their Recovery Mode timer starts (thesis 4.2.1, 5.1).
     fn detect_losses(&mut self, now_s: f64) -> Vec<RobotId> {
         let mut lost = Vec::new();
+        let mut foreseen = Vec::new();
         for (i, track) in self.robots.iter_mut().enumerate() {
             if track.silent && now_s - track.seen_s > FALSE_LOSS_WITHIN_S {
                 // Silent too long for lost datagrams: its loss stands.
@@ -1014,10 +1040,14 @@ impl Central {
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
+            let list_before = track.list_maybe_held();
             let events = self.comm.robot_lost(track.id, track.node, &path);
             for event in events {
                 self.events
                     .push(CentralEvent::Communication { t_s: now_s, event });
+            }
+            if let Some(before) = list_before {
+                foreseen.push((i, before));
             }
             // Thesis 5.1: the timer is the robot's remaining steps times the step time; and
             // not before the loss could still prove false (`FALSE_LOSS_WITHIN_S`), so lost
@@ -1028,7 +1058,56 @@ impl Central {
                 Some(now_s + remaining_steps as f64 * self.config.step_time_s + proven_s);
             lost.push(track.id);
         }
+        for (i, (steps, current)) in foreseen {
+            self.foresee_recovery(i, &steps, current, now_s);
+        }
         lost
+    }
+
+    /// Robot `i` fell silent holding, maybe, the list of `steps` (from `current`) rather than
+    /// the one it was last sent: its own Recovery Mode would then plan from that list's end
+    /// (`control::recovery`). The central cannot tell which list it holds (no robot
+    /// acknowledges a list, thesis 3.4.2), so it foresees that path too and holds its nodes,
+    /// and the others are planned around both.
+    fn foresee_recovery(&mut self, i: usize, steps: &[PlanStep], current: usize, now_s: f64) {
+        let track = &self.robots[i];
+        let (from, heading) = match steps.last() {
+            Some(step) => (step.node, step.heading),
+            None => (track.node, Heading::nearest(track.pose.theta_rad)),
+        };
+        let robot = track.id;
+        let mut held: Vec<NodeIdx> = steps[current.min(steps.len())..]
+            .iter()
+            .map(|s| s.node)
+            .collect();
+        let recovery = &mut self.recovery[i];
+        let mut tried = recovery.tried.clone();
+        let Some((station, plan)) =
+            recovery
+                .rules
+                .retreat(&self.map, &mut self.planner, from, heading, &mut tried)
+        else {
+            return;
+        };
+        held.extend(plan.steps.iter().map(|s| s.node));
+        let track = &mut self.robots[i];
+        for n in held {
+            if !track.reserved.contains(&n) {
+                track.reserved.push(n);
+            }
+        }
+        self.events.push(CentralEvent::RecoveryForeseen {
+            t_s: now_s,
+            robot,
+            from,
+            station,
+            steps: plan.steps.clone(),
+        });
+        let path: Vec<NodeIdx> = plan.steps.iter().map(|s| s.node).collect();
+        for event in self.comm.add_recovery_path(robot, &path) {
+            self.events
+                .push(CentralEvent::Communication { t_s: now_s, event });
+        }
     }
 
     /// Recovery Mode (thesis 5.1) for the first silent robot whose timer ran out.

@@ -54,6 +54,9 @@ pub struct RobotTrack {
     /// back: until then the nodes it held while silent are kept here (see `Central::localise`).
     pub relink_confirm_at_s: Option<f64>,
     pub relink_reserved: Vec<NodeIdx>,
+    /// When the plan was last installed, and the plan and current step it replaced: until a
+    /// pose after that, the robot may hold the list before (`list_maybe_held`).
+    replaced: Option<(f64, Vec<PlanStep>, usize)>,
 }
 
 impl RobotTrack {
@@ -78,13 +81,24 @@ impl RobotTrack {
             reserved: Vec::new(),
             relink_confirm_at_s: None,
             relink_reserved: Vec::new(),
+            replaced: None,
         }
+    }
+
+    /// The list the robot may still hold instead of its plan's: the one its plan replaced, if
+    /// that happened after the robot was last heard (the new list may never have reached it).
+    pub fn list_maybe_held(&self) -> Option<(Vec<PlanStep>, usize)> {
+        let (installed_s, steps, current) = self.replaced.as_ref()?;
+        (self.heard && *installed_s > self.seen_s).then(|| (steps.clone(), *current))
     }
 
     /// Takes a new plan. Its start step (k = 0, the node the robot belongs to) is done at once,
     /// unless that node is the robot's next goal (see `start_waits_for_arrival`).
     pub fn install(&mut self, plan: &RobotPlan, now_s: f64) {
-        self.steps = plan.steps.clone();
+        let before = std::mem::replace(&mut self.steps, plan.steps.clone());
+        if before != self.steps {
+            self.replaced = Some((now_s, before, self.current));
+        }
         self.current = 0;
         self.step_started_s = now_s;
         if self
@@ -290,6 +304,7 @@ impl RobotTrack {
             position: self.pose.position(),
             node: self.node,
             done: self.done,
+            plan_over: !self.done && self.current >= self.steps.len(),
         }
     }
 

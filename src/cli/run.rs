@@ -642,6 +642,17 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             "from": map.id(*from).0, "station_node": map.id(*station).0,
             "path": ids(&steps.iter().map(|s| s.node).collect::<Vec<_>>()),
         }),
+        CentralEvent::RecoveryForeseen {
+            t_s,
+            robot,
+            from,
+            station,
+            steps,
+        } => serde_json::json!({
+            "seed": seed, "t_s": t_s, "event": "recovery_foreseen", "robot": robot.0,
+            "from": map.id(*from).0, "station_node": map.id(*station).0,
+            "path": ids(&steps.iter().map(|s| s.node).collect::<Vec<_>>()),
+        }),
         CentralEvent::Locks { t_s, nodes } => serde_json::json!({
             "seed": seed, "t_s": t_s, "event": "locks", "nodes": ids(nodes),
         }),

@@ -557,7 +557,9 @@ impl World {
     /// robot's open predictions close once the central hears it again.
     fn check_recoveries(&mut self, events: &[CentralEvent]) {
         for event in events {
-            if let CentralEvent::RecoveryActivated { robot, steps, .. } = event {
+            if let CentralEvent::RecoveryActivated { robot, steps, .. }
+            | CentralEvent::RecoveryForeseen { robot, steps, .. } = event
+            {
                 let path = steps.iter().map(|s| (s.node, s.heading)).collect();
                 self.predicted_recoveries.push((*robot, path));
             }
@@ -570,19 +572,27 @@ impl World {
             while self.recoveries_checked[i] < planned {
                 let own = &recovery.log[self.recoveries_checked[i]].steps;
                 self.recoveries_checked[i] += 1;
-                match self
+                // The robot's own path must be one the central predicted for it: the one it
+                // activated, or one it foresaw for a list the robot may have held instead.
+                let matching = self
                     .predicted_recoveries
                     .iter()
-                    .position(|(r, _)| *r == robot.id)
-                {
+                    .position(|(r, predicted)| *r == robot.id && predicted == own);
+                match matching {
                     Some(at) => {
-                        let (_, predicted) = self.predicted_recoveries.remove(at);
-                        if &predicted != own {
-                            self.recovery_mismatches += 1;
-                        }
+                        self.predicted_recoveries.remove(at);
                     }
-                    // The robot planned a path the central never predicted.
-                    None => self.recovery_mismatches += 1,
+                    None => {
+                        // The robot planned a path the central never predicted.
+                        if let Some(at) = self
+                            .predicted_recoveries
+                            .iter()
+                            .position(|(r, _)| *r == robot.id)
+                        {
+                            self.predicted_recoveries.remove(at);
+                        }
+                        self.recovery_mismatches += 1;
+                    }
                 }
             }
         }

@@ -28,6 +28,9 @@ pub struct RobotProgress<'a> {
     pub node: NodeIdx,
     /// Its mission is over: it rests on its final node.
     pub done: bool,
+    /// Every step of its plan is done but its mission is not (it was planned without its
+    /// goals, or its plan was cut short): it waits on its last node for any step k.
+    pub plan_over: bool,
 }
 
 impl RobotProgress<'_> {
@@ -81,27 +84,36 @@ pub fn check(map: &Map, config: &SupervisorConfig, fleet: &[RobotProgress]) -> V
     if config.mode == SupervisorMode::Off || active.is_empty() {
         return triggers;
     }
-    // The slowest and the most advanced active robots (ties: the first in fleet order).
-    let behind = active.iter().min_by_key(|r| r.current).copied();
-    let ahead = active.iter().rev().max_by_key(|r| r.current).copied();
-    let (Some(behind), Some(ahead)) = (behind, ahead) else {
-        return triggers;
-    };
-
+    // Beyond the thesis: a robot whose plan is over waits on its last node, in step with any k,
+    // so it is behind nobody (conditions 1 and 2). Counted at its last step, every robot that
+    // moves on looked ahead of it and the fleet was replanned at every cycle.
+    let in_plan: Vec<&RobotProgress> = active.iter().copied().filter(|r| !r.plan_over).collect();
     if config.mode == SupervisorMode::Strict {
-        if ahead.current != behind.current {
-            triggers.push(Trigger::OutOfSync {
-                ahead: ahead.id,
-                behind: behind.id,
-            });
+        // Test B as the thesis ran it: every robot not done, at its step.
+        let behind = active.iter().min_by_key(|r| r.current).copied();
+        let ahead = active.iter().rev().max_by_key(|r| r.current).copied();
+        if let (Some(behind), Some(ahead)) = (behind, ahead) {
+            if ahead.current != behind.current {
+                triggers.push(Trigger::OutOfSync {
+                    ahead: ahead.id,
+                    behind: behind.id,
+                });
+            }
         }
         return triggers;
     }
 
+    // The slowest and the most advanced robots in their plans (ties: the first in fleet order).
+    let behind = in_plan.iter().min_by_key(|r| r.current).copied();
+    let ahead = in_plan.iter().rev().max_by_key(|r| r.current).copied();
+    let (Some(behind), Some(ahead)) = (behind, ahead) else {
+        return node_occupied(&active, fleet);
+    };
+
     // Condition 1 (thesis 4.1, Fig. 4.1): only robots crossing a link and ahead of the lowest
     // step; their distance past the node they would stand on at that step.
     let lowest = behind.current;
-    for r in &active {
+    for r in &in_plan {
         let Some(step) = r.current_step() else {
             continue;
         };
@@ -134,10 +146,16 @@ pub fn check(map: &Map, config: &SupervisorConfig, fleet: &[RobotProgress]) -> V
         });
     }
 
-    // Condition 3 (Fig. 4.2): a small delay that puts a robot's next node under another robot.
-    // Plans are 1-robust, so no plan hands a node over from one step to the next: any robot
-    // still on the node a robot is heading for is out of its plan.
-    for r in &active {
+    triggers.extend(node_occupied(&active, fleet));
+    triggers
+}
+
+/// Condition 3 (Fig. 4.2): a small delay that puts a robot's next node under another robot.
+/// Plans are 1-robust, so no plan hands a node over from one step to the next: any robot still
+/// on the node a robot is heading for is out of its plan.
+fn node_occupied(active: &[&RobotProgress], fleet: &[RobotProgress]) -> Vec<Trigger> {
+    let mut triggers = Vec::new();
+    for r in active {
         let Some(step) = r.current_step() else {
             continue;
         };
@@ -212,6 +230,7 @@ mod tests {
             position,
             node: map.nearest_node(position),
             done: false,
+            plan_over: false,
         }
     }
 
@@ -264,6 +283,39 @@ mod tests {
             progress(&map, 2, &two, 1, 1.0),
         ];
         assert!(check(&map, &critical(), &fleet).is_empty());
+    }
+
+    /// A robot whose plan is over (planned without its goals, or cut short) waits on its last
+    /// node in step with any k: the robots moving on are neither ahead of it nor too many steps
+    /// on (conditions 1 and 2), which replanned the fleet at every cycle. It still counts for
+    /// condition 3.
+    #[test]
+    fn a_robot_whose_plan_is_over_is_behind_nobody() {
+        let map = row();
+        let one = plan(&map, &[1, 2, 3, 4]);
+        let two = plan(&map, &[6]);
+        let fleet = |plan_over| {
+            let mut waiting = progress(&map, 2, &two, 0, 1.0);
+            waiting.plan_over = plan_over;
+            [progress(&map, 1, &one, 3, 0.45), waiting]
+        };
+        let counted = check(&map, &critical(), &fleet(false));
+        assert!(counted.iter().any(|t| t.condition() == "condition 1"));
+        assert!(counted.iter().any(|t| t.condition() == "condition 2"));
+        assert!(check(&map, &critical(), &fleet(true)).is_empty());
+        // On the node another robot's next step is: condition 3 all the same.
+        let mut on_its_way = progress(&map, 2, &two, 0, 0.6);
+        on_its_way.plan_over = true;
+        let triggers = check(
+            &map,
+            &critical(),
+            &[progress(&map, 1, &one, 3, 0.45), on_its_way],
+        );
+        assert!(
+            triggers.iter().all(|t| t.condition() == "condition 3"),
+            "{triggers:?}"
+        );
+        assert!(!triggers.is_empty());
     }
 
     #[test]

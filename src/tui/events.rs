@@ -158,6 +158,21 @@ pub fn module_and_text(
                 steps.len()
             ),
         ),
+        CentralEvent::RecoveryForeseen {
+            robot,
+            from,
+            station,
+            steps,
+            ..
+        } => (
+            Module::Recovery,
+            format!(
+                "{robot} may hold its list before the last: its Recovery Mode from node {} to {}, {} steps, is held too",
+                map.id(*from),
+                node_name(map, *station),
+                steps.len()
+            ),
+        ),
         CentralEvent::Locks { nodes, .. } => (
             Module::Communication,
             if nodes.is_empty() {
