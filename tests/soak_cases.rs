@@ -79,3 +79,60 @@ fn case_437_a_robot_back_off_its_line_turns_before_it_drives() {
 fn case_747_a_move_waits_for_a_body_beside_the_link() {
     case_never_collides(747);
 }
+
+/// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads.
+/// Safety is the gate: no two bodies touch in any case. Liveness failures (deadlocks, timeouts,
+/// robots stranded silent, recovery paths that differ) are counted and printed, not failed on:
+/// a few percent remain open (README, Known limits), and the cases above stand for the ones
+/// fixed.
+#[test]
+fn the_campaign_never_collides() {
+    let cases: u64 = std::env::var("AGV_SOAK_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300);
+    let map_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
+    let map = read_map(&map_file).unwrap();
+    let numbers: Vec<u64> = (1..=cases).collect();
+    let results: Vec<(u64, Option<Verdict>)> = std::thread::scope(|scope| {
+        let halves: Vec<_> = numbers
+            .chunks(numbers.len().div_ceil(2).max(1))
+            .map(|chunk| {
+                let (map, map_file) = (&map, &map_file);
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|&n| {
+                            let verdict = draw_case(map, map_file, n, 8, SOAK_SALT)
+                                .map(|case| run_case(&case, map).unwrap());
+                            (n, verdict)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        halves.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    });
+    let ran: Vec<&(u64, Option<Verdict>)> = results.iter().filter(|(_, v)| v.is_some()).collect();
+    let collided: Vec<u64> = ran
+        .iter()
+        .filter(|(_, v)| v.as_ref().is_some_and(|v| v.first_contact_s.is_some()))
+        .map(|(n, _)| *n)
+        .collect();
+    let failed: Vec<u64> = ran
+        .iter()
+        .filter(|(_, v)| v.as_ref().is_some_and(|v| !v.passed()))
+        .map(|(n, _)| *n)
+        .collect();
+    eprintln!(
+        "soak cases 1-{cases}: {} ran, {} failed (cases {failed:?}), {} collided",
+        ran.len(),
+        failed.len(),
+        collided.len()
+    );
+    assert!(ran.len() as u64 * 10 >= cases * 9, "most cases have a plan");
+    assert!(
+        collided.is_empty(),
+        "soak cases {collided:?} collided (replay: agv soak --seed N --missions 1)"
+    );
+}
