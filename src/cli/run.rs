@@ -637,19 +637,20 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             from,
             station,
             steps,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "recovery", "robot": robot.0,
-            "from": map.id(*from).0, "station_node": map.id(*station).0,
-            "path": ids(&steps.iter().map(|s| s.node).collect::<Vec<_>>()),
-        }),
-        CentralEvent::RecoveryForeseen {
+        }
+        | CentralEvent::RecoveryForeseen {
             t_s,
             robot,
             from,
             station,
             steps,
         } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "recovery_foreseen", "robot": robot.0,
+            "seed": seed, "t_s": t_s, "robot": robot.0,
+            "event": if matches!(event, CentralEvent::RecoveryForeseen { .. }) {
+                "recovery_foreseen"
+            } else {
+                "recovery"
+            },
             "from": map.id(*from).0, "station_node": map.id(*station).0,
             "path": ids(&steps.iter().map(|s| s.node).collect::<Vec<_>>()),
         }),

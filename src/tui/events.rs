@@ -149,30 +149,32 @@ pub fn module_and_text(
             station,
             steps,
             ..
-        } => (
-            Module::Recovery,
-            format!(
-                "{robot}'s timer ran out: Recovery Mode from node {} to {}, {} steps",
-                map.id(*from),
-                node_name(map, *station),
-                steps.len()
-            ),
-        ),
-        CentralEvent::RecoveryForeseen {
+        }
+        | CentralEvent::RecoveryForeseen {
             robot,
             from,
             station,
             steps,
             ..
-        } => (
-            Module::Recovery,
-            format!(
-                "{robot} may hold its list before the last: its Recovery Mode from node {} to {}, {} steps, is held too",
-                map.id(*from),
-                node_name(map, *station),
-                steps.len()
-            ),
-        ),
+        } => {
+            let (says, held) = if matches!(event, CentralEvent::RecoveryForeseen { .. }) {
+                (
+                    " may hold its list before the last: its Recovery Mode",
+                    ", is held too",
+                )
+            } else {
+                ("'s timer ran out: Recovery Mode", "")
+            };
+            (
+                Module::Recovery,
+                format!(
+                    "{robot}{says} from node {} to {}, {} steps{held}",
+                    map.id(*from),
+                    node_name(map, *station),
+                    steps.len()
+                ),
+            )
+        }
         CentralEvent::Locks { nodes, .. } => (
             Module::Communication,
             if nodes.is_empty() {
@@ -309,5 +311,49 @@ mod tests {
             describe(&map, &event),
             "ALARM R2 on node 2 has completed no step for 30 s (since 101.4 s)"
         );
+    }
+
+    /// A recovery the central activated and one it foresees for a list the robot may still
+    /// hold read apart: the second says the robot may hold the older list and that its path is
+    /// held too.
+    #[test]
+    fn a_foreseen_recovery_reads_apart_from_an_activated_one() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (_, map) = load_mission(&root.join("missions/test-a.toml"), None).unwrap();
+        let node = |id| map.index_of(crate::map::NodeId(id)).unwrap();
+        let steps = vec![crate::plan::PlanStep {
+            k: crate::plan::Step(0),
+            node: node(12),
+            heading: crate::geometry::Heading::new(2).unwrap(),
+            action: crate::plan::Action::Start,
+        }];
+        let (robot, from, station) = (RobotId(4), node(12), node(3));
+        let activated = CentralEvent::RecoveryActivated {
+            t_s: 1.0,
+            robot,
+            from,
+            station,
+            steps: steps.clone(),
+        };
+        let foreseen = CentralEvent::RecoveryForeseen {
+            t_s: 1.0,
+            robot,
+            from,
+            station,
+            steps,
+        };
+        let (a, f) = (describe(&map, &activated), describe(&map, &foreseen));
+        assert!(
+            a.starts_with("R4's timer ran out: Recovery Mode from node 12 to "),
+            "{a}"
+        );
+        assert!(a.ends_with(", 1 steps"), "{a}");
+        assert!(
+            f.starts_with(
+                "R4 may hold its list before the last: its Recovery Mode from node 12 to "
+            ),
+            "{f}"
+        );
+        assert!(f.ends_with(", 1 steps, is held too"), "{f}");
     }
 }
