@@ -736,8 +736,8 @@ impl Central {
 
     /// The first connected robot that has done every step of its plan with goals left, for
     /// `stall_retry_s` and since the last retry: a plan to its goals may be possible now (a
-    /// lock lifted, a robot moved off its goal). Without this it waits until the Planning
-    /// Supervision happens to replan.
+    /// lock lifted, a robot moved off its goal). The Planning Supervision does not see such a
+    /// robot (`RobotProgress::plan_over`), so without this it would wait for good.
     fn stalled(&self, now_s: f64) -> Option<ReplanCause> {
         // While a robot is silent, its loss, its return and its Recovery Mode replan anyway;
         // retries then made robots' own recovery paths differ from the central's prediction
@@ -1032,11 +1032,8 @@ impl Central {
             // Lost again before the link was trusted: the old list's nodes are held again (on
             // top of those held since a restart).
             track.relink_confirm_at_s = None;
-            for n in std::mem::take(&mut track.relink_reserved) {
-                if !track.reserved.contains(&n) {
-                    track.reserved.push(n);
-                }
-            }
+            let relink_reserved = std::mem::take(&mut track.relink_reserved);
+            track.hold(relink_reserved);
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
@@ -1090,12 +1087,7 @@ impl Central {
             return;
         };
         held.extend(plan.steps.iter().map(|s| s.node));
-        let track = &mut self.robots[i];
-        for n in held {
-            if !track.reserved.contains(&n) {
-                track.reserved.push(n);
-            }
-        }
+        self.robots[i].hold(held);
         self.events.push(CentralEvent::RecoveryForeseen {
             t_s: now_s,
             robot,

@@ -240,7 +240,12 @@ impl RobotTrack {
         self.schedule_start_s = now_s;
         let mut add = vec![self.node];
         add.extend(self.remaining().iter().map(|s| s.node));
-        for n in add {
+        self.hold(add);
+    }
+
+    /// Adds `nodes` to those held for the silent robot, each once.
+    pub fn hold(&mut self, nodes: impl IntoIterator<Item = NodeIdx>) {
+        for n in nodes {
             if !self.reserved.contains(&n) {
                 self.reserved.push(n);
             }
