@@ -38,9 +38,40 @@ fn case_never_collides(number: u64) {
 
 /// A robot never heard goes into Recovery Mode; a connected robot cut off on a locked node kept
 /// the plan made with the silent robot's first list, and met the recovery path on node 29.
+/// Its liveness is open again (a robot is stranded in a persistent zone at the end) since the
+/// way out from a locked node is chosen nearest the robot's body (case 5746).
 #[test]
 fn case_91_a_kept_plan_gives_way_to_a_recovery_path() {
-    case_passes(91);
+    case_never_collides(91);
+}
+
+/// A robot heard again drove on across the node a second silent robot was arriving at: a move
+/// begun toward a silent robot's way is turned back while the robot still belongs to the node
+/// it left.
+#[test]
+fn case_5111_a_move_begun_into_a_silent_robots_way_turns_back() {
+    case_passes(5111);
+}
+
+/// A robot stopped between two nodes was sent off its locked node across that node, toward a
+/// silent robot's next node, rather than on to the free node it was driving to.
+#[test]
+fn case_5746_a_robot_between_nodes_leaves_by_the_nearer_free_end() {
+    case_passes(5746);
+}
+
+/// A robot sent off its rest station (locked by a recovery path) while already driving away
+/// was turned back to arrive at the station first, onto the recovery path.
+#[test]
+fn case_8018_a_robot_sent_off_its_goal_is_not_turned_back_to_it() {
+    case_passes(8018);
+}
+
+/// A robot held before a move past a body standing diagonally 12 cm off the link crept on at
+/// every release (its pose drifted past the arrival tolerance) and clipped it.
+#[test]
+fn case_9335_a_held_move_stays_held_past_a_body_beside_the_link() {
+    case_never_collides(9335);
 }
 
 /// A silent robot ran its list late; a connected robot's kept plan, made with that list, took

@@ -31,7 +31,7 @@ pub use journal::{Journal, JournalError};
 pub use track::{RobotTrack, StepDone};
 
 use crate::control::{CommandList, TargetStep};
-use crate::geometry::{Heading, Pose};
+use crate::geometry::{Heading, Point, Pose};
 use crate::map::{Map, NodeIdx};
 pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
 use crate::mission::{Mission, RobotId, SupervisorConfig, SupervisorMode};
@@ -103,6 +103,39 @@ pub const WATCHDOG_STEPS: f64 = 6.0;
 /// A node is clear for a robot to move into once every other robot's centre is this far from
 /// it: a body length (11 cm, thesis 3.2.1) and 2 cm, so the two bodies cannot touch there.
 pub const NODE_CLEAR_M: f64 = 0.13;
+
+/// The robot's body, thesis 3.2.1: 11 cm long, 9 cm wide.
+const BODY_LENGTH_M: f64 = 0.11;
+const BODY_WIDTH_M: f64 = 0.09;
+
+/// How far a robot strays sideways from the line between two nodes while it drives it (the
+/// Velocity Control steers back within this; soak case 9335 measured 1.8 cm).
+const LINE_ERROR_M: f64 = 0.02;
+
+/// Whether a body at `other` stands where a robot driving from `from` to `to` would sweep it:
+/// beside the line ahead of the robot (from half a body behind its centre on), nearer the line
+/// than the two half-widths across it and the line error. The other body's width across the
+/// line depends on how it is turned: one standing diagonally off its node reaches 7 cm out
+/// (soak case 9335: a robot turned 112 degrees 12 cm from the line was clipped; soak case 747:
+/// one 10 cm off its node, 12.5 cm from the line).
+fn in_the_way_of_move(other: Pose, from: Point, to: Point) -> bool {
+    let (dx, dy) = (to.x_m - from.x_m, to.y_m - from.y_m);
+    let length_m = dx.hypot(dy);
+    if length_m <= f64::EPSILON {
+        return false;
+    }
+    let (ux, uy) = (dx / length_m, dy / length_m);
+    let (ox, oy) = (other.x_m - from.x_m, other.y_m - from.y_m);
+    let along_m = ox * ux + oy * uy;
+    let across_m = (ox * uy - oy * ux).abs();
+    // The angle between the other body's length and the line (the sign of Y does not matter).
+    let relative = other.theta_rad + uy.atan2(ux);
+    let reach_m =
+        (BODY_LENGTH_M / 2.0 * relative.sin()).abs() + (BODY_WIDTH_M / 2.0 * relative.cos()).abs();
+    along_m > -BODY_LENGTH_M / 2.0
+        && along_m < length_m
+        && across_m < BODY_WIDTH_M / 2.0 + reach_m + LINE_ERROR_M
+}
 
 /// Thesis 4.2: no localisation for 3 cycles of 170 ms.
 pub const LOST_AFTER_S: f64 = 3.0 * 0.170;
@@ -289,6 +322,9 @@ pub struct Central {
     /// (its last step, or when it was last silent, done or resumed), and whether its alarm for
     /// that stall was raised.
     watch: Vec<Watch>,
+    /// Per robot (mission order), the step it was held before last cycle (`node_ahead_taken`):
+    /// until released, that move has not begun, wherever the robot's pose drifts.
+    held_at: Vec<Option<usize>>,
     /// Which mission this is, for its journal.
     identity: journal::MissionIdentity,
     events: Vec<CentralEvent>,
@@ -372,6 +408,7 @@ impl Central {
             false_losses: 0,
             stall_retry_at_s: 0.0,
             watch: vec![Watch::default(); mission.robots.len()],
+            held_at: vec![None; mission.robots.len()],
             identity,
             events: Vec::new(),
         }
@@ -631,6 +668,9 @@ impl Central {
         let holds: Vec<bool> = (0..self.robots.len())
             .map(|i| self.node_ahead_taken(i))
             .collect();
+        for ((held_at, track), &hold) in self.held_at.iter_mut().zip(&self.robots).zip(&holds) {
+            *held_at = hold.then_some(track.current);
+        }
         self.robots
             .iter()
             .zip(holds)
@@ -777,22 +817,26 @@ impl Central {
         } else {
             track.move_not_begun(&self.map, self.config.arrived_within_m)
         };
+        // Held last cycle at this step, it has not begun the move, though its pose may have
+        // drifted past `arrived_within_m` of the node it holds on: released then, it crept a
+        // little further at every release (soak case 9335).
+        let ahead = ahead.or_else(|| {
+            let step = track.steps.get(track.current)?;
+            (!track.silent
+                && self.held_at[i] == Some(track.current)
+                && step.action == crate::plan::Action::Move)
+                .then_some(step.node)
+        });
         let Some(ahead) = ahead else {
             return false;
         };
         let at = self.map.position(ahead);
         let here = track.pose.position();
-        let to_go_m = here.distance_m(at);
         self.robots.iter().enumerate().any(|(j, other)| {
-            let there = other.pose.position();
-            // On the node ahead, or beside the link there, ahead of this robot: a body left off
-            // its node (stopped short, or drifted while silent) is passed within reach (soak
-            // case 747: a robot 10 cm off its node, 12.5 cm from the link, was clipped).
             j != i
                 && other.heard
-                && (there.distance_m(at) < NODE_CLEAR_M
-                    || (there.distance_to_segment_m(here, at) < NODE_CLEAR_M
-                        && there.distance_m(at) < to_go_m))
+                && (other.pose.position().distance_m(at) < NODE_CLEAR_M
+                    || in_the_way_of_move(other.pose, here, at))
         })
     }
 
@@ -861,7 +905,7 @@ impl Central {
             heuristic_weight: 1.0,
             one_step_robust: self.config.one_step_robust,
         };
-        self.send_off_locked_nodes(&mut request);
+        let sent_off = self.send_off_locked_nodes(&mut request);
         let mut result = self.planner.plan(&request);
         // With nodes locked, a robot the planner cannot route now (its goal cut off or held)
         // waits where it is while the others are planned around it. One retry per robot.
@@ -897,7 +941,7 @@ impl Central {
         }
         match result {
             Ok(plan) => {
-                self.install(&plan, now_s);
+                self.install(&plan, &sent_off, now_s);
                 self.events.push(CentralEvent::Replanned {
                     t_s: now_s,
                     cause,
@@ -921,8 +965,9 @@ impl Central {
     /// A connected robot standing on a locked node, at work or at rest, is in a silent robot's
     /// way (it may drive there blind, thesis 3.4.3) or at a fault's door: it is sent to the
     /// nearest free node first and waits there while the lock lasts. One at rest keeps its
-    /// station as its goal, so it goes back once the lock is gone.
-    fn send_off_locked_nodes(&mut self, request: &mut PlanRequest) {
+    /// station as its goal, so it goes back once the lock is gone. Returns the robots sent off.
+    fn send_off_locked_nodes(&mut self, request: &mut PlanRequest) -> Vec<RobotId> {
+        let mut sent_off = Vec::new();
         for at in 0..request.robots.len() {
             let (id, node) = (request.robots[at].id, request.robots[at].node);
             if !request.locked.contains(&node) {
@@ -937,11 +982,17 @@ impl Central {
                 }
             }
             request.robots[at].goals = vec![exit];
+            sent_off.push(id);
         }
+        sent_off
     }
 
-    /// The node nearest `from` in links that a path from `from` reaches without entering a
-    /// locked node, and that no other robot of `request` stands on or ends on.
+    /// The free node fewest links from `from` that a path from `from` reaches without entering
+    /// a locked node, and that no other robot of `request` stands on or ends on; of several as
+    /// few links away, the one nearest the robot's body. A robot stopped between two nodes
+    /// belongs to the nearer, but the other may be the free one it was driving to: sent back
+    /// across its own node instead, it would drive toward a silent robot's next node (soak
+    /// case 5746).
     fn nearest_free_node(
         &self,
         from: NodeIdx,
@@ -955,27 +1006,51 @@ impl Central {
             .flat_map(|r| std::iter::once(r.node).chain(r.goals.last().copied()))
             .collect();
         let locked: BTreeSet<NodeIdx> = request.locked.iter().copied().collect();
+        let body = self
+            .robots
+            .iter()
+            .find(|t| t.id == robot)
+            .map(|t| t.pose.position())
+            .unwrap_or_else(|| self.map.position(from));
         let mut seen = vec![false; self.map.node_count()];
-        let mut queue = std::collections::VecDeque::from([from]);
         seen[from.index()] = true;
-        while let Some(n) = queue.pop_front() {
-            if !locked.contains(&n) && !taken.contains(&n) {
-                return Some(n);
+        let mut level = vec![from];
+        while !level.is_empty() {
+            let nearest = level
+                .iter()
+                .copied()
+                .filter(|n| !locked.contains(n) && !taken.contains(n))
+                .min_by(|a, b| {
+                    let (da, db) = (
+                        self.map.position(*a).distance_m(body),
+                        self.map.position(*b).distance_m(body),
+                    );
+                    da.total_cmp(&db).then(a.cmp(b))
+                });
+            if nearest.is_some() {
+                return nearest;
             }
-            for (m, _) in self.map.neighbours(n) {
-                if !seen[m.index()] && !locked.contains(&m) {
-                    seen[m.index()] = true;
-                    queue.push_back(m);
+            let mut next = Vec::new();
+            for &n in &level {
+                for (m, _) in self.map.neighbours(n) {
+                    if !seen[m.index()] && !locked.contains(&m) {
+                        seen[m.index()] = true;
+                        next.push(m);
+                    }
                 }
             }
+            level = next;
         }
         None
     }
 
-    fn install(&mut self, plan: &FleetPlan, now_s: f64) {
+    fn install(&mut self, plan: &FleetPlan, sent_off: &[RobotId], now_s: f64) {
         self.planned_around_restart_holds();
         for track in &mut self.robots {
             match plan.robots.iter().find(|p| p.id == track.id) {
+                Some(robot_plan) if sent_off.contains(&track.id) => {
+                    track.install_way_out(robot_plan, now_s)
+                }
                 Some(robot_plan) => track.install(robot_plan, now_s),
                 None => track.rebase(),
             }
@@ -1435,6 +1510,25 @@ mod tests {
 
     /// Three camera frames lost in a row (random loss, not a fault): the loss is taken back,
     /// no fault stays mapped and the node's fault probability is what it was.
+    /// The swept-path test of a move about to begin: a body standing diagonally 12 cm beside
+    /// the line ahead is in the way (soak case 9335), one square on the neighbouring node of a
+    /// parallel line (15.6 cm, the shop floor's closest) is not, nor is one behind.
+    #[test]
+    fn a_move_is_held_for_a_body_its_sweep_would_reach() {
+        use std::f64::consts::FRAC_PI_2;
+        let (from, to) = (Point::new(0.78, 0.447), Point::new(0.94, 0.42));
+        let diagonal = Pose::new(0.872, 0.541, 112.75f64.to_radians());
+        assert!(in_the_way_of_move(diagonal, from, to));
+        let square_beside = Pose::new(0.86, 0.42 + 0.156 + 0.01, 0.0);
+        assert!(!in_the_way_of_move(square_beside, from, to));
+        let turned_beside = Pose::new(0.86, 0.42 + 0.156 + 0.01, FRAC_PI_2);
+        assert!(!in_the_way_of_move(turned_beside, from, to));
+        let behind = Pose::new(0.6, 0.447, 0.0);
+        assert!(!in_the_way_of_move(behind, from, to));
+        let on_the_line = Pose::new(0.9, 0.43, 0.0);
+        assert!(in_the_way_of_move(on_the_line, from, to));
+    }
+
     #[test]
     fn a_loss_heard_again_within_a_second_is_taken_back() {
         let mut central = central("missions/test-a.toml");

@@ -57,6 +57,17 @@ pub struct RobotTrack {
     /// When the plan was last installed, and the plan and current step it replaced: until a
     /// pose after that, the robot may hold the list before (`list_maybe_held`).
     replaced: Option<(f64, Vec<PlanStep>, usize)>,
+    /// When the start step of the plan installed last is done (`install`, `install_way_out`).
+    start: StartRule,
+}
+
+/// When a plan's start step (k = 0, the node the robot belongs to) counts as done.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum StartRule {
+    /// At once, unless the start is the robot's next goal: then once it has arrived there.
+    AtGoalOnArrival,
+    /// At once: the plan leads the robot off a locked node (`install_way_out`).
+    AtOnce,
 }
 
 impl RobotTrack {
@@ -82,6 +93,7 @@ impl RobotTrack {
             relink_confirm_at_s: None,
             relink_reserved: Vec::new(),
             replaced: None,
+            start: StartRule::AtGoalOnArrival,
         }
     }
 
@@ -95,12 +107,25 @@ impl RobotTrack {
     /// Takes a new plan. Its start step (k = 0, the node the robot belongs to) is done at once,
     /// unless that node is the robot's next goal (see `start_waits_for_arrival`).
     pub fn install(&mut self, plan: &RobotPlan, now_s: f64) {
+        self.install_from(plan, StartRule::AtGoalOnArrival, now_s);
+    }
+
+    /// Takes a plan that leads the robot off a locked node (`Central::send_off_locked_nodes`):
+    /// its start step is done at once even on its next goal, which it comes back to once the
+    /// lock is gone. Held there until arrival, a robot already driving away would be turned
+    /// back onto the locked node, in a silent robot's way (soak case 8018).
+    pub fn install_way_out(&mut self, plan: &RobotPlan, now_s: f64) {
+        self.install_from(plan, StartRule::AtOnce, now_s);
+    }
+
+    fn install_from(&mut self, plan: &RobotPlan, start: StartRule, now_s: f64) {
         let before = std::mem::replace(&mut self.steps, plan.steps.clone());
         if before != self.steps {
             self.replaced = Some((now_s, before, self.current));
         }
         self.current = 0;
         self.step_started_s = now_s;
+        self.start = start;
         if self
             .steps
             .first()
@@ -126,9 +151,13 @@ impl RobotTrack {
     }
 
     /// Cuts the plan short before the first step still to come onto one of `avoid`, so the
-    /// robot holds where it is. A move already begun (the robot has left the node before) is
-    /// left to finish: stopping between nodes would hold the link. Returns the node it now
-    /// stops short of, if the plan was cut.
+    /// robot holds where it is. A move already begun (the robot has left the node before) onto
+    /// one of `avoid` is turned back to the node it left while the robot still belongs to that
+    /// node (short of the middle of the link): finished, it would take the robot into a silent
+    /// robot's way (soak case 5111: a robot heard again drove on across the node a silent
+    /// robot arrived at). Past the middle it is left to finish, as is any other move begun:
+    /// stopping between nodes would hold the link. Returns the node it now stops short of, if
+    /// the plan was cut.
     pub fn stop_short_of(
         &mut self,
         avoid: &BTreeSet<NodeIdx>,
@@ -141,6 +170,18 @@ impl RobotTrack {
         let begun = self.current < self.steps.len()
             && self.move_not_begun_if_heard(map, within_m).is_none()
             && self.steps[self.current].action == Action::Move;
+        if begun && self.current > 0 {
+            let (step, before) = (self.steps[self.current], self.steps[self.current - 1]);
+            if avoid.contains(&step.node) && before.node == self.node && step.node != self.node {
+                self.steps.truncate(self.current);
+                self.steps.push(PlanStep {
+                    node: before.node,
+                    heading: before.heading,
+                    ..step
+                });
+                return Some(step.node);
+            }
+        }
         let from = self.current + usize::from(begun);
         let cut = (from..self.steps.len())
             .find(|&i| self.steps[i].node != self.node && avoid.contains(&self.steps[i].node))?;
@@ -153,7 +194,10 @@ impl RobotTrack {
     /// has not reached it: a start step on its next goal stays current (the robot drives there)
     /// until the robot has arrived.
     fn start_waits_for_arrival(&self, step: &PlanStep) -> bool {
-        self.goals.first() == Some(&step.node)
+        match self.start {
+            StartRule::AtGoalOnArrival => self.goals.first() == Some(&step.node),
+            StartRule::AtOnce => false,
+        }
     }
 
     /// Completes every step whose end condition holds now, in order.
@@ -464,10 +508,12 @@ mod tests {
         assert_eq!((fresh.current, fresh.steps.len()), (0, 2));
     }
 
-    /// A kept plan is cut short before the first node to avoid; a move already under way is
-    /// left to finish (stopping on the link would hold it), and the cut comes after it.
+    /// A kept plan is cut short before the first node to avoid. A move already under way onto
+    /// a node to avoid is turned back to the node it left while the robot still belongs to that
+    /// node; past the middle of the link it is left to finish (stopping on the link would hold
+    /// it), and the cut comes after it.
     #[test]
-    fn a_plan_stops_short_of_nodes_to_avoid_but_finishes_a_move_under_way() {
+    fn a_plan_stops_short_of_nodes_to_avoid_and_turns_back_a_move_short_of_the_middle() {
         let map = row();
         let n = |id| map.index_of(NodeId(id)).unwrap();
         let path = [
@@ -475,21 +521,71 @@ mod tests {
             (2, 2, Action::Move),
             (3, 2, Action::Move),
         ];
-        let plan = |at_x: f64, avoid: u32| {
+        let run = |at_x: f64, node: u32, avoid: u32| {
             let mut t = track(&map, &[3], &path);
             at(&mut t, 0.0, 0.0);
             t.advance(&map, &config(), 0.1);
             at(&mut t, at_x, 0.0);
+            t.node = n(node);
             let cut = t.stop_short_of(&BTreeSet::from([n(avoid)]), &map, 0.04);
-            (cut, t.steps.len(), t.remaining_nodes())
+            let targets: Vec<f64> = t.command_list(&map).steps.iter().map(|s| s.x_m).collect();
+            (cut, t.steps.len(), t.remaining_nodes(), targets)
         };
-        assert_eq!(plan(0.0, 3), (Some(n(3)), 2, vec![n(2)]));
-        assert_eq!(plan(0.0, 2), (Some(n(2)), 1, vec![]));
-        // Halfway to node 2: that move goes on; nothing after it is avoided.
-        assert_eq!(plan(0.08, 2), (None, 3, vec![n(2), n(3)]));
-        assert_eq!(plan(0.08, 3), (Some(n(3)), 2, vec![n(2)]));
+        let plan = |at_x, node, avoid| {
+            let (cut, steps, nodes, _) = run(at_x, node, avoid);
+            (cut, steps, nodes)
+        };
+        assert_eq!(plan(0.0, 1, 3), (Some(n(3)), 2, vec![n(2)]));
+        assert_eq!(plan(0.0, 1, 2), (Some(n(2)), 1, vec![]));
+        // Short of the middle of the link to node 2, which is to be avoided: back to node 1
+        // (the node it belongs to, so no node is left ahead), its list a move to x = 0.
+        assert_eq!(plan(0.08, 1, 2), (Some(n(2)), 2, vec![]));
+        assert_eq!(run(0.08, 1, 2).3, vec![0.0]);
+        // Past the middle it belongs to node 2: that move goes on.
+        assert_eq!(plan(0.12, 2, 2), (None, 3, vec![n(3)]));
+        assert_eq!(run(0.12, 2, 2).3, vec![0.2, 0.4]);
+        // Short of the middle, with only a later node to avoid: the move goes on, cut after.
+        assert_eq!(plan(0.08, 1, 3), (Some(n(3)), 2, vec![n(2)]));
         // The node it stands on is never a reason to stop.
-        assert_eq!(plan(0.0, 1), (None, 3, vec![n(2), n(3)]));
+        assert_eq!(plan(0.0, 1, 1), (None, 3, vec![n(2), n(3)]));
+    }
+
+    /// A robot sent off its next goal (locked) while already driving away is not turned back
+    /// to arrive there first: its way-out plan's start is done at once.
+    #[test]
+    fn a_way_out_starts_at_once_even_on_the_next_goal() {
+        let map = row();
+        let n = |id| map.index_of(NodeId(id)).unwrap();
+        let plan = RobotPlan {
+            id: RobotId(1),
+            priority: 1,
+            steps: vec![
+                PlanStep {
+                    k: Step(0),
+                    node: n(1),
+                    heading: Heading::new(2).unwrap(),
+                    action: Action::Start,
+                },
+                PlanStep {
+                    k: Step(1),
+                    node: n(2),
+                    heading: Heading::new(2).unwrap(),
+                    action: Action::Move,
+                },
+            ],
+        };
+        let fresh = |way_out: bool| {
+            let mut t = track(&map, &[1], &[(1, 2, Action::Start)]);
+            at(&mut t, 0.07, 0.0);
+            if way_out {
+                t.install_way_out(&plan, 1.0);
+            } else {
+                t.install(&plan, 1.0);
+            }
+            t.current
+        };
+        assert_eq!(fresh(false), 0, "on its goal, the start waits for arrival");
+        assert_eq!(fresh(true), 1, "a way out does not");
     }
 
     #[test]
