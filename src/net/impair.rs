@@ -59,11 +59,11 @@ impl ImpairedLink {
         }
     }
 
-    /// Hands a datagram to the link at `now_s`.
-    pub fn send(&mut self, now_s: f64, to: SocketAddr, bytes: Vec<u8>) {
+    /// Hands a datagram to the link at `now_s`; false if the link dropped it.
+    pub fn send(&mut self, now_s: f64, to: SocketAddr, bytes: Vec<u8>) -> bool {
         if self.rng.random::<f64>() < self.params.loss {
             self.dropped += 1;
-            return;
+            return false;
         }
         let copies = if self.rng.random::<f64>() < self.params.duplicate {
             self.duplicated += 1;
@@ -86,6 +86,7 @@ impl ImpairedLink {
             }));
             self.next_order += 1;
         }
+        true
     }
 
     /// The datagrams due by `now_s`, in delivery order.

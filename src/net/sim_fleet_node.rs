@@ -47,6 +47,11 @@ pub struct SimFleetStats {
     pub radio_relayed: u64,
     pub radio_lost: u64,
     pub radio_duplicated: u64,
+    /// Times the radio dropped more of one robot's camera frames in a row, on their way to
+    /// the central, than make a loss (`[timing] lost_after_frames`): silences that jitter
+    /// and a busy machine can stretch past `central::FALSE_LOSS_WITHIN_S`, so the central
+    /// may rightly take them for a fault (4 missed frames at 170 ms are 0.85 s unheard).
+    pub radio_long_gaps: u64,
     pub wheel_commands: u64,
     /// Operator fault zones injected through the control port.
     pub zones_injected: u64,
@@ -62,6 +67,9 @@ pub struct SimFleetNode {
     robot_ids: Vec<RobotId>,
     config: FleetConfig,
     radio: ImpairedLink,
+    /// Per robot (mission order): its camera frames the radio dropped in a row on their way
+    /// to the central, so far.
+    frames_dropped_in_a_row: Vec<u32>,
     wheel_seq: Vec<SeqFilter>,
     odometry_seq: SeqCounter,
     pub stats: SimFleetStats,
@@ -82,6 +90,7 @@ impl SimFleetNode {
             map: map.clone(),
             robot_ids: mission.robots.iter().map(|t| t.id).collect(),
             wheel_seq: vec![SeqFilter::new(); mission.robots.len()],
+            frames_dropped_in_a_row: vec![0; mission.robots.len()],
             floor,
             config,
             // Its own stream of the seed, apart from the floor's noise.
@@ -198,6 +207,10 @@ impl SimFleetNode {
             ticked = true;
             if let Some(frame) = tick.camera {
                 self.stats.camera_frames += 1;
+                // The frame goes on the radio when the camera took it, not when this process
+                // woke up: a late wake-up (a busy machine) is not a silence of the robots, and
+                // the radio's delay absorbs it.
+                let taken_s = self.floor.time_s();
                 // One Fig. 3.8 packet per robot: each robot's pose travels over its own radio
                 // (as `sim::World` models it), so a lost datagram silences one robot, not the
                 // whole fleet.
@@ -211,8 +224,13 @@ impl SimFleetNode {
                     };
                     let packet: Vec<(u32, Pose)> = vec![(robot.aruco, fix.pose)];
                     let packet = wire::encode_localisation(&packet);
-                    for &to in &self.config.camera_send_to {
-                        self.radio.send(now_s, to, packet.clone());
+                    for to in self.config.camera_send_to.clone() {
+                        let delivered = self.radio.send(taken_s, to, packet.clone());
+                        if to == self.config.central.bind {
+                            if let Some(i) = self.robot_index(fix.robot.0) {
+                                self.count_dropped_frame(i, delivered);
+                            }
+                        }
                     }
                 }
             }
@@ -233,6 +251,20 @@ impl SimFleetNode {
         bus
     }
 
+    /// Counts a long gap when robot `i`'s run of dropped frames grows past a loss.
+    fn count_dropped_frame(&mut self, i: usize, delivered: bool) {
+        let long_gap = self.config.timing.lost_after_frames + 1;
+        let in_a_row = &mut self.frames_dropped_in_a_row[i];
+        if delivered {
+            *in_a_row = 0;
+            return;
+        }
+        *in_a_row += 1;
+        if *in_a_row == long_gap {
+            self.stats.radio_long_gaps += 1;
+        }
+    }
+
     /// The radio datagrams due by `now_s`.
     pub fn radio_due(&mut self, now_s: f64) -> Vec<(SocketAddr, Vec<u8>)> {
         self.radio.due(now_s)
@@ -245,5 +277,82 @@ impl SimFleetNode {
         self.stats.fault_crossings = self.floor.fault_crossings();
         self.stats.radio_lost = self.radio.dropped;
         self.stats.radio_duplicated = self.radio.duplicated;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::net::config::parse_fleet_config;
+    use std::path::Path;
+
+    fn node(radio: Impairment) -> SimFleetNode {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (mission, map) =
+            crate::mission::load_mission(&root.join("missions/test-a.toml"), None).unwrap();
+        let mut text = String::from("[central]\nbind = \"127.0.0.1:47100\"\n\n");
+        for id in 1..=3 {
+            text += &format!(
+                "[[robots]]\nid = {id}\naruco = {}\naddress = \"127.0.0.1:{}\"\n\n",
+                13 + 10 * id,
+                47120 + id
+            );
+        }
+        let config = parse_fleet_config(&text, Path::new("fleet.toml")).unwrap();
+        let floor = FloorConfig {
+            seed: 1,
+            noise: crate::sim::NoiseParams::default(),
+            body: crate::sim::BodyParams::default(),
+            faults: None,
+            scanner: None,
+        };
+        let options = SimFleetOptions {
+            mission: root.join("missions/test-a.toml"),
+            faults: None,
+            seed: 1,
+            radio,
+        };
+        SimFleetNode::new(config, &map, &mission, floor, &options, 0)
+    }
+
+    #[test]
+    fn a_late_wake_up_sends_each_frame_when_the_camera_took_it() {
+        let mut node = node(Impairment {
+            delay_s: 0.2,
+            ..Impairment::default()
+        });
+        // Woken a whole second late: the frames of that second keep their camera time, so
+        // those taken by 0.8 s are due now, through a radio with 0.2 s of delay.
+        node.advance(1.0);
+        let due = node.radio_due(1.0).len();
+        assert!(
+            due >= 3 * 4,
+            "frames taken by 0.8 s are due at 1.0 s: {due}"
+        );
+        assert!(node.radio_due(1.0).is_empty());
+        assert!(!node.radio_due(1.3).is_empty(), "the later frames follow");
+    }
+
+    #[test]
+    fn a_long_gap_is_a_run_of_dropped_frames_longer_than_a_loss() {
+        let mut node = node(Impairment {
+            loss: 1.0,
+            ..Impairment::default()
+        });
+        // Frames every 170 ms: 3 dropped in a row make a loss, a 4th a long gap, once per
+        // run and robot however long the run goes on.
+        let mut now_s = 0.0;
+        while node.stats.camera_frames < 3 {
+            now_s += 0.01;
+            node.advance(now_s);
+        }
+        assert_eq!(node.stats.radio_long_gaps, 0);
+        while node.stats.camera_frames < 4 {
+            now_s += 0.01;
+            node.advance(now_s);
+        }
+        assert_eq!(node.stats.radio_long_gaps, 3);
+        node.advance(10.0);
+        assert_eq!(node.stats.radio_long_gaps, 3);
     }
 }
