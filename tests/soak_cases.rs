@@ -74,6 +74,14 @@ fn case_9335_a_held_move_stays_held_past_a_body_beside_the_link() {
     case_never_collides(9335);
 }
 
+/// A robot in Recovery Mode was heard again for half a second and lost again: it drove on along
+/// its recovery path, whose nodes the central held but did not keep a connected robot short of
+/// (only the new list's were), and that robot drove its kept plan onto node 16 as it got there.
+#[test]
+fn case_20530_a_robot_lost_again_in_recovery_keeps_its_path_held() {
+    case_passes(20530);
+}
+
 /// A silent robot ran its list late; a connected robot's kept plan, made with that list, took
 /// it onto a node of the list as the silent robot got there.
 #[test]

@@ -699,6 +699,21 @@ impl Central {
     ///   only short of the nodes the silent robot passes before reaching it, where the two
     ///   would meet head on (soak case 31).
     fn stop_short_of_unplanned_drives(&mut self) {
+        let Some(avoid) = self.ways_of_silent_robots() else {
+            return;
+        };
+        let within_m = self.config.arrived_within_m;
+        for (track, avoid) in self.robots.iter_mut().zip(avoid) {
+            if !track.silent {
+                track.stop_short_of(&avoid, &self.map, within_m);
+            }
+        }
+    }
+
+    /// Per robot, the nodes a silent robot may drive onto before it: every node of one whose
+    /// list is unknown (in Recovery Mode, or never heard), and of a known list the nodes it
+    /// reaches before the robot's own node. `None` when nobody is silent.
+    fn ways_of_silent_robots(&self) -> Option<Vec<BTreeSet<NodeIdx>>> {
         let mut unforeseen = BTreeSet::new();
         // Per silent robot running its list: each node it holds, with the place in its list
         // where it reaches it (0: where it is, or held from before).
@@ -710,6 +725,9 @@ impl Central {
             if recovery.active {
                 unforeseen.insert(track.node);
                 unforeseen.extend(track.remaining_nodes());
+                // Lost again before its link was trusted, it may still run the path it was
+                // on: those nodes are held (`RobotTrack::hold`) and no less in its way.
+                unforeseen.extend(track.reserved_nodes());
             } else if !track.heard {
                 unforeseen.insert(track.node);
             } else {
@@ -724,22 +742,26 @@ impl Central {
             }
         }
         if unforeseen.is_empty() && lists.is_empty() {
-            return;
+            return None;
         }
-        let within_m = self.config.arrived_within_m;
-        for track in self.robots.iter_mut().filter(|t| !t.silent) {
-            let mut avoid = unforeseen.clone();
-            for order in &lists {
-                let reached_at = order.get(&track.node).copied().unwrap_or(usize::MAX);
-                avoid.extend(
-                    order
-                        .iter()
-                        .filter(|&(_, &place)| place < reached_at)
-                        .map(|(&n, _)| n),
-                );
-            }
-            track.stop_short_of(&avoid, &self.map, within_m);
-        }
+        let per_robot = self
+            .robots
+            .iter()
+            .map(|track| {
+                let mut avoid = unforeseen.clone();
+                for order in &lists {
+                    let reached_at = order.get(&track.node).copied().unwrap_or(usize::MAX);
+                    avoid.extend(
+                        order
+                            .iter()
+                            .filter(|&(_, &place)| place < reached_at)
+                            .map(|(&n, _)| n),
+                    );
+                }
+                avoid
+            })
+            .collect();
+        Some(per_robot)
     }
 
     /// The progress watchdog: every connected robot with goals that has completed no step for
@@ -1527,6 +1549,26 @@ mod tests {
         assert!(!in_the_way_of_move(behind, from, to));
         let on_the_line = Pose::new(0.9, 0.43, 0.0);
         assert!(in_the_way_of_move(on_the_line, from, to));
+    }
+
+    /// A robot in Recovery Mode heard again and lost again before its link was trusted may
+    /// still drive the recovery path it was on: the nodes held for it are in every connected
+    /// robot's way, not only those of the list it was sent last (soak case 20530).
+    #[test]
+    fn the_held_path_of_a_robot_lost_again_in_recovery_is_avoided() {
+        let mut central = central("missions/test-g.toml");
+        assert_eq!(central.ways_of_silent_robots(), None, "nobody silent");
+        let held = central.map.index_of(NodeId(16)).unwrap();
+        let recovering = 1;
+        central.robots[recovering].silent = true;
+        central.recovery[recovering].active = true;
+        central.robots[recovering].hold([held]);
+        let ways = central.ways_of_silent_robots().unwrap();
+        for (i, avoid) in ways.iter().enumerate() {
+            if i != recovering {
+                assert!(avoid.contains(&held), "robot {i} avoids {avoid:?}");
+            }
+        }
     }
 
     #[test]

@@ -357,6 +357,19 @@ impl RobotTrack {
         }
     }
 
+    /// Of the `tasks` the mission gave the robot (its workstations and its arrival at rest),
+    /// those done: all of them once it is done and heard, else its goals reached short of the
+    /// last. `goals_reached` counts arrivals, and a robot may arrive more often than it was
+    /// given goals: Recovery Mode's new rest station is one more, and a robot sent off its
+    /// rest station (a lock) reaches it again on its way back.
+    pub fn tasks_done(&self, tasks: u32) -> u32 {
+        if self.done && !self.silent {
+            tasks
+        } else {
+            self.goals_reached.min(tasks.saturating_sub(1))
+        }
+    }
+
     /// Gives the robot `goals` to reach from where it stands, whether or not it had finished
     /// its mission.
     pub fn reopen(&mut self, goals: Vec<NodeIdx>) {
@@ -647,6 +660,21 @@ mod tests {
         let done = t.advance(&map, &config(), 3.0);
         assert_eq!(done[0].goal, map.index_of(NodeId(2)));
         assert!(done[0].mission_done && t.done && t.goals_reached == 1);
+        assert_eq!(t.tasks_done(1), 1);
+        // Sent off its rest station and back, it arrives twice, and has still done 1 task.
+        let rest = map.index_of(NodeId(2)).unwrap();
+        t.reopen(vec![rest]);
+        assert_eq!(
+            t.tasks_done(1),
+            0,
+            "away from rest, its arrival is not done"
+        );
+        t.goals_reached += 1;
+        t.goals.clear();
+        t.done = true;
+        assert_eq!(t.tasks_done(1), 1);
+        t.silent = true;
+        assert_eq!(t.tasks_done(1), 0, "silent at rest is not done");
     }
 
     #[test]

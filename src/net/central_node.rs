@@ -52,6 +52,7 @@ pub struct CentralNode {
     pub central: Central,
     config: FleetConfig,
     goals_total: u32,
+    tasks_per_robot: Vec<u32>,
     seq: SeqCounter,
     key: Option<AuthKey>,
     /// What the attached consoles are told.
@@ -89,11 +90,13 @@ impl CentralNode {
         epoch: u64,
         resumed: bool,
     ) -> Self {
-        let goals_total = mission
+        // Per robot in mission order (the central's order), its workstations and its rest.
+        let tasks_per_robot: Vec<u32> = mission
             .robots
             .iter()
             .map(|t| t.workstations.len() as u32 + 1)
-            .sum();
+            .collect();
+        let goals_total = tasks_per_robot.iter().sum();
         let key = config
             .command_key
             .as_deref()
@@ -105,6 +108,7 @@ impl CentralNode {
             central,
             config,
             goals_total,
+            tasks_per_robot,
             seq: SeqCounter::new(epoch),
             key,
             stats: CentralStats {
@@ -273,7 +277,14 @@ impl CentralNode {
 
     pub fn refresh_stats(&mut self) {
         let c = &self.central;
-        self.stats.goals_reached = c.robots().iter().map(|t| t.goals_reached).sum();
+        // Arrivals counted as tasks, as `agv run` counts them: a robot sent off its rest
+        // station by a lock and back reaches it twice (`RobotTrack::tasks_done`).
+        self.stats.goals_reached = c
+            .robots()
+            .iter()
+            .zip(&self.tasks_per_robot)
+            .map(|(t, &tasks)| t.tasks_done(tasks))
+            .sum();
         self.stats.goals_total = self.goals_total;
         self.stats.all_done = c.all_done();
         self.stats.planning_interventions = c.planning_interventions();

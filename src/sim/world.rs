@@ -611,8 +611,7 @@ impl World {
     }
 
     /// The share of the tasks done: each workstation, and each robot's arrival at rest, is one
-    /// task. A robot counts its rest arrival only once its mission is done, and never more
-    /// goals than it was given (Recovery Mode's new rest station is one goal more).
+    /// task (`RobotTrack::tasks_done`).
     fn tasks_completed(&self) -> f64 {
         if self.goals_total == 0 {
             return 1.0;
@@ -622,13 +621,7 @@ impl World {
             .robots()
             .iter()
             .zip(&self.goals_per_robot)
-            .map(|(t, &tasks)| {
-                if t.done && !t.silent {
-                    tasks
-                } else {
-                    t.goals_reached.min(tasks.saturating_sub(1))
-                }
-            })
+            .map(|(t, &tasks)| t.tasks_done(tasks))
             .sum();
         f64::from(done) / f64::from(self.goals_total)
     }
