@@ -5,8 +5,8 @@
 use agv_supervisor::map::{read_map, Map, NodeId};
 use agv_supervisor::mission::{load_mission, parse_mission, LockMode, Mission, MoveRests};
 use agv_supervisor::sim::{
-    load_faults, parse_faults, Activity, FaultSet, FaultZone, PacketFaults, RunSummary, World,
-    WorldConfig, ZoneArea, ZoneKind,
+    load_faults, parse_faults, Activity, CentralRestart, FaultSet, FaultZone, Outcome,
+    PacketFaults, RunSummary, World, WorldConfig, ZoneArea, ZoneKind,
 };
 use std::path::Path;
 
@@ -162,6 +162,7 @@ fn an_empty_fault_set_changes_nothing() {
                 delay_s: 0.0,
                 duplicate: 0.0,
             },
+            central_restarts: Vec::new(),
         }),
         max_time_s: plain.0.exec_time_s,
         ..WorldConfig::new(&mission, &map, 2)
@@ -295,6 +296,7 @@ fn a_robot_silent_from_the_start_is_brought_out_and_finishes_its_mission() {
             activity: Activity::Always,
         }],
         packets: PacketFaults::default(),
+        central_restarts: Vec::new(),
     };
     for seed in 1..=3 {
         let (_, s) = run_with(&mission, &map, &faults, seed);
@@ -545,4 +547,42 @@ fn a_prediction_closes_when_the_robot_is_heard_again() {
     );
     assert_eq!(s.recovery_mismatches, 0, "{s:?}");
     assert!(s.finished && s.tasks_completed == 1.0, "{s:?}");
+}
+
+/// The central killed mid-mission and resumed from its journal (written every second) as
+/// `agv central` is after a crash: Test G still completes, with Recovery Mode, and no
+/// collision; the restart is counted and changed the run (its robots went unheard and were
+/// held until a fresh pose), from the first seconds to a 10 s outage past Recovery Mode.
+#[test]
+fn test_g_completes_through_central_restarts() {
+    let (mission, map) = mission("missions/test-g.toml");
+    let zones = load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
+    for seed in 1..=3 {
+        let (_, plain) = run_with(&mission, &map, &zones, seed);
+        let restarted = FaultSet {
+            central_restarts: vec![
+                CentralRestart {
+                    at_s: 0.5,
+                    down_s: 1.0,
+                },
+                CentralRestart {
+                    at_s: 45.0,
+                    down_s: 3.0,
+                },
+                CentralRestart {
+                    at_s: 120.0,
+                    down_s: 10.0,
+                },
+            ],
+            ..zones.clone()
+        };
+        let (world, s) = run_with(&mission, &map, &restarted, seed);
+        let what = format!("seed {seed}: {s:?}");
+        assert_eq!(world.central_restarts(), (3, &[][..]), "{what}");
+        assert_eq!(s.outcome, Outcome::Complete, "{what}");
+        assert_eq!(s.collisions, 0, "{what}");
+        assert!(s.recovery_activations >= 1, "{what}");
+        assert_eq!(s.recovery_mismatches, 0, "{what}");
+        assert_ne!(s, plain, "the restarts changed the run");
+    }
 }

@@ -428,7 +428,19 @@ fn soak_reports_each_failure_with_a_line_that_replays_it() {
     assert!(last.contains(&format!(", {failed} failed")), "{text}");
     assert_eq!(code, Some(if failed == 0 { 0 } else { 3 }), "{text}");
     assert_eq!(replays.len(), failed, "{text}");
-    if let Some(replay) = replays.first() {
+    // Each case line is followed by its replay line. `agv run` judges the outcome, not the
+    // recovery paths, so the replay tried is the first of a case that did not complete.
+    let lines: Vec<&str> = text.lines().collect();
+    let outcome_failure = lines.windows(2).find_map(|pair| {
+        let did_not_complete = pair[0].starts_with("case ")
+            && ["stranded", "deadlock", "timeout", "collision"]
+                .iter()
+                .any(|word| pair[0].contains(word));
+        did_not_complete
+            .then(|| pair[1].trim().strip_prefix("replay: agv "))
+            .flatten()
+    });
+    if let Some(replay) = outcome_failure {
         let args: Vec<&str> = replay.split_whitespace().collect();
         let out = Command::new(env!("CARGO_BIN_EXE_agv"))
             .args(&args)

@@ -5,7 +5,9 @@
 
 use agv_supervisor::map::read_map;
 use agv_supervisor::sim::Outcome;
-use agv_supervisor::soak::{draw_case, run_case, Verdict, SOAK_SALT};
+use agv_supervisor::soak::{
+    add_central_restarts, draw_case, run_case, Verdict, DEFAULT_RESTART_SHARE, SOAK_SALT,
+};
 use std::path::Path;
 
 fn verdict(number: u64) -> Verdict {
@@ -119,8 +121,9 @@ fn case_747_a_move_waits_for_a_body_beside_the_link() {
     case_never_collides(747);
 }
 
-/// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads.
-/// Safety is the gate: no two bodies touch in any case. Liveness failures (deadlocks, timeouts,
+/// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads,
+/// as `agv soak` draws them (a fifth with central restarts). Safety is the gate: no two bodies
+/// touch in any case, and every restarted central resumed from its journal. Liveness failures (deadlocks, timeouts,
 /// robots stranded silent, recovery paths that differ) are counted and printed, not failed on:
 /// a few percent remain open (README, Known limits), and the cases above stand for the ones
 /// fixed.
@@ -142,8 +145,15 @@ fn the_campaign_never_collides() {
                     chunk
                         .iter()
                         .map(|&n| {
-                            let verdict = draw_case(map, map_file, n, 8, SOAK_SALT)
-                                .map(|case| run_case(&case, map).unwrap());
+                            let verdict =
+                                draw_case(map, map_file, n, 8, SOAK_SALT).map(|mut case| {
+                                    add_central_restarts(
+                                        &mut case,
+                                        SOAK_SALT,
+                                        DEFAULT_RESTART_SHARE,
+                                    );
+                                    run_case(&case, map).unwrap()
+                                });
                             (n, verdict)
                         })
                         .collect::<Vec<_>>()
@@ -169,7 +179,12 @@ fn the_campaign_never_collides() {
         failed.len(),
         collided.len()
     );
+    let unresumed: Vec<&String> = ran
+        .iter()
+        .flat_map(|(_, v)| v.iter().flat_map(|v| &v.resume_failures))
+        .collect();
     assert!(ran.len() as u64 * 10 >= cases * 9, "most cases have a plan");
+    assert!(unresumed.is_empty(), "{unresumed:?}");
     assert!(
         collided.is_empty(),
         "soak cases {collided:?} collided (replay: agv soak --seed N --missions 1)"

@@ -65,6 +65,10 @@ use serde::{Deserialize, Serialize};
 /// The journal format this build writes and reads.
 pub const JOURNAL_VERSION: u32 = 1;
 
+/// How often the central writes its journal, in seconds of its clock: `agv central` to its
+/// file, the simulated world to memory (for its central restarts, `sim::faults::CentralRestart`).
+pub const JOURNAL_EVERY_S: f64 = 1.0;
+
 /// Everything the central needs to resume (see the module doc). Node ids are the map's
 /// (`NodeId`), robot ids the mission's; times are relative to `now_s`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -93,6 +93,10 @@ enum Command {
         /// Robots per mission, at most (2 at least).
         #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(2..=64))]
         max_robots: u64,
+        /// The share of cases (0 to 1) whose central is also killed once or twice and resumed
+        /// from its journal (`[[central_restarts]]` in the case's fault file).
+        #[arg(long, default_value_t = crate::soak::DEFAULT_RESTART_SHARE, value_parser = parse_share)]
+        restarts: f64,
         /// Where the files of failing cases go (default: a folder in the temporary directory).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -350,6 +354,7 @@ pub fn run() -> ExitCode {
             jobs,
             map,
             max_robots,
+            restarts,
             out,
         } => soak::soak(soak::SoakArgs {
             missions,
@@ -359,6 +364,7 @@ pub fn run() -> ExitCode {
             }),
             map: &map,
             max_robots: max_robots as usize,
+            restarts,
             out: out.as_deref(),
         }),
         Command::Run {
@@ -449,6 +455,18 @@ fn parse_console_speed(text: &str) -> Result<crate::tui::snapshot::Speed, String
         return Ok(Speed::Max);
     }
     parse_speed(text).map(Speed::Factor)
+}
+
+/// A share for `agv soak --restarts`: a number from 0 to 1.
+fn parse_share(text: &str) -> Result<f64, String> {
+    let share: f64 = text
+        .parse()
+        .map_err(|_| format!("expected a number, got {text:?}"))?;
+    if (0.0..=1.0).contains(&share) {
+        Ok(share)
+    } else {
+        Err(format!("expected a share from 0 to 1, got {text}"))
+    }
 }
 
 /// A speed factor for `--speed`: a finite number from 0.01 to 1000.

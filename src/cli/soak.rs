@@ -2,7 +2,7 @@
 //! mission file and a fault file, with the `agv run` line that replays it.
 
 use crate::map::read_map;
-use crate::soak::{draw_case, run_case, Case, Verdict, SOAK_SALT};
+use crate::soak::{add_central_restarts, draw_case, run_case, Case, Verdict, SOAK_SALT};
 use anyhow::{Context, Result};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -16,6 +16,8 @@ pub struct SoakArgs<'a> {
     pub jobs: usize,
     pub map: &'a Path,
     pub max_robots: usize,
+    /// The share of cases (0 to 1) whose central is also killed and resumed from its journal.
+    pub restarts: f64,
     pub out: Option<&'a Path>,
 }
 
@@ -55,12 +57,16 @@ pub fn soak(args: SoakArgs) -> Result<()> {
                     break;
                 }
                 let number = args.seed.wrapping_add(i);
-                let result = match draw_case(&map, &map_file, number, args.max_robots, SOAK_SALT) {
+                let drawn = draw_case(&map, &map_file, number, args.max_robots, SOAK_SALT);
+                let result = match drawn {
                     None => CaseResult::Skipped,
-                    Some(case) => match run_case(&case, &map) {
-                        Ok(verdict) => CaseResult::Judged(Box::new(case), verdict),
-                        Err(e) => CaseResult::Broken(number, e),
-                    },
+                    Some(mut case) => {
+                        add_central_restarts(&mut case, SOAK_SALT, args.restarts);
+                        match run_case(&case, &map) {
+                            Ok(verdict) => CaseResult::Judged(Box::new(case), verdict),
+                            Err(e) => CaseResult::Broken(number, e),
+                        }
+                    }
                 };
                 let mut all = results.lock().unwrap_or_else(|e| e.into_inner());
                 all.push((i, result));

@@ -8,6 +8,7 @@ use super::config::FleetConfig;
 use super::console_feed::ConsoleFeed;
 use super::console_server::ConsoleServer;
 use super::robot_control_node::{RobotControlNode, RobotControlStats};
+use crate::central::journal::JOURNAL_EVERY_S;
 use crate::central::Central;
 use crate::central::Journal;
 use crate::mission::load_mission;
@@ -27,9 +28,6 @@ const CONSOLE_STATE_PERIOD: Duration = Duration::from_millis(200);
 
 /// The sim-fleet's control port among its sockets' sources (robot ids are from 1 up).
 const CONTROL_SOURCE: u32 = u32::MAX;
-
-/// How often the central's journal is written, in simulated seconds.
-const JOURNAL_EVERY_S: f64 = 1.0;
 
 pub fn block_on<F: Future>(future: F) -> Result<F::Output> {
     let runtime = tokio::runtime::Builder::new_current_thread()

@@ -20,8 +20,8 @@ pub mod world;
 
 pub use clock::{Tick, CONTROL_PERIOD_MS, LOCALISATION_PERIOD_MS, TICK_MS, TICK_S};
 pub use faults::{
-    load_faults, parse_faults, Activity, FaultFileError, FaultInjector, FaultSet, FaultZone,
-    PacketFaults, PacketShim, ZoneArea, ZoneKind,
+    load_faults, parse_faults, Activity, CentralRestart, FaultFileError, FaultInjector, FaultSet,
+    FaultZone, PacketFaults, PacketShim, ZoneArea, ZoneKind,
 };
 pub use floor::{CameraFix, Floor, FloorConfig, FloorTick, Odometry, UnknownRobot};
 pub use footprint::{footprint, footprints_intersect, overlapping_pairs, ContactCounter};

@@ -26,13 +26,14 @@
 //! A run is a function of the mission, the map and the seed: nothing here reads a clock.
 
 use super::clock::{CONTROL_PERIOD_MS, TICK_S};
-use super::faults::{FaultSet, FaultZone, PacketFaults, PacketShim};
+use super::faults::{CentralRestart, FaultSet, FaultZone, PacketFaults, PacketShim};
 use super::floor::{Floor, FloorConfig, FloorTick};
 use super::kinematics::{integrate_arc, BodyParams, WheelCommand};
 use super::noise::NoiseParams;
 use super::outcome::{Outcome, StuckReason, StuckRobot};
 use super::scanner::ScannerParams;
-use crate::central::{Central, CentralConfig, CentralEvent};
+use crate::central::journal::JOURNAL_EVERY_S;
+use crate::central::{Central, CentralConfig, CentralEvent, Journal};
 use crate::control::recovery::RobotRecovery;
 use crate::control::velocity::MotionState;
 use crate::control::wheels::wheel_speeds;
@@ -241,6 +242,22 @@ pub struct World {
     /// Per robot, how many entries of its own recovery log were compared.
     recoveries_checked: Vec<usize>,
     recovery_mismatches: u32,
+    restarts: CentralRestarts,
+}
+
+/// The central's restarts of a run (`FaultSet::central_restarts`): what it needs to resume
+/// the central as `agv central` does, from the journal written last.
+struct CentralRestarts {
+    mission: Mission,
+    /// In order; `done` of them have begun.
+    due: Vec<CentralRestart>,
+    done: usize,
+    /// The journal written last (every `JOURNAL_EVERY_S`), and when.
+    journal: Option<(f64, Vec<u8>)>,
+    /// While the central is down: when it is back.
+    down_until_s: Option<f64>,
+    /// Journals that could not be resumed from (a fault of ours: the run is judged failed).
+    failures: Vec<String>,
 }
 
 impl World {
@@ -276,6 +293,18 @@ impl World {
             .faults
             .as_ref()
             .map(|set| radios(set.packets, config.seed, robots.len()));
+        let restarts = CentralRestarts {
+            mission: mission.clone(),
+            due: config
+                .faults
+                .as_ref()
+                .map(|set| set.central_restarts.clone())
+                .unwrap_or_default(),
+            done: 0,
+            journal: None,
+            down_until_s: None,
+            failures: Vec::new(),
+        };
         let central = Central::with_config(map, mission, central_config, 0.0)?;
         let progress_poses = floor.poses().map(|(_, pose)| pose).collect();
         Ok(Self {
@@ -293,6 +322,7 @@ impl World {
             radios,
             predicted_recoveries: Vec::new(),
             recovery_mismatches: 0,
+            restarts,
         })
     }
 
@@ -398,11 +428,15 @@ impl World {
             zone_exits,
             ..TickOutcome::default()
         };
+        self.restart_central_if_due(now_s);
+        let central_up = self.restarts.down_until_s.is_none();
         for (i, fix) in camera.iter().flatten().enumerate() {
             let robot = &mut self.robots[i];
             match self.radios.as_mut().map(|radios| &mut radios[i]) {
                 None => {
-                    self.central.localise(robot.id, fix.pose, now_s);
+                    if central_up {
+                        self.central.localise(robot.id, fix.pose, now_s);
+                    }
                     if self.recording {
                         outcome.localisations.push((robot.id, fix.pose));
                     }
@@ -416,10 +450,12 @@ impl World {
                 }
             }
         }
-        self.deliver_uplinks(now_s, &mut outcome);
-        if control {
+        self.deliver_uplinks(now_s, central_up, &mut outcome);
+        if control && central_up {
             outcome.central_cycle = true;
-            for (id, list) in self.central.cycle(now_s) {
+            let lists = self.central.cycle(now_s);
+            self.journal_if_due(now_s);
+            for (id, list) in lists {
                 if self.recording {
                     outcome.commands.push((id, list.clone()));
                 }
@@ -512,13 +548,14 @@ impl World {
     /// With faults: hands the central the localisations that arrive now, unless the robot is in
     /// a zone.
     #[inline]
-    fn deliver_uplinks(&mut self, now_s: f64, outcome: &mut TickOutcome) {
+    fn deliver_uplinks(&mut self, now_s: f64, central_up: bool, outcome: &mut TickOutcome) {
         let Some(radios) = self.radios.as_mut() else {
             return;
         };
         for (i, (robot, radio)) in self.robots.iter().zip(radios).enumerate() {
             for pose in radio.up.deliver(now_s) {
-                if !self.floor.radio_cut_at(i) {
+                // A central that is down hears nothing; the datagram is gone.
+                if central_up && !self.floor.radio_cut_at(i) {
                     self.central.localise(robot.id, pose, now_s);
                     if self.recording {
                         outcome.localisations.push((robot.id, pose));
@@ -526,6 +563,70 @@ impl World {
                 }
             }
         }
+    }
+
+    /// The central goes down at a restart's time, and is back `down_s` later resumed from the
+    /// journal it wrote last (a fresh central of the mission if it had written none), as
+    /// `agv central` started again resumes from its file.
+    fn restart_central_if_due(&mut self, now_s: f64) {
+        let restarts = &mut self.restarts;
+        match restarts.down_until_s {
+            None => {
+                if restarts
+                    .due
+                    .get(restarts.done)
+                    .is_some_and(|r| now_s >= r.at_s)
+                {
+                    let restart = restarts.due[restarts.done];
+                    restarts.done += 1;
+                    restarts.down_until_s = Some(restart.at_s + restart.down_s);
+                }
+            }
+            Some(back_s) if now_s >= back_s => {
+                restarts.down_until_s = None;
+                let map = self.central.map().clone();
+                let config = self.central.config().clone();
+                let resumed = match &restarts.journal {
+                    Some((_, bytes)) => Journal::from_bytes(bytes)
+                        .map_err(|e| e.to_string())
+                        .and_then(|journal| {
+                            Central::resume(map, &restarts.mission, config, journal, now_s)
+                                .map_err(|e| e.to_string())
+                        }),
+                    None => Central::with_config(map, &restarts.mission, config, now_s)
+                        .map_err(|e| e.to_string()),
+                };
+                match resumed {
+                    Ok(central) => self.central = central,
+                    Err(e) => restarts
+                        .failures
+                        .push(format!("the central could not resume at {now_s:.2} s: {e}")),
+                }
+            }
+            Some(_) => {}
+        }
+    }
+
+    /// Every `JOURNAL_EVERY_S`, after a cycle, the journal a restart would resume from (only
+    /// in runs that have restarts still to come).
+    fn journal_if_due(&mut self, now_s: f64) {
+        let restarts = &mut self.restarts;
+        if restarts.done >= restarts.due.len() {
+            return;
+        }
+        if restarts
+            .journal
+            .as_ref()
+            .is_some_and(|(at_s, _)| now_s - at_s < JOURNAL_EVERY_S)
+        {
+            return;
+        }
+        restarts.journal = Some((now_s, self.central.journal(now_s).to_bytes()));
+    }
+
+    /// The central restarts begun so far, and the resumes that failed (each a fault of ours).
+    pub fn central_restarts(&self) -> (usize, &[String]) {
+        (self.restarts.done, &self.restarts.failures)
     }
 
     /// With faults: hands each robot the poses and command lists that arrive now, unless it is in

@@ -2,7 +2,8 @@
 //! and rest stations, 0-2 workstations each from the other stations) and a random fault set
 //! centred where it bites (rest stations, the first plan's routes, any node): 1-3 zones of 1-3
 //! adjacent nodes or a small polygon, persistent, sporadic in windows or sporadic at seeded
-//! random, and sometimes a lossy radio. A case is text (a mission file and a fault file) and a
+//! random, and sometimes a lossy radio; in a share of cases (`add_central_restarts`) the central
+//! is also killed and resumed from its journal once or twice. A case is text (a mission file and a fault file) and a
 //! world seed, so `agv run --mission M --faults F --seed S` replays it. Pure: the numbers come
 //! from the case number alone.
 
@@ -232,4 +233,26 @@ pub fn draw_case(
         mission_toml: mission_toml(&mission, map, map_file, number),
         faults_toml: random_faults(map, &anchors, &mut rng),
     })
+}
+
+/// Mixed into the case number for the restarts' own stream: drawing them leaves the case's
+/// mission and zones as they were, so a case number means the same case with or without them.
+const RESTART_STREAM: u64 = 0x4A0E_0000_0000_0000;
+
+/// In about `share` of the cases (0 to 1), one or two central restarts (`[[central_restarts]]`
+/// in the fault file) in the first minutes, while most runs are busy, each down for 0.5-5 s.
+pub fn add_central_restarts(case: &mut Case, salt: u64, share: f64) {
+    let mut rng = Rng(case.number ^ salt ^ RESTART_STREAM);
+    if !rng.chance(share) {
+        return;
+    }
+    let mut at_s = rng.uniform(5.0, 90.0);
+    for _ in 0..1 + rng.below(2) {
+        let down_s = rng.uniform(0.5, 5.0);
+        let _ = writeln!(
+            case.faults_toml,
+            "[[central_restarts]]\nat_s = {at_s:.2}\ndown_s = {down_s:.2}\n"
+        );
+        at_s += down_s + rng.uniform(10.0, 90.0);
+    }
 }

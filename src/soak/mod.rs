@@ -7,12 +7,13 @@
 //!
 //! Checks: at every tick, no new contact between two bodies (safety); at the end, the run's
 //! outcome (`sim::Outcome`: every robot done and heard, else the failure with its stuck robots)
-//! and every recovery path a robot planned for itself equal to the central's prediction.
+//! and every recovery path a robot planned for itself equal to the central's prediction; in a
+//! case with central restarts, every resume from the journal succeeded.
 
 pub mod case;
 pub mod rng;
 
-pub use case::{draw_case, random_mission, Case};
+pub use case::{add_central_restarts, draw_case, random_mission, Case};
 pub use rng::Rng;
 
 use crate::map::Map;
@@ -24,12 +25,17 @@ use std::path::Path;
 /// of `tests/fault_safety.rs`.
 pub const SOAK_SALT: u64 = 0x50A4_0000_0000;
 
+/// The share of `agv soak`'s cases whose central is killed and resumed (`add_central_restarts`).
+pub const DEFAULT_RESTART_SHARE: f64 = 0.2;
+
 /// What a case did.
 #[derive(Clone, Debug)]
 pub struct Verdict {
     pub summary: RunSummary,
     /// The first tick at which two bodies touched, if any.
     pub first_contact_s: Option<f64>,
+    /// Central restarts that could not resume from the journal (each a fault of ours).
+    pub resume_failures: Vec<String>,
     /// Why the case failed; empty when it passed.
     pub problems: Vec<String>,
 }
@@ -73,6 +79,8 @@ pub fn run_case(case: &Case, map: &Map) -> Result<Verdict, String> {
             .collect();
         problems.push(format!("{}: {}", summary.outcome.name(), stuck.join("; ")));
     }
+    let resume_failures = world.central_restarts().1.to_vec();
+    problems.extend(resume_failures.iter().cloned());
     if summary.recovery_mismatches > 0 {
         problems.push(format!(
             "{} recovery paths differ from the central's prediction",
@@ -82,6 +90,7 @@ pub fn run_case(case: &Case, map: &Map) -> Result<Verdict, String> {
     Ok(Verdict {
         summary,
         first_contact_s,
+        resume_failures,
         problems,
     })
 }
@@ -110,6 +119,41 @@ mod tests {
             verdict.passed(),
             verdict.summary.outcome == Outcome::Complete
         );
+    }
+
+    /// Restarts come from their own stream: the case keeps its mission and zones, the same
+    /// number gets the same restarts, and about the share asked for gets any.
+    #[test]
+    fn central_restarts_are_drawn_apart_from_the_case() {
+        let (map, path) = shop_floor();
+        let plain = draw_case(&map, &path, 17, 8, SOAK_SALT).unwrap();
+        let mut none = plain.clone();
+        add_central_restarts(&mut none, SOAK_SALT, 0.0);
+        assert_eq!(none, plain);
+        let mut all = plain.clone();
+        add_central_restarts(&mut all, SOAK_SALT, 1.0);
+        assert!(all.faults_toml.starts_with(&plain.faults_toml));
+        let set = parse_faults(&all.faults_toml, Path::new("faults.toml"), &map).unwrap();
+        assert!((1..=2).contains(&set.central_restarts.len()), "{set:?}");
+        let mut again = plain.clone();
+        add_central_restarts(&mut again, SOAK_SALT, 1.0);
+        assert_eq!(again, all);
+        let with_restarts = (1..=500)
+            .filter(|&number| {
+                let mut case = Case {
+                    number,
+                    ..plain.clone()
+                };
+                add_central_restarts(&mut case, SOAK_SALT, DEFAULT_RESTART_SHARE);
+                case.faults_toml.contains("[[central_restarts]]")
+            })
+            .count();
+        assert!(
+            (70..=130).contains(&with_restarts),
+            "{with_restarts} of 500"
+        );
+        let verdict = run_case(&all, &map).unwrap();
+        assert!(verdict.resume_failures.is_empty(), "{verdict:?}");
     }
 
     #[test]

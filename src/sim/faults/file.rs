@@ -2,7 +2,7 @@
 //! owns that schema: it parses `[[zones]]` and `[packets]`, resolves node ids against the map
 //! and checks every rule, each error naming the file, the line and the field.
 
-use super::{Activity, FaultSet, FaultZone, PacketFaults, ZoneArea, ZoneKind};
+use super::{Activity, CentralRestart, FaultSet, FaultZone, PacketFaults, ZoneArea, ZoneKind};
 use crate::geometry::Point;
 use crate::map::{Map, NodeId};
 use crate::toml_position::{line_at, locate};
@@ -28,6 +28,15 @@ struct RawFaults {
     #[serde(default)]
     zones: Vec<Spanned<RawZone>>,
     packets: Option<RawPackets>,
+    #[serde(default)]
+    central_restarts: Vec<Spanned<RawRestart>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRestart {
+    at_s: Spanned<f64>,
+    down_s: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -85,7 +94,16 @@ pub fn parse_faults(text: &str, path: &Path, map: &Map) -> Result<FaultSet, Faul
             duplicate: checker.probability(&p.duplicate, "packets.duplicate")?,
         },
     };
-    Ok(FaultSet { zones, packets })
+    let mut central_restarts: Vec<CentralRestart> = Vec::new();
+    for (i, restart) in raw.central_restarts.iter().enumerate() {
+        let restart = checker.restart(i, restart.get_ref(), central_restarts.last())?;
+        central_restarts.push(restart);
+    }
+    Ok(FaultSet {
+        zones,
+        packets,
+        central_restarts,
+    })
 }
 
 struct Checker<'a> {
@@ -291,6 +309,55 @@ impl Checker<'_> {
         }
     }
 
+    /// A central restart: at or after 0 s, down for more than 0 and at most
+    /// `CentralRestart::MAX_DOWN_S`, after the one before has ended.
+    fn restart(
+        &self,
+        i: usize,
+        raw: &RawRestart,
+        before: Option<&CentralRestart>,
+    ) -> Result<CentralRestart, FaultFileError> {
+        let at_s = *raw.at_s.get_ref();
+        let field = format!("central_restarts[{i}].at_s");
+        if !(at_s.is_finite() && at_s >= 0.0) {
+            return self.error(
+                raw.at_s.span(),
+                field,
+                format!("expected seconds from 0, found {at_s}"),
+            );
+        }
+        if let Some(before) = before {
+            let back_s = before.at_s + before.down_s;
+            if at_s < back_s {
+                return self.error(
+                    raw.at_s.span(),
+                    field,
+                    format!(
+                        "expected a time after the restart before it is over ({back_s} s), found {at_s}"
+                    ),
+                );
+            }
+        }
+        let down_s = match &raw.down_s {
+            None => CentralRestart::DEFAULT_DOWN_S,
+            Some(v) if *v.get_ref() > 0.0 && *v.get_ref() <= CentralRestart::MAX_DOWN_S => {
+                *v.get_ref()
+            }
+            Some(v) => {
+                return self.error(
+                    v.span(),
+                    format!("central_restarts[{i}].down_s"),
+                    format!(
+                        "expected seconds above 0 and at most {}, found {}",
+                        CentralRestart::MAX_DOWN_S,
+                        v.get_ref()
+                    ),
+                )
+            }
+        };
+        Ok(CentralRestart { at_s, down_s })
+    }
+
     fn mean(&self, value: &Spanned<f64>, field: &str) -> Result<f64, FaultFileError> {
         let v = *value.get_ref();
         if v.is_finite() && v > 0.0 {
@@ -376,6 +443,13 @@ mean_off_s = 60
 loss = 0.02
 delay_s = 0.1
 duplicate = 0.01
+
+[[central_restarts]]
+at_s = 30.5
+
+[[central_restarts]]
+at_s = 90
+down_s = 4.5
 "#;
 
     fn parse(text: &str) -> Result<FaultSet, FaultFileError> {
@@ -384,6 +458,49 @@ duplicate = 0.01
 
     fn error_of(text: &str) -> String {
         parse(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn central_restarts_default_their_downtime_and_keep_their_order() {
+        let set = parse(GOOD).unwrap();
+        assert_eq!(
+            set.central_restarts,
+            vec![
+                CentralRestart {
+                    at_s: 30.5,
+                    down_s: CentralRestart::DEFAULT_DOWN_S
+                },
+                CentralRestart {
+                    at_s: 90.0,
+                    down_s: 4.5
+                },
+            ]
+        );
+        assert!(parse("").unwrap().central_restarts.is_empty());
+    }
+
+    #[test]
+    fn a_bad_central_restart_names_its_place() {
+        let cases = [
+            (
+                "[[central_restarts]]\nat_s = -1\n",
+                "f/z.toml:2: central_restarts[0].at_s: expected seconds from 0, found -1",
+            ),
+            (
+                "[[central_restarts]]\nat_s = 10\ndown_s = 0\n",
+                "f/z.toml:3: central_restarts[0].down_s: expected seconds above 0 and at most 60, found 0",
+            ),
+            (
+                "[[central_restarts]]\nat_s = 10\ndown_s = 5\n[[central_restarts]]\nat_s = 12\n",
+                "f/z.toml:5: central_restarts[1].at_s: expected a time after the restart before it is over (15 s), found 12",
+            ),
+        ];
+        for (text, expected) in cases {
+            assert_eq!(error_of(text), expected, "{text}");
+        }
+        assert!(
+            error_of("[[central_restarts]]\nat_s = 1\nwhen = 2\n").contains("unknown field `when`")
+        );
     }
 
     #[test]

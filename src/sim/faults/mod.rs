@@ -35,6 +35,26 @@ pub struct FaultSet {
     pub zones: Vec<FaultZone>,
     /// Packet faults outside zones.
     pub packets: PacketFaults,
+    /// Times the central stops and resumes from its journal, in order of `at_s`.
+    pub central_restarts: Vec<CentralRestart>,
+}
+
+/// The central process killed at `at_s` and back `down_s` later, resumed from the journal it
+/// wrote last (every `central::journal::JOURNAL_EVERY_S`), as `agv central` after a crash:
+/// what it learned since that journal is lost, and while it is down nobody is heard or sent
+/// a list, so every robot's link watch counts missed cycles (thesis 3.4.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CentralRestart {
+    pub at_s: f64,
+    pub down_s: f64,
+}
+
+impl CentralRestart {
+    /// A process manager (systemd) starts a crashed `agv central` again in about this long.
+    pub const DEFAULT_DOWN_S: f64 = 2.0;
+    /// Longer and every robot would long have planned its own Recovery Mode: that is a
+    /// whole-floor fault, not a restart.
+    pub const MAX_DOWN_S: f64 = 60.0;
 }
 
 impl FaultSet {
@@ -55,6 +75,7 @@ impl FaultSet {
                 activity: Activity::Always,
             }],
             packets: PacketFaults::default(),
+            central_restarts: Vec::new(),
         }
     }
 }
@@ -315,7 +336,7 @@ mod tests {
     fn injector(zones: Vec<FaultZone>, seed: u64) -> FaultInjector {
         let set = FaultSet {
             zones,
-            packets: PacketFaults::default(),
+            ..FaultSet::default()
         };
         FaultInjector::new(&set, &line(), seed)
     }
