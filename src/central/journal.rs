@@ -24,10 +24,11 @@
 //! Time: the central's clock restarts with the process, so every time is stored relative to the
 //! journal's `now_s` (a `seen_s` of -0.12 means 0.12 s before the journal was taken; a deadline
 //! is positive) and re-based on resume to the new clock's `now_s`. The central cannot see how
-//! long it was down; a shell that knows (the wall clock against the time it wrote the file)
-//! should pass its new `now_s` less the downtime, so the timers that ran on the robots meanwhile
-//! (their offline schedules and their own Recovery Mode, `control::recovery`) are not paused in
-//! the central's predictions, which must come no later than the robots' own.
+//! long it was down; a shell that knows (`agv central` from the journal file's age, the
+//! simulator from its clock) resumes with `Central::resume_after_downtime`, placing the
+//! journal's moment that much before now, so the timers that ran on the robots meanwhile (their
+//! offline schedules and their own Recovery Mode, `control::recovery`) are not paused in the
+//! central's predictions, which must come no later than the robots' own.
 //!
 //! Safety choice: on resume every robot the journal has connected is taken as silent until a
 //! fresh pose, not as heard at resume time. The central does not know where a robot drove while

@@ -131,8 +131,24 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
             let journal = Journal::from_bytes(&bytes)
                 .with_context(|| format!("the journal {} is unreadable", journal_path.display()))?;
             let central_config = CentralNode::central_config(&config, &mission, &map);
-            let central = Central::resume(map, &mission, central_config, journal, clock.now_s())
-                .with_context(|| format!("cannot resume from {}", journal_path.display()))?;
+            // How long the central was down is the journal file's age: the robots' offline
+            // schedules and their own Recovery Mode timers ran meanwhile, so the journal's
+            // moment is that much before now on the new clock (`central::journal`, Time).
+            let down_s = std::fs::metadata(&journal_path)
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|written| written.elapsed().ok())
+                .map_or(0.0, |age| age.as_secs_f64() * config.timing.time_scale);
+            let now_s = clock.now_s();
+            let central = Central::resume_after_downtime(
+                map,
+                &mission,
+                central_config,
+                journal,
+                now_s - down_s,
+                now_s,
+            )
+            .with_context(|| format!("cannot resume from {}", journal_path.display()))?;
             CentralNode::resumed(central, config.clone(), &mission, epoch)
         }
         _ => CentralNode::new(config.clone(), map, &mission, epoch)?,

@@ -586,12 +586,23 @@ impl World {
                 restarts.down_until_s = None;
                 let map = self.central.map().clone();
                 let config = self.central.config().clone();
+                // The world's clock ran on while the central was down, so the journal's
+                // moment on it is when it was taken: its timers keep their times, as the
+                // robots' own offline schedules and Recovery Mode timers did meanwhile (the
+                // central's predictions must come no later than the robots' own).
                 let resumed = match &restarts.journal {
-                    Some((_, bytes)) => Journal::from_bytes(bytes)
+                    Some((taken_s, bytes)) => Journal::from_bytes(bytes)
                         .map_err(|e| e.to_string())
                         .and_then(|journal| {
-                            Central::resume(map, &restarts.mission, config, journal, now_s)
-                                .map_err(|e| e.to_string())
+                            Central::resume_after_downtime(
+                                map,
+                                &restarts.mission,
+                                config,
+                                journal,
+                                *taken_s,
+                                now_s,
+                            )
+                            .map_err(|e| e.to_string())
                         }),
                     None => Central::with_config(map, &restarts.mission, config, now_s)
                         .map_err(|e| e.to_string()),

@@ -148,6 +148,23 @@ impl Central {
         journal: Journal,
         now_s: f64,
     ) -> Result<Central, JournalError> {
+        Self::resume_after_downtime(map, mission, config, journal, now_s, now_s)
+    }
+
+    /// As `resume`, for a caller that knows how long the central was down: `taken_s` is the
+    /// journal's moment on the new clock and `now_s` the restart's. The journal's times and
+    /// each held robot's Recovery Mode timer count from `taken_s`, as the robots' own timers
+    /// ran through the downtime (the central's prediction must still come first); the wait
+    /// for a fresh pose (`lost_after_s`) and the progress watchdog count from `now_s`, as the
+    /// silence was the central's.
+    pub fn resume_after_downtime(
+        map: Map,
+        mission: &Mission,
+        config: CentralConfig,
+        journal: Journal,
+        taken_s: f64,
+        now_s: f64,
+    ) -> Result<Central, JournalError> {
         if journal.version != JOURNAL_VERSION {
             return Err(JournalError::Version {
                 found: journal.version,
@@ -172,7 +189,7 @@ impl Central {
         let decode = Decoder {
             map: &map,
             robots: &mission_ids,
-            base_s: now_s,
+            base_s: taken_s,
         };
         let mut tracks = Vec::new();
         let mut recoveries = Vec::new();
@@ -228,7 +245,7 @@ impl Central {
         central.restart_holds = restart_holds;
         for i in 0..central.robots.len() {
             if !central.robots[i].silent {
-                central.hold_until_heard(i, now_s);
+                central.hold_until_heard(i, taken_s, now_s);
             }
         }
         Ok(central)
@@ -239,7 +256,7 @@ impl Central {
     /// Recovery Mode timer gives it the margin a robot waits before planning by itself, so the
     /// central's prediction still comes first. Unheard for `lost_after_s` after the restart, it
     /// is lost as any robot is (`detect_losses`).
-    fn hold_until_heard(&mut self, i: usize, now_s: f64) {
+    fn hold_until_heard(&mut self, i: usize, taken_s: f64, now_s: f64) {
         let step_time_s = self.config.step_time_s;
         let track = &mut self.robots[i];
         track.silent = true;
@@ -248,9 +265,10 @@ impl Central {
                 track.reserved.push(n);
             }
         }
-        track.reserve_remaining(now_s);
+        // Its lists stopped coming when the central went down, no earlier than the journal.
+        track.reserve_remaining(taken_s);
         let remaining = track.remaining_steps() as f64;
-        self.recovery[i].deadline_s = Some(now_s + remaining * step_time_s + RECOVERY_MARGIN_S);
+        self.recovery[i].deadline_s = Some(taken_s + remaining * step_time_s + RECOVERY_MARGIN_S);
         self.restart_holds.insert(
             track.id,
             Hold {

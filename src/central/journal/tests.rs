@@ -1,5 +1,6 @@
 use super::*;
 use crate::central::{Central, CentralConfig};
+use crate::control::recovery::RECOVERY_MARGIN_S;
 use crate::geometry::Pose;
 use crate::mission::{load_mission, RobotId};
 use proptest::prelude::*;
@@ -151,4 +152,42 @@ proptest! {
         prop_assert_eq!(back.y_m.to_bits(), pose.y_m.to_bits());
         prop_assert_eq!(back.theta_rad.to_bits(), pose.theta_rad.to_bits());
     }
+}
+
+/// Resumed after a known downtime, a robot the journal had connected keeps the Recovery Mode
+/// timer it would have had from the journal's moment (the robots' own ran through the
+/// downtime), while the wait for a fresh pose starts at the restart (the silence was the
+/// central's): it is not lost at once.
+#[test]
+fn a_resume_after_downtime_keeps_the_timers_and_waits_for_a_pose() {
+    let (central, mission, map) = faulted_central();
+    let config = central.config().clone();
+    let journal = central.journal(1.375);
+    let connected = 1;
+    let remaining = central.robots()[connected].remaining_steps() as f64;
+    let (taken_s, now_s) = (10.0, 13.0);
+    let mut resumed = Central::resume_after_downtime(
+        map.clone(),
+        &mission,
+        config.clone(),
+        journal.clone(),
+        taken_s,
+        now_s,
+    )
+    .unwrap();
+    let expected = taken_s + remaining * config.step_time_s + RECOVERY_MARGIN_S;
+    let deadline = resumed.recovery[connected].deadline_s.unwrap();
+    assert!(
+        (deadline - expected).abs() < 1e-9,
+        "{deadline} against {expected}"
+    );
+    let plain = Central::resume(map, &mission, config, journal, now_s).unwrap();
+    assert!(plain.recovery[connected].deadline_s.unwrap() > deadline);
+    resumed.cycle(now_s + 0.08);
+    assert!(
+        resumed
+            .restart_holds
+            .contains_key(&resumed.robots()[connected].id),
+        "still waiting for a fresh pose, not lost"
+    );
 }
