@@ -224,12 +224,14 @@ impl SimFleetNode {
                     };
                     let packet: Vec<(u32, Pose)> = vec![(robot.aruco, fix.pose)];
                     let packet = wire::encode_localisation(&packet);
-                    for to in self.config.camera_send_to.clone() {
+                    let robot_index = self.robot_index(fix.robot.0);
+                    // By index: the loop also counts into `self`, and a copy of the address
+                    // list per frame would allocate on the simulator's tick.
+                    for k in 0..self.config.camera_send_to.len() {
+                        let to = self.config.camera_send_to[k];
                         let delivered = self.radio.send(taken_s, to, packet.clone());
-                        if to == self.config.central.bind {
-                            if let Some(i) = self.robot_index(fix.robot.0) {
-                                self.count_dropped_frame(i, delivered);
-                            }
+                        if let (true, Some(i)) = (to == self.config.central.bind, robot_index) {
+                            self.count_dropped_frame(i, delivered);
                         }
                     }
                 }
