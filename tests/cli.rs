@@ -211,7 +211,7 @@ fn broken_missions_exit_2_naming_file_and_field() {
 
 #[test]
 fn broken_fault_files_exit_2_naming_file_and_field() {
-    assert_fixtures_fail("missions/faults/invalid", "toml", 22, |faults| {
+    assert_fixtures_fail("missions/faults/invalid", "toml", 23, |faults| {
         [
             "run",
             "--mission",

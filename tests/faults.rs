@@ -163,6 +163,7 @@ fn an_empty_fault_set_changes_nothing() {
                 duplicate: 0.0,
             },
             central_restarts: Vec::new(),
+            heal_at_s: None,
         }),
         max_time_s: plain.0.exec_time_s,
         ..WorldConfig::new(&mission, &map, 2)
@@ -297,6 +298,7 @@ fn a_robot_silent_from_the_start_is_brought_out_and_finishes_its_mission() {
         }],
         packets: PacketFaults::default(),
         central_restarts: Vec::new(),
+        heal_at_s: None,
     };
     for seed in 1..=3 {
         let (_, s) = run_with(&mission, &map, &faults, seed);

@@ -121,6 +121,14 @@ fn case_747_a_move_waits_for_a_body_beside_the_link() {
     case_never_collides(747);
 }
 
+/// A robot silent in a persistent zone could never be heard again, and the run ended stranded
+/// at 1690 s. The campaign's zones now heal at 600 s (`heal_at_s`): the robot is heard, and the
+/// fleet, which waited the fault out without a deadlock being called, completes.
+#[test]
+fn case_780_a_fleet_completes_once_its_faults_heal() {
+    case_passes(780);
+}
+
 /// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads,
 /// as `agv soak` draws them (a fifth with central restarts). Safety is the gate: no two bodies
 /// touch in any case, and every restarted central resumed from its journal. Liveness failures (deadlocks, timeouts,

@@ -408,6 +408,15 @@ impl World {
         self.floor.fault_set()
     }
 
+    /// When the fault set's zones heal (`FaultSet::heal_at_s`), 0 without.
+    fn heal_at_s(&self) -> f64 {
+        self.config
+            .faults
+            .as_ref()
+            .and_then(|f| f.heal_at_s)
+            .unwrap_or(0.0)
+    }
+
     pub fn is_over(&self) -> bool {
         self.central.all_done() || self.deadlocked || self.time_s() >= self.config.max_time_s
     }
@@ -538,8 +547,11 @@ impl World {
             for (p, (_, pose)) in self.progress_poses.iter_mut().zip(self.floor.poses()) {
                 *p = pose;
             }
-        } else if !self.central.all_done() && now_s - self.progress_s > self.config.deadlock_after_s
+        } else if !self.central.all_done()
+            && now_s - self.progress_s.max(self.heal_at_s()) > self.config.deadlock_after_s
         {
+            // A fleet may stand while faults that heal later last (robots wait for a lock to
+            // lift): with a heal time the deadlock clock starts no earlier than the heal.
             self.deadlocked = true;
         }
         outcome

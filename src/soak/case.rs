@@ -91,6 +91,12 @@ pub fn mission_toml(mission: &Mission, map: &Map, map_file: &Path, number: u64) 
     s
 }
 
+/// Every case's zones heal here (`heal_at_s`), persistent ones too: the campaign checks
+/// liveness once the faults are over. Past the last window a case draws (about 7 minutes in),
+/// and long past the 1-4 minutes a case takes without faults, so the zones bite throughout the
+/// work and Recovery Mode has had its go; the run's time limit then leaves 50 minutes to finish.
+pub const HEAL_AT_S: f64 = 600.0;
+
 /// Nodes a zone may be centred on, by how likely a zone there is to matter.
 struct Anchors {
     /// Rest station nodes: a dead rest station is what sends a robot to Recovery Mode.
@@ -117,7 +123,8 @@ impl Anchors {
 /// 1-3 zones, each 1-3 adjacent nodes (sometimes a small polygon around a node), each
 /// persistent, sporadic in windows or sporadic at seeded random; sometimes a lossy radio too.
 fn random_faults(map: &Map, anchors: &Anchors, rng: &mut Rng) -> String {
-    let mut s = String::new();
+    // A top-level key, so before the first table.
+    let mut s = format!("heal_at_s = {HEAL_AT_S:.1}\n\n");
     for z in 0..1 + rng.below(3) {
         let anchor = anchors.pick(map, rng);
         let area = if rng.chance(0.15) {

@@ -6,7 +6,8 @@
 //! the command line writes the files and runs cases on threads.
 //!
 //! Checks: at every tick, no new contact between two bodies (safety); at the end, the run's
-//! outcome (`sim::Outcome`: every robot done and heard, else the failure with its stuck robots)
+//! outcome (`sim::Outcome`: every robot done and heard, else the failure with its stuck robots),
+//! judged on liveness once every case's zones have healed (`case::HEAL_AT_S`)
 //! and every recovery path a robot planned for itself equal to the central's prediction; in a
 //! case with central restarts, every resume from the journal succeeded.
 

@@ -30,6 +30,7 @@ struct RawFaults {
     packets: Option<RawPackets>,
     #[serde(default)]
     central_restarts: Vec<Spanned<RawRestart>>,
+    heal_at_s: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -99,10 +100,22 @@ pub fn parse_faults(text: &str, path: &Path, map: &Map) -> Result<FaultSet, Faul
         let restart = checker.restart(i, restart.get_ref(), central_restarts.last())?;
         central_restarts.push(restart);
     }
+    let heal_at_s = match &raw.heal_at_s {
+        None => None,
+        Some(v) if v.get_ref().is_finite() && *v.get_ref() >= 0.0 => Some(*v.get_ref()),
+        Some(v) => {
+            return checker.error(
+                v.span(),
+                "heal_at_s",
+                format!("expected seconds from 0, found {}", v.get_ref()),
+            )
+        }
+    };
     Ok(FaultSet {
         zones,
         packets,
         central_restarts,
+        heal_at_s,
     })
 }
 
@@ -477,6 +490,18 @@ down_s = 4.5
             ]
         );
         assert!(parse("").unwrap().central_restarts.is_empty());
+    }
+
+    #[test]
+    fn the_heal_time_is_read_and_checked() {
+        let healing = format!("heal_at_s = 600\n{GOOD}");
+        assert_eq!(parse(&healing).unwrap().heal_at_s, Some(600.0));
+        assert_eq!(parse(GOOD).unwrap().heal_at_s, None);
+        assert_eq!(parse("").unwrap().heal_at_s, None);
+        assert_eq!(
+            error_of("heal_at_s = -0.5\n"),
+            "f/z.toml:1: heal_at_s: expected seconds from 0, found -0.5"
+        );
     }
 
     #[test]

@@ -37,6 +37,9 @@ pub struct FaultSet {
     pub packets: PacketFaults,
     /// Times the central stops and resumes from its journal, in order of `at_s`.
     pub central_restarts: Vec<CentralRestart>,
+    /// From this time on no zone of the set is active, persistent ones included (packet
+    /// faults stay): the campaign's liveness phase, in which every robot must finish.
+    pub heal_at_s: Option<f64>,
 }
 
 /// The central process killed at `at_s` and back `down_s` later, resumed from the journal it
@@ -76,6 +79,7 @@ impl FaultSet {
             }],
             packets: PacketFaults::default(),
             central_restarts: Vec::new(),
+            heal_at_s: None,
         }
     }
 }
@@ -158,6 +162,9 @@ pub struct FaultInjector {
     positions: Vec<Point>,
     /// Per map node: the radius of its circular area, half its longest link.
     radii_m: Vec<f64>,
+    /// The fault set's zones (the first this many) are all inactive from this time on.
+    heal_at_s: f64,
+    healing_zones: usize,
 }
 
 /// Zone `z`'s activity stream is `ZONE_STREAM | z`, disjoint from the noise streams.
@@ -182,6 +189,8 @@ impl FaultInjector {
             zones,
             positions,
             radii_m,
+            heal_at_s: faults.heal_at_s.unwrap_or(f64::INFINITY),
+            healing_zones: faults.zones.len(),
         }
     }
 
@@ -204,7 +213,8 @@ impl FaultInjector {
                 }
                 Shape::Polygon(corners) => in_polygon(corners, p),
             };
-            if inside && zone.schedule.is_active(t_s) {
+            let healed = z < self.healing_zones && t_s >= self.heal_at_s;
+            if inside && !healed && zone.schedule.is_active(t_s) {
                 return Some(z);
             }
         }
@@ -226,9 +236,12 @@ impl FaultInjector {
 
     /// Whether zone `z` is active at `t_s` (false for an unknown zone).
     pub fn is_active(&mut self, z: usize, t_s: f64) -> bool {
-        self.zones
-            .get_mut(z)
-            .is_some_and(|zone| zone.schedule.is_active(t_s))
+        let healed = z < self.healing_zones && t_s >= self.heal_at_s;
+        !healed
+            && self
+                .zones
+                .get_mut(z)
+                .is_some_and(|zone| zone.schedule.is_active(t_s))
     }
 }
 
@@ -401,6 +414,27 @@ mod tests {
         let p = Point::new(0.0, 0.0);
         assert_eq!(inj.active_zone_at(p, 0.5), Some(1));
         assert_eq!(inj.active_zone_at(p, 1.5), Some(0));
+    }
+
+    #[test]
+    fn every_zone_of_the_set_heals_at_its_heal_time_but_an_injected_one_stays() {
+        let set = FaultSet {
+            zones: vec![zone(ZoneArea::Nodes(vec![NodeIdx(1)]), Activity::Always)],
+            heal_at_s: Some(100.0),
+            ..FaultSet::default()
+        };
+        let mut inj = FaultInjector::new(&set, &line(), 1);
+        let p = Point::new(0.2, 0.0);
+        assert_eq!(inj.active_zone_at(p, 99.9), Some(0));
+        assert!(inj.is_active(0, 99.9));
+        assert_eq!(inj.active_zone_at(p, 100.0), None, "healed");
+        assert!(!inj.is_active(0, 100.0));
+        inj.push_zone(
+            &zone(ZoneArea::Nodes(vec![NodeIdx(1)]), Activity::Always),
+            1,
+        );
+        assert_eq!(inj.active_zone_at(p, 150.0), Some(1), "the operator's zone");
+        assert!(inj.is_active(1, 150.0));
     }
 
     #[test]
