@@ -11,9 +11,15 @@ use agv_supervisor::soak::{
 use std::path::Path;
 
 fn verdict(number: u64) -> Verdict {
+    verdict_with_restarts(number, 0.0)
+}
+
+/// The case as `agv soak` runs it with `--restarts share` (0: none).
+fn verdict_with_restarts(number: u64, share: f64) -> Verdict {
     let map_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
     let map = read_map(&map_file).unwrap();
-    let case = draw_case(&map, &map_file, number, 8, SOAK_SALT).expect("the case has a plan");
+    let mut case = draw_case(&map, &map_file, number, 8, SOAK_SALT).expect("the case has a plan");
+    add_central_restarts(&mut case, SOAK_SALT, share);
     run_case(&case, &map).unwrap()
 }
 
@@ -127,6 +133,37 @@ fn case_747_a_move_waits_for_a_body_beside_the_link() {
 #[test]
 fn case_780_a_fleet_completes_once_its_faults_heal() {
     case_passes(780);
+}
+
+/// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
+/// replans failed; one turned on the spot as the other drove up diagonally, and the turning
+/// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of
+/// the circle of a robot turning on the spot (`sim::scanner::drive_into_turn`). Its liveness
+/// is still open (a deadlock).
+#[test]
+fn case_30906_a_robot_does_not_drive_into_a_turning_robots_circle() {
+    let verdict = verdict_with_restarts(30906, DEFAULT_RESTART_SHARE);
+    assert_eq!(verdict.first_contact_s, None, "{:?}", verdict.problems);
+    assert_ne!(verdict.summary.outcome, Outcome::Collision);
+}
+
+/// Two robots' scanners held each other by node 20 for good: one turning, the other driving
+/// into its circle. The driving one now waits outside the circle, the turn ends, and Test G
+/// seed 1787 completes (`tests/faults.rs` runs Test G's seeds 1-100; this is the campaign's).
+#[test]
+fn test_g_seed_1787_completes() {
+    let mission_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-g.toml");
+    let (mission, map) = agv_supervisor::mission::load_mission(&mission_file, None).unwrap();
+    let faults =
+        agv_supervisor::sim::load_faults(mission.faults_path.as_deref().unwrap(), &map).unwrap();
+    let config = agv_supervisor::sim::WorldConfig {
+        faults: Some(faults),
+        ..agv_supervisor::sim::WorldConfig::new(&mission, &map, 1787)
+    };
+    let summary = agv_supervisor::sim::World::new(map, &mission, config)
+        .unwrap()
+        .run();
+    assert_eq!(summary.outcome, Outcome::Complete, "{summary:?}");
 }
 
 /// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads,

@@ -32,8 +32,8 @@ use super::faults::{FaultInjector, FaultSet, FaultZone};
 use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
-use super::scanner::{field_blocked, ScannerParams};
-use crate::geometry::{wrap_angle_rad, Pose};
+use super::scanner::{drive_into_turn, field_blocked, is_turning_on_the_spot, ScannerParams};
+use crate::geometry::{wrap_angle_rad, Point, Pose};
 use crate::map::Map;
 use crate::mission::{Mission, RobotId};
 
@@ -326,6 +326,16 @@ impl Floor {
             .iter()
             .map(|r| footprint(r.body.pose, body_params.length_m, body_params.width_m))
             .collect();
+        // The centres of the robots commanded to turn on the spot (held or not), whose swept
+        // circles a driving robot keeps out of.
+        let turning: Vec<Option<Point>> = self
+            .robots
+            .iter()
+            .map(|r| {
+                let (v, w) = r.wheels.twist(body_params.wheel_base_m);
+                is_turning_on_the_spot(v, w).then(|| r.body.pose.position())
+            })
+            .collect();
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let (v, w) = robot.wheels.twist(body_params.wheel_base_m);
             // The scanner acts below the control module, every tick, on the true bodies.
@@ -342,6 +352,17 @@ impl Floor {
                     body_params.length_m,
                     body_params.width_m,
                     others,
+                    scanner,
+                ) || drive_into_turn(
+                    robot.body.pose,
+                    v,
+                    body_params.length_m,
+                    body_params.width_m,
+                    turning
+                        .iter()
+                        .enumerate()
+                        .filter(|&(j, _)| j != i)
+                        .filter_map(|(_, c)| *c),
                     scanner,
                 )
             });

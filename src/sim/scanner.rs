@@ -76,6 +76,42 @@ pub fn field_blocked<'a>(
     false
 }
 
+/// Whether a body commanded to `v_mps` and `w_radps` turns on the spot (as `field_blocked` tells
+/// a turn from a drive).
+pub fn is_turning_on_the_spot(v_mps: f64, w_radps: f64) -> bool {
+    v_mps.abs() <= MOVING_MPS && w_radps.abs() > TURNING_RADPS
+}
+
+/// Whether a body at `pose` driving at `v_mps` would bring its protective field into the
+/// circle another robot sweeps while it turns on the spot (`turning`: the centres of the robots
+/// commanded to turn), plus `turn_margin_m`, by a move that brings it closer to that centre.
+/// The turning robot's own field sees only this body where it is, and this body's field only
+/// the other's footprint, so a body driving up diagonally met a turning corner inside the
+/// circle (soak cases 1123 and 30906, both robots' scanners on).
+pub fn drive_into_turn(
+    pose: Pose,
+    v_mps: f64,
+    length_m: f64,
+    width_m: f64,
+    mut turning: impl Iterator<Item = Point>,
+    params: &ScannerParams,
+) -> bool {
+    if v_mps.abs() <= MOVING_MPS {
+        return false;
+    }
+    let radius = (length_m / 2.0).hypot(width_m / 2.0) + params.turn_margin_m;
+    let ahead = params.field_m.copysign(v_mps);
+    let (sin, cos) = pose.theta_rad.sin_cos();
+    // Forward is (cos, -sin) on the map (its Y axis points down, see `footprint`).
+    let shifted = |d: f64| Pose::new(pose.x_m + cos * d, pose.y_m - sin * d, pose.theta_rad);
+    let field = footprint(shifted(ahead / 2.0), length_m + params.field_m, width_m);
+    let front = shifted(ahead).position();
+    turning.any(|c| {
+        distance_to_polygon(c, &field) < radius
+            && front.distance_m(c) < pose.position().distance_m(c)
+    })
+}
+
 fn centre(c: &[Point; 4]) -> Point {
     Point::new(
         c.iter().map(|p| p.x_m).sum::<f64>() / 4.0,
@@ -169,6 +205,26 @@ mod tests {
         // ... one 12 cm away (its near side 6.5 cm off) is not.
         let close = body_at(0.12, 0.0);
         assert!(blocked(Pose::new(0.0, 0.0, 0.0), 0.0, 0.5, &[close]));
+    }
+
+    #[test]
+    fn a_drive_into_a_turning_robots_circle_is_held_and_one_away_is_not() {
+        let p = ScannerParams::default();
+        let drive =
+            |pose: Pose, v: f64, c: Point| drive_into_turn(pose, v, L, W, [c].into_iter(), &p);
+        // A turning robot 14 cm ahead and 6 cm aside: its corners reach 7.1 cm, this body's
+        // front corner is 8.6 cm from its centre and the field reaches 2 cm further.
+        let centre = Point::new(0.14, 0.06);
+        assert!(drive(Pose::new(0.0, 0.0, 0.0), 0.04, centre));
+        assert!(
+            !drive(Pose::new(0.0, 0.0, 0.0), -0.04, centre),
+            "driving away"
+        );
+        assert!(!drive(Pose::new(0.0, 0.0, 0.0), 0.0, centre), "standing");
+        assert!(
+            !drive(Pose::new(0.0, 0.0, 0.0), 0.04, Point::new(0.25, 0.06)),
+            "far"
+        );
     }
 
     #[test]
