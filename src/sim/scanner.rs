@@ -87,7 +87,7 @@ pub fn is_turning_on_the_spot(v_mps: f64, w_radps: f64) -> bool {
 /// commanded to turn), plus `turn_margin_m`, by a move that brings it closer to that centre.
 /// The turning robot's own field sees only this body where it is, and this body's field only
 /// the other's footprint, so a body driving up diagonally met a turning corner inside the
-/// circle (soak cases 1123 and 30906, both robots' scanners on).
+/// circle (soak case 30906 with central restarts, both robots' scanners on).
 pub fn drive_into_turn(
     pose: Pose,
     v_mps: f64,
