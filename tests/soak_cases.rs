@@ -135,6 +135,33 @@ fn case_780_a_fleet_completes_once_its_faults_heal() {
     case_passes(780);
 }
 
+/// A replan parked a robot on its node while it was halfway through a turn; its empty list
+/// stopped it at 23 degrees, and when it went silent its own Recovery Mode started from that
+/// pose's nearest heading (45 degrees) while the central predicted the planned one (0). A plan
+/// run out now sends its last step, so the robot is held on the planned heading.
+#[test]
+fn case_976_a_robot_parked_mid_turn_is_held_on_its_planned_heading() {
+    case_passes(976);
+}
+
+/// A robot at rest, still finishing its approach after a replan had planned it from the
+/// heading nearest its pose, went silent: its Recovery Mode started from where the approach
+/// was taking it, the central's prediction from the replan's heading. At rest the robot is
+/// now held on the last step of its plan too.
+#[test]
+fn case_341_a_robot_at_rest_is_held_on_its_plans_last_step() {
+    case_passes(341);
+}
+
+/// A robot silent from the start in a persistent zone was sent to one station after another,
+/// each put in front of its mission, so once heard it had nine stations to visit, one the
+/// rest of a robot done there for good, and every replan failed. A new station now replaces
+/// the one before, and the robot drops it once heard.
+#[test]
+fn case_5343_a_robot_never_heard_keeps_one_retreat_station() {
+    case_passes(5343);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

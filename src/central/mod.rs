@@ -485,6 +485,13 @@ impl Central {
         track.node = associate(map, pose.position(), last_node, config.association_jump_m);
         track.pose = pose;
         track.seen_s = now_s;
+        // Heard for the first time after Recovery Mode sent it off silent from the start: the
+        // station in front of its mission was only where it could be heard, and it is heard
+        // now, so it goes on with the mission from here (see `recover_due`). Kept, it would
+        // send the robot to a station another may rest on for good (soak case 5343).
+        if !track.heard && self.recovery[i].active && !track.goals.is_empty() {
+            track.goals.remove(0);
+        }
         track.heard = true;
         let node = track.node;
         let events = if let Some(Hold { planned_around, .. }) = restart_hold {
@@ -1226,7 +1233,7 @@ impl Central {
                 .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
             return None;
         };
-        recovery.active = true;
+        let sent_before = std::mem::replace(&mut recovery.active, true);
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
         // Its path joins the fault: no longer a loss that could be taken back.
         self.comm.settle(robot);
@@ -1242,7 +1249,11 @@ impl Central {
             vec![station]
         } else {
             // Silent from the start: it never had a list, so it has done nothing yet; it goes
-            // where it can be heard, then on with its mission.
+            // where it can be heard, then on with its mission. A station it was sent to before
+            // is replaced, not kept in front of the mission: it was silent there too.
+            if sent_before && !track.goals.is_empty() {
+                track.goals.remove(0);
+            }
             std::iter::once(station)
                 .chain(track.goals.drain(..))
                 .collect()

@@ -403,16 +403,24 @@ impl RobotTrack {
         }
     }
 
-    /// The remaining steps, current first; an empty list once the mission is over.
+    /// The remaining steps, current first. A plan run out (the mission is over, a replan
+    /// parked the robot where it stands, or the plan was cut short) sends its last step, the
+    /// node and heading the robot is held on, and a list with none only before any plan. An
+    /// empty list would stop the robot wherever it is, even halfway through a turn, off every
+    /// heading the planner can hold; and its Recovery Mode would start from that pose (or,
+    /// at rest, from the pose its last approach ends at) rather than from the step the
+    /// central predicts it from (soak cases 976 and 341; a replan plans every robot from the
+    /// heading nearest its pose, so a robot caught turning has a plan that ends elsewhere).
     pub fn command_list(&self, map: &Map) -> CommandList {
-        if self.done {
-            return command_list(map, &[], true);
+        let remaining = if self.done {
+            &[]
+        } else {
+            &self.steps[self.current.min(self.steps.len())..]
+        };
+        match (remaining, self.steps.last()) {
+            ([], Some(last)) => command_list(map, std::slice::from_ref(last), self.done),
+            _ => command_list(map, remaining, self.done),
         }
-        command_list(
-            map,
-            &self.steps[self.current.min(self.steps.len())..],
-            false,
-        )
     }
 }
 
@@ -519,6 +527,35 @@ mod tests {
         fresh.current = 0;
         fresh.rebase();
         assert_eq!((fresh.current, fresh.steps.len()), (0, 2));
+    }
+
+    /// A plan run out sends its last step, not an empty list: before the mission is over (a
+    /// replan parked the robot where it stands) and after it (at rest), so a robot caught
+    /// turning is held on the planned heading, and its Recovery Mode starts where the central
+    /// predicts (soak cases 976 and 341).
+    #[test]
+    fn a_plan_run_out_holds_the_robot_on_its_last_step() {
+        let map = row();
+        let parked = track(&map, &[3], &[(2, 4, Action::Start)]);
+        assert_eq!(parked.current, 1, "the start is done at once");
+        let list = parked.command_list(&map);
+        assert!(!list.at_destination);
+        assert_eq!(list.steps.len(), 1);
+        let held = list.steps[0];
+        assert_eq!((held.x_m, held.heading.compass(), held.index), (0.2, 4, 0));
+        let mut resting = track(&map, &[2], &[(1, 2, Action::Start), (2, 6, Action::Move)]);
+        resting.done = true;
+        let list = resting.command_list(&map);
+        assert!(list.at_destination);
+        let rest: Vec<(f64, u8)> = list
+            .steps
+            .iter()
+            .map(|s| (s.x_m, s.heading.compass()))
+            .collect();
+        assert_eq!(rest, [(0.2, 6)]);
+        let mut unplanned = track(&map, &[3], &[]);
+        unplanned.steps.clear();
+        assert!(unplanned.command_list(&map).steps.is_empty());
     }
 
     /// A kept plan is cut short before the first node to avoid. A move already under way onto
