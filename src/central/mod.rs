@@ -95,7 +95,29 @@ impl CentralConfig {
 struct Watch {
     since_s: f64,
     alarmed: bool,
+    /// When the watchdog last sent robots aside for it (`Central::send_aside`).
+    escalated_s: Option<f64>,
 }
+
+/// A robot the progress watchdog sent aside: it is planned to `exit`, clear of a robot that has
+/// completed no step for `watchdog_s`, until `until_s`, and then back to its goals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Detour {
+    robot: RobotId,
+    exit: NodeIdx,
+    until_s: f64,
+}
+
+/// A body this close to a robot that has completed no step for `watchdog_s` may be what holds
+/// it: the circle a turn on the spot sweeps (half the body's diagonal, 7.1 cm) and the other
+/// body's own, each robot up to TOL_FINDIST (3 cm, thesis 3.4.4) off its node, and 1 cm. Robots
+/// on neighbouring nodes 16 cm apart are within it; the plans hold them there, and the safety
+/// scanner then holds the turn (soak case 5541: a robot turning on node 22 for good beside one
+/// waiting on node 15 for it to leave).
+pub const ASIDE_WITHIN_M: f64 = 0.21;
+
+/// Step times a robot sent aside stays aside.
+pub const ASIDE_STEPS: f64 = 3.0;
 
 /// Step times without a completed step that raise the progress watchdog's alarm.
 pub const WATCHDOG_STEPS: f64 = 6.0;
@@ -179,6 +201,15 @@ pub enum ReplanCause {
     /// A connected robot with goals has had no plan to them (it was planned without them,
     /// cut off by locks or held nodes) since `since_s`: the central tries again.
     Stalled { robot: RobotId, since_s: f64 },
+    /// The progress watchdog: `robot` has completed no step since `since_s`, and the robots
+    /// beside it are sent aside to these nodes for a while (`Central::send_aside`).
+    Watchdog {
+        robot: RobotId,
+        since_s: f64,
+        aside: Vec<(RobotId, NodeIdx)>,
+    },
+    /// The robots the watchdog sent aside go back to their goals.
+    AsideOver,
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -322,6 +353,8 @@ pub struct Central {
     /// (its last step, or when it was last silent, done or resumed), and whether its alarm for
     /// that stall was raised.
     watch: Vec<Watch>,
+    /// Robots the watchdog sent aside, while they stay aside.
+    detours: Vec<Detour>,
     /// Per robot (mission order), the step it was held before last cycle (`node_ahead_taken`):
     /// until released, that move has not begun, wherever the robot's pose drifts.
     held_at: Vec<Option<usize>>,
@@ -408,6 +441,7 @@ impl Central {
             false_losses: 0,
             stall_retry_at_s: 0.0,
             watch: vec![Watch::default(); mission.robots.len()],
+            detours: Vec::new(),
             held_at: vec![None; mission.robots.len()],
             identity,
             events: Vec::new(),
@@ -663,10 +697,14 @@ impl Central {
                 let _ = self.replan(cause, now_s);
             }
         }
-        // The watchdog only raises its alarm for now: replanning with the stalled robot planned
-        // first made the random fault runs worse (`AGV_FAULT_CASES=1000`: 32 failures of 1009
-        // against 29 without), so the escalation is left to the fallback planner.
-        self.watchdog(now_s);
+        // The watchdog's escalation sends the robots beside a stuck one aside. (Replanning with
+        // the stuck robot planned first made the random fault runs worse, `AGV_FAULT_CASES=1000`:
+        // 32 failures of 1009 against 29 without; the Planning Supervision already raises it.)
+        let stuck = self.watchdog(now_s);
+        self.end_detours(now_s);
+        if let Some((i, since_s)) = stuck {
+            self.send_aside(i, since_s, now_s);
+        }
         self.stop_short_of_unplanned_drives();
         // Beyond the thesis: a move starts only once the node ahead is clear of every other
         // robot heard. A plan lets a robot enter a node one step after another left it, and
@@ -775,22 +813,33 @@ impl Central {
     /// `watchdog_s` since its last step (or since it was last silent, done or resumed) raises
     /// its alarm, once per stall. Thesis 4.1's conditions watch robots against each other; this
     /// watches each against the clock, so a robot the others wait for is not forgotten.
-    fn watchdog(&mut self, now_s: f64) {
-        for (track, watch) in self.robots.iter().zip(&mut self.watch) {
+    ///
+    /// Returns the first robot due for an escalation (`send_aside`): stuck for `watchdog_s`,
+    /// and for as long again since its last escalation.
+    fn watchdog(&mut self, now_s: f64) -> Option<(usize, f64)> {
+        let mut due = None;
+        for (i, (track, watch)) in self.robots.iter().zip(&mut self.watch).enumerate() {
             if track.silent || track.done || track.goals.is_empty() || !track.heard {
                 *watch = Watch {
                     since_s: now_s,
-                    alarmed: false,
+                    ..Watch::default()
                 };
                 continue;
             }
             if track.last_step_s > watch.since_s {
                 *watch = Watch {
                     since_s: track.last_step_s,
-                    alarmed: false,
+                    ..Watch::default()
                 };
             }
-            if watch.alarmed || now_s - watch.since_s < self.config.watchdog_s {
+            let last_s = watch.escalated_s.unwrap_or(watch.since_s);
+            if now_s - last_s < self.config.watchdog_s {
+                continue;
+            }
+            if due.is_none() {
+                due = Some((i, watch.since_s));
+            }
+            if watch.alarmed {
                 continue;
             }
             watch.alarmed = true;
@@ -801,6 +850,133 @@ impl Central {
                 since_s: watch.since_s,
             });
         }
+        due
+    }
+
+    /// The watchdog's escalation for robot `i`, stuck since `since_s`: every connected robot
+    /// whose body is within `ASIDE_WITHIN_M` of it is sent to the nearest node clear of it
+    /// (`aside_exit`) for `ASIDE_STEPS` step times, and the fleet is replanned. A turn on the
+    /// spot sweeps a circle the planner does not model (it keeps robots off each other's nodes,
+    /// not out of each other's reach), so a robot can be planned to wait beside one that must
+    /// turn first, and the safety scanner holds the turn as long as it waits: every replan
+    /// finds the same plan. A robot at rest goes back to its station afterwards.
+    fn send_aside(&mut self, i: usize, since_s: f64, now_s: f64) {
+        self.watch[i].escalated_s = Some(now_s);
+        let stuck = &self.robots[i];
+        let (stuck_id, body) = (stuck.id, stuck.pose.position());
+        let mut aside = Vec::new();
+        for j in 0..self.robots.len() {
+            let other = &self.robots[j];
+            if j == i
+                || other.silent
+                || !other.heard
+                || other.pose.position().distance_m(body) > ASIDE_WITHIN_M
+                || self.detours.iter().any(|d| d.robot == other.id)
+            {
+                continue;
+            }
+            let Some(exit) = self.aside_exit(i, j, &aside) else {
+                continue;
+            };
+            aside.push((other.id, exit));
+        }
+        if aside.is_empty() {
+            return;
+        }
+        let until_s = now_s + ASIDE_STEPS * self.config.step_time_s;
+        for &(robot, exit) in &aside {
+            if let Some(track) = self.robots.iter_mut().find(|t| t.id == robot) {
+                if track.done {
+                    let rest = track.node;
+                    track.reopen(vec![rest]);
+                }
+            }
+            self.detours.push(Detour {
+                robot,
+                exit,
+                until_s,
+            });
+        }
+        self.planning_interventions += 1;
+        let cause = ReplanCause::Watchdog {
+            robot: stuck_id,
+            since_s,
+            aside,
+        };
+        if self.replan(cause, now_s).is_err() {
+            // Aside, they would hold a way some robot needs for good: they stay where they are.
+            self.detours.retain(|d| d.until_s != until_s);
+        }
+    }
+
+    /// Where robot `j` goes aside for robot `i`: the node fewest links from it (then nearest
+    /// its body) whose centre is farther than `ASIDE_WITHIN_M` from robot `i`'s body, reached
+    /// without crossing a locked node, a silent robot's held node or robot `i`'s node, and on
+    /// which no robot stands, ends, or is sent aside to; not on robot `i`'s remaining path.
+    fn aside_exit(&self, i: usize, j: usize, aside: &[(RobotId, NodeIdx)]) -> Option<NodeIdx> {
+        let (stuck, mover) = (&self.robots[i], &self.robots[j]);
+        let body = stuck.pose.position();
+        let mut closed: BTreeSet<NodeIdx> = self.locked.iter().copied().collect();
+        closed.insert(stuck.node);
+        for track in self.robots.iter().filter(|t| t.silent) {
+            closed.insert(track.node);
+            closed.extend(track.reserved_nodes());
+            closed.extend(track.remaining_nodes());
+        }
+        let mut taken: BTreeSet<NodeIdx> = stuck.remaining_nodes().into_iter().collect();
+        taken.extend(stuck.goals.iter().copied());
+        taken.extend(aside.iter().map(|&(_, exit)| exit));
+        taken.extend(self.detours.iter().map(|d| d.exit));
+        for (k, track) in self.robots.iter().enumerate() {
+            if k != j {
+                taken.insert(track.node);
+                taken.extend(track.goals.last().copied());
+            }
+        }
+        let clear = |n: NodeIdx| self.map.position(n).distance_m(body) > ASIDE_WITHIN_M;
+        let mover_body = mover.pose.position();
+        let mut seen = vec![false; self.map.node_count()];
+        seen[mover.node.index()] = true;
+        let mut level = vec![mover.node];
+        while !level.is_empty() {
+            let nearest = level
+                .iter()
+                .copied()
+                .filter(|&n| clear(n) && !taken.contains(&n) && !closed.contains(&n))
+                .min_by(|a, b| {
+                    let (da, db) = (
+                        self.map.position(*a).distance_m(mover_body),
+                        self.map.position(*b).distance_m(mover_body),
+                    );
+                    da.total_cmp(&db).then(a.cmp(b))
+                });
+            if nearest.is_some() {
+                return nearest;
+            }
+            let mut next = Vec::new();
+            for &n in &level {
+                for (m, _) in self.map.neighbours(n) {
+                    if !seen[m.index()] && !closed.contains(&m) {
+                        seen[m.index()] = true;
+                        next.push(m);
+                    }
+                }
+            }
+            level = next;
+        }
+        None
+    }
+
+    /// Robots sent aside whose time is up go back to their goals: the fleet is replanned.
+    fn end_detours(&mut self, now_s: f64) {
+        let before = self.detours.len();
+        self.detours.retain(|d| now_s < d.until_s);
+        if self.detours.len() == before {
+            return;
+        }
+        self.planning_interventions += 1;
+        // A failed replan keeps the plans to the exits; the stall retry asks again.
+        let _ = self.replan(ReplanCause::AsideOver, now_s);
     }
 
     /// The first connected robot that has done every step of its plan with goals left, for
@@ -923,7 +1099,11 @@ impl Central {
                     id: r.id,
                     node: r.node,
                     heading: Heading::nearest(r.pose.theta_rad),
-                    goals: if r.done { Vec::new() } else { r.goals.clone() },
+                    goals: match self.detours.iter().find(|d| d.robot == r.id) {
+                        Some(detour) => vec![detour.exit],
+                        None if r.done => Vec::new(),
+                        None => r.goals.clone(),
+                    },
                     priority: i as u32 + 1,
                     ignore_faults: false,
                 })
@@ -1478,6 +1658,92 @@ mod tests {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(mission);
         let (mission, map) = load_mission(&path, None).expect("mission loads");
         Central::new(map, &mission, 0.0).expect("plans")
+    }
+
+    /// Localises every robot where the central last saw it, at `t_s`, so none is stale.
+    fn heard_where_they_are(central: &mut Central, t_s: f64) {
+        let poses: Vec<(RobotId, Pose)> = central.robots.iter().map(|t| (t.id, t.pose)).collect();
+        for (robot, pose) in poses {
+            central.localise(robot, pose, t_s);
+        }
+    }
+
+    /// The watchdog's escalation: a robot standing beside one that is stuck is sent to a node
+    /// clear of it, is planned there and kept there while the detour lasts, and is planned back
+    /// to its goals once it is over; a robot out of reach is left alone.
+    #[test]
+    fn the_watchdog_sends_a_robot_beside_a_stuck_one_aside_and_back() {
+        let mut central = central("missions/test-a.toml");
+        let (stuck, here) = (central.robots[0].id, central.robots[0].node);
+        let body = central.robots[0].pose.position();
+        let beside = central
+            .map
+            .neighbours(here)
+            .map(|(n, _)| n)
+            .find(|n| {
+                central.map.position(*n).distance_m(body) <= ASIDE_WITHIN_M
+                    && central.robots.iter().all(|t| t.node != *n)
+            })
+            .expect("a free node beside robot 1");
+        let mover = central.robots[1].id;
+        let at = central.map.position(beside);
+        central.localise(mover, Pose::new(at.x_m, at.y_m, 0.0), 0.1);
+        heard_where_they_are(&mut central, 0.1);
+        central.cycle(0.1);
+        assert_eq!(central.robots[1].node, beside);
+        central.drain_events();
+
+        heard_where_they_are(&mut central, 31.0);
+        central.send_aside(0, 0.0, 31.0);
+        let aside = central
+            .drain_events()
+            .into_iter()
+            .find_map(|e| match e {
+                CentralEvent::Replanned {
+                    cause: ReplanCause::Watchdog { robot, aside, .. },
+                    ..
+                } => Some((robot, aside)),
+                _ => None,
+            })
+            .expect("the escalation replans");
+        assert_eq!(aside.0, stuck);
+        let exits: Vec<NodeIdx> = aside
+            .1
+            .iter()
+            .filter(|(r, _)| *r == mover)
+            .map(|&(_, n)| n)
+            .collect();
+        assert_eq!(exits.len(), 1, "{aside:?}");
+        let exit = exits[0];
+        assert!(central.map.position(exit).distance_m(body) > ASIDE_WITHIN_M);
+        assert!(
+            aside.1.iter().all(|(r, _)| {
+                let track = central.robots.iter().find(|t| t.id == *r).unwrap();
+                track.pose.position().distance_m(body) <= ASIDE_WITHIN_M
+            }),
+            "only robots within reach go aside: {aside:?}"
+        );
+        assert_eq!(central.robots[1].steps.last().map(|s| s.node), Some(exit));
+        assert_eq!(central.watch[0].escalated_s, Some(31.0));
+
+        // Replans while it lasts keep it aside.
+        heard_where_they_are(&mut central, 32.0);
+        central.replan(ReplanCause::Operator, 32.0).unwrap();
+        assert_eq!(central.robots[1].steps.last().map(|s| s.node), Some(exit));
+
+        let over_s = 31.0 + ASIDE_STEPS * central.config.step_time_s;
+        heard_where_they_are(&mut central, over_s);
+        central.end_detours(over_s);
+        assert!(central.detours.is_empty());
+        assert!(central.drain_events().iter().any(|e| matches!(
+            e,
+            CentralEvent::Replanned {
+                cause: ReplanCause::AsideOver,
+                ..
+            }
+        )));
+        let goal = central.robots[1].goals.last().copied();
+        assert_eq!(central.robots[1].steps.last().map(|s| s.node), goal);
     }
 
     /// Robot 1 of Test E is last heard on node 22 and heard again just past the middle of link

@@ -405,12 +405,15 @@ impl RobotTrack {
 
     /// The remaining steps, current first. A plan run out (the mission is over, a replan
     /// parked the robot where it stands, or the plan was cut short) sends its last step, the
-    /// node and heading the robot is held on, and a list with none only before any plan. An
-    /// empty list would stop the robot wherever it is, even halfway through a turn, off every
+    /// node and heading the robot is held on, while the robot belongs to that node. An empty
+    /// list would stop the robot wherever it is, even halfway through a turn, off every
     /// heading the planner can hold; and its Recovery Mode would start from that pose (or,
     /// at rest, from the pose its last approach ends at) rather than from the step the
     /// central predicts it from (soak cases 976 and 341; a replan plans every robot from the
     /// heading nearest its pose, so a robot caught turning has a plan that ends elsewhere).
+    /// A robot that has left the node (a plan cut short behind a move past the middle of its
+    /// link) gets the empty list and stops where it is: sent back, it drove into a silent
+    /// robot arriving at the node it had left (held-out soak case 8111).
     pub fn command_list(&self, map: &Map) -> CommandList {
         let remaining = if self.done {
             &[]
@@ -418,7 +421,9 @@ impl RobotTrack {
             &self.steps[self.current.min(self.steps.len())..]
         };
         match (remaining, self.steps.last()) {
-            ([], Some(last)) => command_list(map, std::slice::from_ref(last), self.done),
+            ([], Some(last)) if last.node == self.node => {
+                command_list(map, std::slice::from_ref(last), self.done)
+            }
             _ => command_list(map, remaining, self.done),
         }
     }
@@ -529,15 +534,22 @@ mod tests {
         assert_eq!((fresh.current, fresh.steps.len()), (0, 2));
     }
 
-    /// A plan run out sends its last step, not an empty list: before the mission is over (a
-    /// replan parked the robot where it stands) and after it (at rest), so a robot caught
-    /// turning is held on the planned heading, and its Recovery Mode starts where the central
-    /// predicts (soak cases 976 and 341).
+    /// A plan run out sends its last step, not an empty list, while the robot belongs to its
+    /// node: before the mission is over (a replan parked the robot where it stands) and after
+    /// it (at rest), so a robot caught turning is held on the planned heading, and its
+    /// Recovery Mode starts where the central predicts (soak cases 976 and 341). A robot that
+    /// has left the node stops where it is (case 8111).
     #[test]
     fn a_plan_run_out_holds_the_robot_on_its_last_step() {
         let map = row();
-        let parked = track(&map, &[3], &[(2, 4, Action::Start)]);
+        let n = |id| map.index_of(NodeId(id)).unwrap();
+        let mut parked = track(&map, &[3], &[(2, 4, Action::Start)]);
         assert_eq!(parked.current, 1, "the start is done at once");
+        assert!(
+            parked.command_list(&map).steps.is_empty(),
+            "on node 1, it has left node 2: it stops where it is"
+        );
+        parked.node = n(2);
         let list = parked.command_list(&map);
         assert!(!list.at_destination);
         assert_eq!(list.steps.len(), 1);
@@ -545,6 +557,7 @@ mod tests {
         assert_eq!((held.x_m, held.heading.compass(), held.index), (0.2, 4, 0));
         let mut resting = track(&map, &[2], &[(1, 2, Action::Start), (2, 6, Action::Move)]);
         resting.done = true;
+        resting.node = n(2);
         let list = resting.command_list(&map);
         assert!(list.at_destination);
         let rest: Vec<(f64, u8)> = list

@@ -596,6 +596,18 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
         ReplanCause::Stalled { robot, since_s } => serde_json::json!({
             "kind": "stalled", "robots": [robot.0], "since_s": since_s,
         }),
+        ReplanCause::Watchdog {
+            robot,
+            since_s,
+            aside,
+        } => serde_json::json!({
+            "kind": "watchdog", "robots": [robot.0], "since_s": since_s,
+            "aside": aside
+                .iter()
+                .map(|(r, n)| serde_json::json!({"robot": r.0, "node": map.id(*n).0}))
+                .collect::<Vec<_>>(),
+        }),
+        ReplanCause::AsideOver => serde_json::json!({"kind": "watchdog", "what": "aside_over"}),
     };
     let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
     let value = match event {

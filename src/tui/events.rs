@@ -77,6 +77,27 @@ pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
             Module::Planning,
             format!("{robot} has had no plan to its goals since {since_s:.1} s"),
         ),
+        ReplanCause::Watchdog {
+            robot,
+            since_s,
+            aside,
+        } => {
+            let moves: Vec<String> = aside
+                .iter()
+                .map(|(r, n)| format!("{r} to node {}", map.id(*n)))
+                .collect();
+            (
+                Module::Planning,
+                format!(
+                    "watchdog: {robot} has made no step since {since_s:.1} s; aside: {}",
+                    moves.join(", ")
+                ),
+            )
+        }
+        ReplanCause::AsideOver => (
+            Module::Planning,
+            "watchdog: the robots sent aside go back".into(),
+        ),
     }
 }
 
