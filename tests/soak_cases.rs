@@ -162,6 +162,24 @@ fn case_5343_a_robot_never_heard_keeps_one_retreat_station() {
     case_passes(5343);
 }
 
+/// A plan cut short behind a robot already past the middle of its link held it on the plan's
+/// last step, the node it had left: it drove back into a silent robot arriving there. A robot
+/// that has left the node now stops where it is.
+#[test]
+fn case_8111_a_robot_past_the_middle_of_its_link_is_not_sent_back() {
+    case_passes(8111);
+}
+
+/// Robot 2, on the link from node 12 to 18, made no step from 31 s on while robot 4, 20 cm
+/// away by node 42, was planned across its way; the Planning Supervision replanned every few
+/// seconds to the same plan until the time limit. The progress watchdog now keeps robot 4 on a
+/// node clear of robot 2 for 3 step times once robot 2 has been stuck for 30 s, and the fleet
+/// completes.
+#[test]
+fn case_5127_the_watchdog_sends_a_waiting_robot_aside() {
+    case_passes(5127);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of
