@@ -1041,8 +1041,29 @@ impl Central {
             j != i
                 && other.heard
                 && (other.pose.position().distance_m(at) < NODE_CLEAR_M
-                    || in_the_way_of_move(other.pose, here, at))
+                    || in_the_way_of_move(other.pose, here, at)
+                    || self.moving_into(j, ahead, i))
         })
+    }
+
+    /// Whether connected robot `j`'s current step is a move into `node` that goes before robot
+    /// `i`'s: begun already, or not begun and `j` comes first in mission order. Two robots more
+    /// than `NODE_CLEAR_M` from a node could begin their moves into it in the same second, out
+    /// of step while the Planning Supervision was overruled by a silent robot (thesis 4.2), and
+    /// meet there (Test G seed 1787 with the plan-run-out hold).
+    fn moving_into(&self, j: usize, node: NodeIdx, i: usize) -> bool {
+        let other = &self.robots[j];
+        let Some(step) = other.steps.get(other.current) else {
+            return false;
+        };
+        if other.silent || other.done || step.action != crate::plan::Action::Move {
+            return false;
+        }
+        let not_begun = other
+            .move_not_begun(&self.map, self.config.arrived_within_m)
+            .is_some()
+            || self.held_at[j] == Some(other.current);
+        step.node == node && (!not_begun || j < i)
     }
 
     /// Plans every robot from where it stands now (thesis 4.1: all plans restart at k = 0).
@@ -1658,6 +1679,48 @@ mod tests {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(mission);
         let (mission, map) = load_mission(&path, None).expect("mission loads");
         Central::new(map, &mission, 0.0).expect("plans")
+    }
+
+    /// Two robots whose current steps are moves into node 20 of Test G from 21 and from 8, each
+    /// more than `NODE_CLEAR_M` from it: of two not begun, the first in mission order goes and
+    /// the other is held; once the second has begun its move, the first is held instead.
+    #[test]
+    fn of_two_moves_into_one_node_the_one_begun_goes_first() {
+        use crate::plan::{Action, Step};
+        let mut central = central("missions/test-g.toml");
+        let n = |c: &Central, id| c.map.index_of(NodeId(id)).unwrap();
+        let (from_south, from_east, into) = (n(&central, 21), n(&central, 8), n(&central, 20));
+        let step = |k, node, compass, action| PlanStep {
+            k: Step(k),
+            node,
+            heading: Heading::new(compass).unwrap(),
+            action,
+        };
+        let plans = [
+            (0, Pose::new(0.58, 1.21, 0.0), from_south, 4),
+            (1, Pose::new(0.76, 1.0, std::f64::consts::PI), from_east, 6),
+        ];
+        for (i, pose, start, compass) in plans {
+            let id = central.robots[i].id;
+            central.localise(id, pose, 1.0);
+            let track = &mut central.robots[i];
+            track.steps = vec![
+                step(0, start, compass, Action::Start),
+                step(1, into, compass, Action::Move),
+            ];
+            track.current = 1;
+            track.done = false;
+        }
+        assert!(!central.node_ahead_taken(0), "first in mission order");
+        assert!(central.node_ahead_taken(1), "robot 1 waits for robot 0");
+        // Robot 1 has left node 8 (4.5 cm on), still 13.5 cm from node 20.
+        let id = central.robots[1].id;
+        central.localise(id, Pose::new(0.715, 1.0, std::f64::consts::PI), 1.1);
+        assert!(
+            central.node_ahead_taken(0),
+            "robot 1 has begun: robot 0 waits"
+        );
+        assert!(!central.node_ahead_taken(1));
     }
 
     /// Localises every robot where the central last saw it, at `t_s`, so none is stale.
