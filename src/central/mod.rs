@@ -522,8 +522,10 @@ impl Central {
         // Heard for the first time after Recovery Mode sent it off silent from the start: the
         // station in front of its mission was only where it could be heard, and it is heard
         // now, so it goes on with the mission from here (see `recover_due`). Kept, it would
-        // send the robot to a station another may rest on for good (soak case 5343).
-        if !track.heard && self.recovery[i].active && !track.goals.is_empty() {
+        // send the robot to a station another may rest on for good (soak case 5343). A robot
+        // whose mission was already over (at rest from the start) has only that station left:
+        // it is its new rest station, as for a robot heard before (thesis 5.1).
+        if !track.heard && self.recovery[i].active && track.goals.len() > 1 {
             track.goals.remove(0);
         }
         track.heard = true;
