@@ -134,6 +134,44 @@ const BODY_WIDTH_M: f64 = 0.09;
 /// Velocity Control steers back within this; soak case 9335 measured 1.8 cm).
 const LINE_ERROR_M: f64 = 0.02;
 
+/// The node fewest links from `from` that `accept`s, of several as few links away the one
+/// nearest `body` (then the lower index); the search goes on only through `passable` nodes
+/// (`from` itself always). `None` when no such node is reachable.
+fn nearest_by_links(
+    map: &Map,
+    from: NodeIdx,
+    body: Point,
+    accept: impl Fn(NodeIdx) -> bool,
+    passable: impl Fn(NodeIdx) -> bool,
+) -> Option<NodeIdx> {
+    let mut seen = vec![false; map.node_count()];
+    seen[from.index()] = true;
+    let mut level = vec![from];
+    while !level.is_empty() {
+        let nearest = level.iter().copied().filter(|&n| accept(n)).min_by(|a, b| {
+            let (da, db) = (
+                map.position(*a).distance_m(body),
+                map.position(*b).distance_m(body),
+            );
+            da.total_cmp(&db).then(a.cmp(b))
+        });
+        if nearest.is_some() {
+            return nearest;
+        }
+        let mut next = Vec::new();
+        for &n in &level {
+            for (m, _) in map.neighbours(n) {
+                if !seen[m.index()] && passable(m) {
+                    seen[m.index()] = true;
+                    next.push(m);
+                }
+            }
+        }
+        level = next;
+    }
+    None
+}
+
 /// Whether a body at `other` stands where a robot driving from `from` to `to` would sweep it:
 /// beside the line ahead of the robot (from half a body behind its centre on), nearer the line
 /// than the two half-widths across it and the line error. The other body's width across the
@@ -936,37 +974,13 @@ impl Central {
             }
         }
         let clear = |n: NodeIdx| self.map.position(n).distance_m(body) > ASIDE_WITHIN_M;
-        let mover_body = mover.pose.position();
-        let mut seen = vec![false; self.map.node_count()];
-        seen[mover.node.index()] = true;
-        let mut level = vec![mover.node];
-        while !level.is_empty() {
-            let nearest = level
-                .iter()
-                .copied()
-                .filter(|&n| clear(n) && !taken.contains(&n) && !closed.contains(&n))
-                .min_by(|a, b| {
-                    let (da, db) = (
-                        self.map.position(*a).distance_m(mover_body),
-                        self.map.position(*b).distance_m(mover_body),
-                    );
-                    da.total_cmp(&db).then(a.cmp(b))
-                });
-            if nearest.is_some() {
-                return nearest;
-            }
-            let mut next = Vec::new();
-            for &n in &level {
-                for (m, _) in self.map.neighbours(n) {
-                    if !seen[m.index()] && !closed.contains(&m) {
-                        seen[m.index()] = true;
-                        next.push(m);
-                    }
-                }
-            }
-            level = next;
-        }
-        None
+        nearest_by_links(
+            &self.map,
+            mover.node,
+            mover.pose.position(),
+            |n| clear(n) && !taken.contains(&n) && !closed.contains(&n),
+            |n| !closed.contains(&n),
+        )
     }
 
     /// Robots sent aside whose time is up go back to their goals: the fleet is replanned.
@@ -1244,36 +1258,13 @@ impl Central {
             .find(|t| t.id == robot)
             .map(|t| t.pose.position())
             .unwrap_or_else(|| self.map.position(from));
-        let mut seen = vec![false; self.map.node_count()];
-        seen[from.index()] = true;
-        let mut level = vec![from];
-        while !level.is_empty() {
-            let nearest = level
-                .iter()
-                .copied()
-                .filter(|n| !locked.contains(n) && !taken.contains(n))
-                .min_by(|a, b| {
-                    let (da, db) = (
-                        self.map.position(*a).distance_m(body),
-                        self.map.position(*b).distance_m(body),
-                    );
-                    da.total_cmp(&db).then(a.cmp(b))
-                });
-            if nearest.is_some() {
-                return nearest;
-            }
-            let mut next = Vec::new();
-            for &n in &level {
-                for (m, _) in self.map.neighbours(n) {
-                    if !seen[m.index()] && !locked.contains(&m) {
-                        seen[m.index()] = true;
-                        next.push(m);
-                    }
-                }
-            }
-            level = next;
-        }
-        None
+        nearest_by_links(
+            &self.map,
+            from,
+            body,
+            |n| !locked.contains(&n) && !taken.contains(&n),
+            |n| !locked.contains(&n),
+        )
     }
 
     fn install(&mut self, plan: &FleetPlan, sent_off: &[RobotId], now_s: f64) {
