@@ -180,6 +180,17 @@ fn case_5127_the_watchdog_sends_a_waiting_robot_aside() {
     case_passes(5127);
 }
 
+/// With its central restarts, the one collision of `agv soak --missions 10000 --seed 1` until
+/// this release: a robot stopped 11 cm past a node was sent off it back across the node as a
+/// robot in Recovery Mode drove onto it. Since plans that run out hold robots on their last
+/// step the run takes another course and completes; the way off a locked node is unchanged,
+/// so this stands guard rather than proof of a fix.
+#[test]
+fn case_1123_completes_with_its_central_restarts() {
+    let verdict = verdict_with_restarts(1123, DEFAULT_RESTART_SHARE);
+    assert!(verdict.passed(), "{:?}", verdict.problems);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of
