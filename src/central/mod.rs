@@ -924,6 +924,7 @@ impl Central {
             return;
         }
         let until_s = now_s + ASIDE_STEPS * self.config.step_time_s;
+        let kept = self.detours.len();
         for &(robot, exit) in &aside {
             if let Some(track) = self.robots.iter_mut().find(|t| t.id == robot) {
                 if track.done {
@@ -945,7 +946,7 @@ impl Central {
         };
         if self.replan(cause, now_s).is_err() {
             // Aside, they would hold a way some robot needs for good: they stay where they are.
-            self.detours.retain(|d| d.until_s != until_s);
+            self.detours.truncate(kept);
         }
     }
 
