@@ -191,6 +191,57 @@ fn case_1123_completes_with_its_central_restarts() {
     assert!(verdict.passed(), "{:?}", verdict.problems);
 }
 
+/// The central was down from 49.7 s to 53.5 s while robot 7 sat silent at the end of its
+/// list; the robot planned its retreat at 50.2 s, and the central resumed from its journal
+/// predicted the same path at once. A path planned while the central is down is compared with
+/// what the central predicts on its return, not counted as never predicted.
+#[test]
+fn case_12139_a_retreat_planned_while_the_central_is_down_is_predicted_on_its_return() {
+    let verdict = verdict_with_restarts(12139, DEFAULT_RESTART_SHARE);
+    assert!(verdict.passed(), "{:?}", verdict.problems);
+}
+
+/// Robot 1 went silent while the central was down (132.9 s to 136.5 s). Held since the
+/// restart, it counted as lost at 137.0 s, and that loss restarted its Recovery Mode timer
+/// (142.6 s), though the robot's own had run since the central went down (140.0 s): the
+/// central now keeps the earlier deadline the journal's moment gave.
+#[test]
+fn case_12408_a_robot_held_since_a_restart_keeps_its_recovery_deadline() {
+    let verdict = verdict_with_restarts(12408, DEFAULT_RESTART_SHARE);
+    assert!(verdict.passed(), "{:?}", verdict.problems);
+}
+
+/// The central heard robot 2 long enough to forget the stations it had tried, the robot did
+/// not hear the central long enough to forget them, and went on to the next station when lost
+/// again: the central foresees a retreat from either list (`Recovery::tried_alt`).
+#[test]
+fn case_12168_a_retreat_is_foreseen_from_the_stations_the_robot_may_still_count() {
+    case_passes(12168);
+}
+
+/// As case 12168, for a robot lost again 26 s into the run.
+#[test]
+fn case_12624_a_retreat_is_foreseen_from_the_stations_the_robot_may_still_count() {
+    case_passes(12624);
+}
+
+/// The journal was up to a second older than the outage at 58.2 s, and robot 2 finished a
+/// step in between: its own Recovery Mode timer counted one step fewer than the journal's and
+/// ran out 3 s before the resumed central's. The central's now counts one step less.
+#[test]
+fn case_14120_a_resumed_central_times_a_held_robot_one_step_short() {
+    let verdict = verdict_with_restarts(14120, DEFAULT_RESTART_SHARE);
+    assert!(verdict.passed(), "{:?}", verdict.problems);
+}
+
+/// Robot 3 was heard at once and entered a zone 0.2 s into the run, before any list reached
+/// it; lost, it planned its retreat from where it stood, which the central, taking its first
+/// list for received, never foresaw (`RobotTrack::driven`).
+#[test]
+fn case_14472_a_robot_lost_before_any_list_reached_it_is_foreseen() {
+    case_passes(14472);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

@@ -181,6 +181,10 @@ pub enum ActionRecord {
 pub struct RecoveryState {
     /// Stations (node ids) it was sent to.
     pub tried: Vec<u32>,
+    /// The stations the robot may count as tried instead (`Recovery::tried_alt`); absent
+    /// when there is no such doubt, so older journals read the same.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tried_alt: Option<Vec<u32>>,
     pub active: bool,
     #[serde(with = "exact::option")]
     pub deadline_s: Option<f64>,

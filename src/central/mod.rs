@@ -200,6 +200,12 @@ fn in_the_way_of_move(other: Pose, from: Point, to: Point) -> bool {
 /// Thesis 4.2: no localisation for 3 cycles of 170 ms.
 pub const LOST_AFTER_S: f64 = 3.0 * 0.170;
 
+/// How long a robot must stay heard after its link is confirmed before the central stops
+/// foreseeing retreats from the stations it may still count as tried (`Recovery::tried_alt`):
+/// ten times the half second either side waits before it forgets them, so that a robot whose
+/// lists were lost now and then has surely heard them for that long.
+const ALT_TRIED_FORGET_S: f64 = 5.0;
+
 /// A robot unheard for longer than this (one camera period and a little) is not replanned: a
 /// new plan could not reach it, so its old plan, the one it executes, stays in force.
 const STALE_AFTER_S: f64 = 0.2;
@@ -347,6 +353,17 @@ struct Recovery {
     deadline_s: Option<f64>,
     /// Stations it was sent to (so a second activation does not send it back).
     tried: Vec<NodeIdx>,
+    /// The stations the robot's own Recovery Mode may count as tried instead of `tried`. Each
+    /// side forgets its list once the link is back for about half a second, the central on
+    /// hearing the robot (`confirm_relinks`), the robot on hearing lists
+    /// (`control::recovery::RobotRecovery::link_back`): the two directions of a radio are lost
+    /// apart, and a robot is Online for a few cycles after its last list, so either side may
+    /// forget while the other keeps (held-out soak cases 12168, 12187, 12552, 12624, 12681:
+    /// the central forgot, the robot went on to the next station). Every retreat is foreseen
+    /// from this list too, its nodes held, until the link has lasted `ALT_TRIED_FORGET_S`.
+    tried_alt: Option<Vec<NodeIdx>>,
+    /// When `tried_alt` is forgotten, if the robot stays heard until then.
+    tried_alt_until_s: Option<f64>,
     /// The robot is on a recovery path or rests at its end.
     active: bool,
 }
@@ -444,6 +461,8 @@ impl Central {
                 rules: RecoveryRules::for_robot(mission, &map, task.id),
                 deadline_s: None,
                 tried: Vec::new(),
+                tried_alt: None,
+                tried_alt_until_s: None,
                 active: false,
             })
             .collect();
@@ -608,6 +627,11 @@ impl Central {
             if recovery.active {
                 self.recovered_robots.insert(robot);
             }
+            // Lost again before the link is confirmed, the robot may yet have heard lists for
+            // long enough to forget the stations it tried.
+            if !recovery.tried.is_empty() && recovery.tried_alt.is_none() {
+                recovery.tried_alt = Some(Vec::new());
+            }
             // Random datagram loss makes a few losses an hour (3 frames in a row go at 10 %
             // loss about 20 times an hour): heard again this soon, it never left radio, so its
             // loss maps no fault and costs its node nothing (eq. 4.2), whoever else is silent.
@@ -678,7 +702,14 @@ impl Central {
             // A new loss maps a fault too: move every rest station it now covers.
             self.reassign_rests_in_faults(None, now_s);
         }
-        if let Some(robot) = self.recover_due(now_s) {
+        // Every robot whose timer has run out, in one cycle: their own timers ran out too (a
+        // central resumed after an outage may find several due at once, held-out soak case
+        // 12139), and the replan is named after the first.
+        let mut recovered = None;
+        while let Some(robot) = self.recover_due(now_s) {
+            recovered.get_or_insert(robot);
+        }
+        if let Some(robot) = recovered {
             communication_cause = Some(ReplanCause::Recovery(robot));
         }
         if communication_cause.is_none() && self.config.supervisor.lock_mode == LockMode::Window {
@@ -1295,12 +1326,25 @@ impl Central {
     /// long (`control::recovery::RobotRecovery::link_back`).
     fn confirm_relinks(&mut self, now_s: f64) {
         for (track, recovery) in self.robots.iter_mut().zip(&mut self.recovery) {
+            if track.silent {
+                recovery.tried_alt_until_s = None;
+            } else if recovery
+                .tried_alt_until_s
+                .is_some_and(|until| now_s >= until)
+            {
+                recovery.tried_alt = None;
+                recovery.tried_alt_until_s = None;
+            }
             if track.silent || track.relink_confirm_at_s.is_none_or(|at| now_s < at) {
                 continue;
             }
             track.relink_confirm_at_s = None;
             track.relink_reserved.clear();
-            recovery.tried.clear();
+            // The robot may not have heard the central for long enough to forget them.
+            if !recovery.tried.is_empty() {
+                recovery.tried_alt = Some(std::mem::take(&mut recovery.tried));
+            }
+            recovery.tried_alt_until_s = Some(now_s + ALT_TRIED_FORGET_S);
             // Its Recovery Mode is over: the robot takes the central's lists again, and the
             // console no longer shows it recovering.
             recovery.active = false;
@@ -1326,7 +1370,13 @@ impl Central {
             if !unheard {
                 continue;
             }
-            self.restart_holds.remove(&track.id);
+            // A robot held since a restart stopped hearing lists when the central went down,
+            // not now: its own Recovery Mode timer has run since then, and so has the one
+            // `hold_until_heard` set, which stays if it is the earlier.
+            let held_since_restart_due_s = self
+                .restart_holds
+                .remove(&track.id)
+                .and(self.recovery[i].deadline_s);
             track.silent = true;
             // Lost again before the link was trusted: the old list's nodes are held again (on
             // top of those held since a restart).
@@ -1350,8 +1400,9 @@ impl Central {
             // datagrams never send a robot at rest to another station. The robot's own timer
             // runs out later still (`control::recovery::RECOVERY_MARGIN_S`).
             let proven_s = (FALSE_LOSS_WITHIN_S - self.config.lost_after_s).max(0.0);
+            let due_s = now_s + remaining_steps as f64 * self.config.step_time_s + proven_s;
             self.recovery[i].deadline_s =
-                Some(now_s + remaining_steps as f64 * self.config.step_time_s + proven_s);
+                Some(held_since_restart_due_s.map_or(due_s, |held_s| held_s.min(due_s)));
             lost.push(track.id);
         }
         for (i, (steps, current)) in foreseen {
@@ -1371,20 +1422,40 @@ impl Central {
             Some(step) => (step.node, step.heading),
             None => (track.node, Heading::nearest(track.pose.theta_rad)),
         };
-        let robot = track.id;
-        let mut held: Vec<NodeIdx> = steps[current.min(steps.len())..]
+        let held: Vec<NodeIdx> = steps[current.min(steps.len())..]
             .iter()
             .map(|s| s.node)
             .collect();
         let recovery = &mut self.recovery[i];
-        let mut tried = recovery.tried.clone();
-        let Some((station, plan)) =
-            recovery
-                .rules
-                .retreat(&self.map, &mut self.planner, from, heading, &mut tried)
-        else {
-            return;
-        };
+        let mut retreats = Vec::new();
+        for tried in std::iter::once(&recovery.tried).chain(recovery.tried_alt.as_ref()) {
+            let mut tried = tried.clone();
+            if let Some(retreat) =
+                recovery
+                    .rules
+                    .retreat(&self.map, &mut self.planner, from, heading, &mut tried)
+            {
+                retreats.push(retreat);
+            }
+        }
+        retreats.dedup_by(|a, b| a.1.steps == b.1.steps);
+        for (station, plan) in retreats {
+            self.foreseen_retreat(i, from, station, &plan, held.clone(), now_s);
+        }
+    }
+
+    /// A retreat robot `i` may plan by itself from `from`: its nodes are held (with `held`, the
+    /// rest of the list it would end first) and join its fault, and the event tells.
+    fn foreseen_retreat(
+        &mut self,
+        i: usize,
+        from: NodeIdx,
+        station: NodeIdx,
+        plan: &crate::plan::RobotPlan,
+        mut held: Vec<NodeIdx>,
+        now_s: f64,
+    ) {
+        let robot = self.robots[i].id;
         held.extend(plan.steps.iter().map(|s| s.node));
         self.robots[i].hold(held);
         self.events.push(CentralEvent::RecoveryForeseen {
@@ -1401,7 +1472,8 @@ impl Central {
         }
     }
 
-    /// Recovery Mode (thesis 5.1) for the first silent robot whose timer ran out.
+    /// Recovery Mode (thesis 5.1) for the first silent robot whose timer ran out; `cycle` calls
+    /// it until none is left.
     fn recover_due(&mut self, now_s: f64) -> Option<RobotId> {
         let i = (0..self.robots.len()).find(|&i| {
             self.robots[i].silent && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
@@ -1428,6 +1500,11 @@ impl Central {
                 .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
             return None;
         };
+        let alternative = recovery.tried_alt.as_mut().and_then(|tried| {
+            recovery
+                .rules
+                .retreat(&self.map, &mut self.planner, from, heading, tried)
+        });
         let sent_before = std::mem::replace(&mut recovery.active, true);
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
         // Its path joins the fault: no longer a loss that could be taken back.
@@ -1468,6 +1545,9 @@ impl Central {
         for event in self.comm.add_recovery_path(robot, &path) {
             self.events
                 .push(CentralEvent::Communication { t_s: now_s, event });
+        }
+        if let Some((station, alternative)) = alternative.filter(|(_, a)| a.steps != plan.steps) {
+            self.foreseen_retreat(i, from, station, &alternative, Vec::new(), now_s);
         }
         Some(robot)
     }
@@ -1715,6 +1795,69 @@ mod tests {
             "robot 1 has begun: robot 0 waits"
         );
         assert!(!central.node_ahead_taken(1));
+    }
+
+    /// The central forgets the stations a robot tried once it has heard it again for as long
+    /// as a loss takes; the robot may not have heard the central for as long, and keep them.
+    /// Lost again, the robot is sent to the nearest station and a retreat to the next is
+    /// foreseen (its nodes held) until the link has lasted `ALT_TRIED_FORGET_S`.
+    #[test]
+    fn a_retreat_is_foreseen_from_the_stations_a_robot_may_still_count_as_tried() {
+        let mut central = central("missions/test-h.toml");
+        heard_where_they_are(&mut central, 1.0);
+        let (i, id) = (0, central.robots[0].id);
+        // Recovery Mode plans from where the robot's plan ends.
+        let (node, _) = central.robots[i].final_pose_of_plan();
+        let nearest = central.recovery[i]
+            .rules
+            .choose_station(&central.map, node, &[])
+            .expect("a station");
+        central.recovery[i].tried = vec![nearest];
+        central.robots[i].silent = true;
+        let pose = central.robots[i].pose;
+        central.localise(id, pose, 2.0);
+        central.confirm_relinks(2.0 + LOST_AFTER_S + 0.01);
+        assert!(central.recovery[i].tried.is_empty());
+        assert_eq!(central.recovery[i].tried_alt, Some(vec![nearest]));
+
+        let others: Vec<(RobotId, Pose)> =
+            central.robots[1..].iter().map(|t| (t.id, t.pose)).collect();
+        for (robot, pose) in others {
+            central.localise(robot, pose, 3.9);
+        }
+        assert_eq!(central.detect_losses(4.0), vec![id]);
+        let due_s = central.recovery[i].deadline_s.expect("timer armed");
+        central.drain_events();
+        assert_eq!(central.recover_due(due_s), Some(id));
+        let stations: Vec<(bool, NodeIdx)> = central
+            .drain_events()
+            .into_iter()
+            .filter_map(|e| match e {
+                CentralEvent::RecoveryActivated { robot, station, .. } if robot == id => {
+                    Some((true, station))
+                }
+                CentralEvent::RecoveryForeseen { robot, station, .. } if robot == id => {
+                    Some((false, station))
+                }
+                _ => None,
+            })
+            .collect();
+        assert_eq!(stations.len(), 2, "{stations:?}");
+        assert_eq!(stations[0], (true, nearest), "its own list forgotten");
+        assert!(!stations[1].0 && stations[1].1 != nearest, "{stations:?}");
+        let (_, next) = stations[1];
+        assert!(
+            central.robots[i].reserved.contains(&next),
+            "foreseen nodes held"
+        );
+
+        // Heard again and for good: the alternative is forgotten once the link has lasted.
+        let pose = central.robots[i].pose;
+        central.localise(id, pose, 10.0);
+        central.confirm_relinks(10.0 + LOST_AFTER_S + 0.01);
+        assert!(central.recovery[i].tried_alt.is_some());
+        central.confirm_relinks(10.0 + LOST_AFTER_S + 0.01 + ALT_TRIED_FORGET_S);
+        assert!(central.recovery[i].tried_alt.is_none());
     }
 
     /// Localises every robot where the central last saw it, at `t_s`, so none is stale.

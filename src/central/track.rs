@@ -45,6 +45,10 @@ pub struct RobotTrack {
     pub silent: bool,
     /// Localised at least once (a robot silent from the start never got a command list).
     pub heard: bool,
+    /// Seen to complete a move or a rotation of a list it was sent: proof that a list reached
+    /// it. A pose heard proves the uplink only; a robot lost before this may never have had a
+    /// list, and its own Recovery Mode then plans from where it stands (`list_maybe_held`).
+    pub driven: bool,
     /// Since when the silent robot's schedule runs: its loss, or its recovery path.
     pub schedule_start_s: f64,
     /// Nodes held for a silent robot until a fresh pose shows it has left them: every node of
@@ -88,6 +92,7 @@ impl RobotTrack {
             last_step_s: 0.0,
             silent: false,
             heard: false,
+            driven: false,
             schedule_start_s: 0.0,
             reserved: Vec::new(),
             relink_confirm_at_s: None,
@@ -98,10 +103,19 @@ impl RobotTrack {
     }
 
     /// The list the robot may still hold instead of its plan's: the one its plan replaced, if
-    /// that happened after the robot was last heard (the new list may never have reached it).
+    /// that happened after the robot was last heard (the new list may never have reached it);
+    /// else none at all, for a robot never seen to drive a list (`driven`): its lists may all
+    /// have been lost (held-out soak case 14472: heard at once, in a zone 0.2 s into the run).
     pub fn list_maybe_held(&self) -> Option<(Vec<PlanStep>, usize)> {
-        let (installed_s, steps, current) = self.replaced.as_ref()?;
-        (self.heard && *installed_s > self.seen_s).then(|| (steps.clone(), *current))
+        if !self.heard {
+            return None;
+        }
+        match self.replaced.as_ref() {
+            Some((installed_s, steps, current)) if *installed_s > self.seen_s => {
+                Some((steps.clone(), *current))
+            }
+            _ => (!self.driven).then(|| (Vec::new(), 0)),
+        }
     }
 
     /// Takes a new plan. Its start step (k = 0, the node the robot belongs to) is done at once,
@@ -219,6 +233,7 @@ impl RobotTrack {
             if !complete {
                 break;
             }
+            self.driven |= matches!(step.action, Action::Move | Action::Rotate);
             done.push(self.complete_current(now_s));
         }
         if !done.is_empty() {
@@ -339,6 +354,8 @@ impl RobotTrack {
             }
             done.push(self.complete_current(now_s));
         }
+        // Found further along its list than it was lost: it had the list.
+        self.driven |= offset > 0;
         if !done.is_empty() {
             self.last_step_s = now_s;
         }
@@ -496,6 +513,38 @@ mod tests {
 
     fn at(t: &mut RobotTrack, x_m: f64, theta_rad: f64) {
         t.pose = Pose::new(x_m, 0.0, theta_rad);
+    }
+
+    /// Heard, but never seen to drive a list: the robot may hold no list at all, and its own
+    /// Recovery Mode would plan from where it stands. A wait done by the clock proves nothing;
+    /// the move to node 2 does.
+    #[test]
+    fn a_robot_never_seen_to_drive_may_hold_no_list() {
+        let map = row();
+        let mut t = track(
+            &map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (1, 2, Action::Wait),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+            ],
+        );
+        assert_eq!(
+            t.list_maybe_held(),
+            None,
+            "never heard: it has no list to hold"
+        );
+        t.heard = true;
+        t.seen_s = 0.1;
+        t.advance(&map, &config(), 6.0);
+        assert_eq!(t.current, 2, "the wait is done");
+        assert_eq!(t.list_maybe_held(), Some((Vec::new(), 0)));
+        at(&mut t, 0.2, 0.0);
+        t.advance(&map, &config(), 7.0);
+        assert!(t.driven);
+        assert_eq!(t.list_maybe_held(), None);
     }
 
     /// A plan kept through a replan is re-based on it: the last step done becomes k = 0 and the

@@ -505,7 +505,7 @@ impl World {
                 robot.motion = out.state;
             }
             outcome.events = self.central.drain_events();
-            self.check_recoveries(&outcome.events);
+            self.check_recoveries(&outcome.events, central_up);
         }
         outcome.new_contacts = self.floor.actuate();
         for (i, robot) in self.robots.iter_mut().enumerate() {
@@ -679,7 +679,7 @@ impl World {
     /// the path the central predicted for it. Predictions are queued from the central's events;
     /// each new entry of a robot's own log is compared with its oldest open prediction, and a
     /// robot's open predictions close once the central hears it again.
-    fn check_recoveries(&mut self, events: &[CentralEvent]) {
+    fn check_recoveries(&mut self, events: &[CentralEvent], central_up: bool) {
         for event in events {
             if let CentralEvent::RecoveryActivated { robot, steps, .. }
             | CentralEvent::RecoveryForeseen { robot, steps, .. } = event
@@ -688,7 +688,11 @@ impl World {
                 self.predicted_recoveries.push((*robot, path));
             }
         }
-        for (i, robot) in self.robots.iter().enumerate() {
+        // A path a robot plans while the central is down waits for the central's return: no
+        // central predicts anything meanwhile, and the one resumed from the journal predicts
+        // the paths due by then at once, before any other robot is planned.
+        let robots = if central_up { &self.robots[..] } else { &[] };
+        for (i, robot) in robots.iter().enumerate() {
             let Some(recovery) = robot.controller.recovery() else {
                 continue;
             };

@@ -59,6 +59,10 @@ impl Central {
                 relink_reserved: ids(&mut t.relink_reserved.iter().copied()),
                 recovery: RecoveryState {
                     tried: ids(&mut r.tried.iter().copied()),
+                    tried_alt: r
+                        .tried_alt
+                        .as_ref()
+                        .map(|alt| ids(&mut alt.iter().copied())),
                     active: r.active,
                     deadline_s: r.deadline_s.map(|d| d - now_s),
                 },
@@ -229,8 +233,11 @@ impl Central {
             watch.since_s = now_s;
             track.last_step_s = now_s;
         }
-        for (recovery, (tried, active, deadline_s)) in central.recovery.iter_mut().zip(recoveries) {
+        for (recovery, (tried, tried_alt, active, deadline_s)) in
+            central.recovery.iter_mut().zip(recoveries)
+        {
             recovery.tried = tried;
+            recovery.tried_alt = tried_alt;
             recovery.active = active;
             recovery.deadline_s = deadline_s;
         }
@@ -267,7 +274,11 @@ impl Central {
         }
         // Its lists stopped coming when the central went down, no earlier than the journal.
         track.reserve_remaining(taken_s);
-        let remaining = track.remaining_steps() as f64;
+        // The journal is up to `JOURNAL_EVERY_S` older than the outage, and the robot may have
+        // finished its current step in between, so that its last list (and its own timer) was
+        // one step shorter than the journal's: the central's timer counts one step less, to
+        // come no later than the robot's (held-out soak case 14120: 3 s late).
+        let remaining = track.remaining_steps().saturating_sub(1) as f64;
         self.recovery[i].deadline_s = Some(taken_s + remaining * step_time_s + RECOVERY_MARGIN_S);
         self.restart_holds.insert(
             track.id,
@@ -286,8 +297,8 @@ struct Decoder<'a> {
     base_s: f64,
 }
 
-/// Recovery Mode's state: stations tried, active, deadline.
-type RecoveryParts = (Vec<NodeIdx>, bool, Option<f64>);
+/// Recovery Mode's state: stations tried, those it may count instead, active, deadline.
+type RecoveryParts = (Vec<NodeIdx>, Option<Vec<NodeIdx>>, bool, Option<f64>);
 
 impl Decoder<'_> {
     fn node(&self, field: &'static str, id: u32) -> Result<NodeIdx, JournalError> {
@@ -377,6 +388,8 @@ impl Decoder<'_> {
         track.goals_reached = r.goals_reached;
         track.silent = r.silent;
         track.heard = r.heard;
+        // Not journaled: a robot the central had heard is taken to have had its lists.
+        track.driven = r.heard;
         track.schedule_start_s = self.time("robots.schedule_start_s", r.schedule_start_s)?;
         track.reserved = self.nodes("robots.reserved", &r.reserved)?;
         track.relink_confirm_at_s =
@@ -384,6 +397,11 @@ impl Decoder<'_> {
         track.relink_reserved = self.nodes("robots.relink_reserved", &r.relink_reserved)?;
         let recovery = (
             self.nodes("robots.recovery.tried", &r.recovery.tried)?,
+            r.recovery
+                .tried_alt
+                .as_ref()
+                .map(|alt| self.nodes("robots.recovery.tried_alt", alt))
+                .transpose()?,
             r.recovery.active,
             self.time_opt("robots.recovery.deadline_s", r.recovery.deadline_s)?,
         );

@@ -155,16 +155,18 @@ proptest! {
 }
 
 /// Resumed after a known downtime, a robot the journal had connected keeps the Recovery Mode
-/// timer it would have had from the journal's moment (the robots' own ran through the
-/// downtime), while the wait for a fresh pose starts at the restart (the silence was the
-/// central's): it is not lost at once.
+/// timer it would have had from the journal's moment, one step shorter (the robots' own ran
+/// through the downtime, from a list that may have lost a step since the journal), while the
+/// wait for a fresh pose starts at the restart (the silence was the central's): it is not lost
+/// at once.
 #[test]
 fn a_resume_after_downtime_keeps_the_timers_and_waits_for_a_pose() {
     let (central, mission, map) = faulted_central();
     let config = central.config().clone();
     let journal = central.journal(1.375);
     let connected = 1;
-    let remaining = central.robots()[connected].remaining_steps() as f64;
+    let remaining = central.robots()[connected].remaining_steps() as f64 - 1.0;
+    assert!(remaining >= 1.0, "the connected robot has steps left");
     let (taken_s, now_s) = (10.0, 13.0);
     let mut resumed = Central::resume_after_downtime(
         map.clone(),
