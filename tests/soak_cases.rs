@@ -32,6 +32,16 @@ fn case_passes(number: u64) {
     );
 }
 
+/// As `case_passes`, for the case as `agv soak` draws it by default, with its central restarts.
+fn case_passes_with_its_restarts(number: u64) {
+    let verdict = verdict_with_restarts(number, DEFAULT_RESTART_SHARE);
+    assert!(
+        verdict.passed(),
+        "soak case {number}: {:?} (replay: agv soak --seed {number} --missions 1 --restarts {DEFAULT_RESTART_SHARE})",
+        verdict.problems
+    );
+}
+
 /// For a case whose liveness is still an open failure: no two bodies ever touch, and the run is
 /// not judged a collision.
 fn case_never_collides(number: u64) {
@@ -187,8 +197,7 @@ fn case_5127_the_watchdog_sends_a_waiting_robot_aside() {
 /// so this stands guard rather than proof of a fix.
 #[test]
 fn case_1123_completes_with_its_central_restarts() {
-    let verdict = verdict_with_restarts(1123, DEFAULT_RESTART_SHARE);
-    assert!(verdict.passed(), "{:?}", verdict.problems);
+    case_passes_with_its_restarts(1123);
 }
 
 /// The central was down from 49.7 s to 53.5 s while robot 7 sat silent at the end of its
@@ -197,8 +206,7 @@ fn case_1123_completes_with_its_central_restarts() {
 /// what the central predicts on its return, not counted as never predicted.
 #[test]
 fn case_12139_a_retreat_planned_while_the_central_is_down_is_predicted_on_its_return() {
-    let verdict = verdict_with_restarts(12139, DEFAULT_RESTART_SHARE);
-    assert!(verdict.passed(), "{:?}", verdict.problems);
+    case_passes_with_its_restarts(12139);
 }
 
 /// Robot 1 went silent while the central was down (132.9 s to 136.5 s). Held since the
@@ -207,8 +215,7 @@ fn case_12139_a_retreat_planned_while_the_central_is_down_is_predicted_on_its_re
 /// central now keeps the earlier deadline the journal's moment gave.
 #[test]
 fn case_12408_a_robot_held_since_a_restart_keeps_its_recovery_deadline() {
-    let verdict = verdict_with_restarts(12408, DEFAULT_RESTART_SHARE);
-    assert!(verdict.passed(), "{:?}", verdict.problems);
+    case_passes_with_its_restarts(12408);
 }
 
 /// The central heard robot 2 long enough to forget the stations it had tried, the robot did
@@ -230,8 +237,7 @@ fn case_12624_a_retreat_is_foreseen_from_the_stations_the_robot_may_still_count(
 /// ran out 3 s before the resumed central's. The central's now counts one step less.
 #[test]
 fn case_14120_a_resumed_central_times_a_held_robot_one_step_short() {
-    let verdict = verdict_with_restarts(14120, DEFAULT_RESTART_SHARE);
-    assert!(verdict.passed(), "{:?}", verdict.problems);
+    case_passes_with_its_restarts(14120);
 }
 
 /// Robot 3 was heard at once and entered a zone 0.2 s into the run, before any list reached

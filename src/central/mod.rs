@@ -35,7 +35,7 @@ use crate::geometry::{Heading, Point, Pose};
 use crate::map::{Map, NodeIdx};
 pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
 use crate::mission::{Mission, RobotId, SupervisorConfig, SupervisorMode};
-use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotRequest};
+use crate::plan::{FleetPlan, PlanError, PlanRequest, PlanStep, Planner, RobotPlan, RobotRequest};
 use crate::supervise::association::associate;
 use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
 use crate::supervise::planning::{self, RobotProgress, Trigger};
@@ -1451,7 +1451,7 @@ impl Central {
         i: usize,
         from: NodeIdx,
         station: NodeIdx,
-        plan: &crate::plan::RobotPlan,
+        plan: &RobotPlan,
         mut held: Vec<NodeIdx>,
         now_s: f64,
     ) {
