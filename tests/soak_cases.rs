@@ -248,6 +248,32 @@ fn case_14472_a_robot_lost_before_any_list_reached_it_is_foreseen() {
     case_passes(14472);
 }
 
+/// Robots 3 and 4 stopped 3 cm short of nodes 26 and 27 (15.6 cm apart), each on the side of
+/// the other, and turned there: each body sat inside the circle the other sweeps, and the
+/// scanners held both turns for good. A held turn now settles onto its node first
+/// (`MotionState::Settle`).
+#[test]
+fn case_12051_robots_held_turning_on_neighbouring_nodes_settle_onto_them() {
+    case_passes_with_its_restarts(12051);
+}
+
+/// As case 12051 from the start of the run: robots 2 and 8, silent in a zone from 0 s, each
+/// retreated toward the other's node and were held 12 cm apart, then turned there.
+#[test]
+fn case_12542_robots_held_turning_off_their_nodes_settle_onto_them() {
+    case_passes_with_its_restarts(12542);
+}
+
+/// Robot 6, braking after its scanner held it, brought a corner into the lane of robot 1,
+/// which was driving past it, and they touched: the field of a driving robot now reaches past
+/// its sides by `ScannerParams::side_margin_m`.
+#[test]
+fn case_17873_a_corner_braking_into_the_lane_is_seen_from_the_side() {
+    let verdict = verdict_with_restarts(17873, DEFAULT_RESTART_SHARE);
+    assert_eq!(verdict.first_contact_s, None, "{:?}", verdict.problems);
+    assert!(verdict.passed(), "{:?}", verdict.problems);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

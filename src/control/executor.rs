@@ -247,6 +247,12 @@ impl RobotController {
         !list.steps.is_empty() && start <= self.offline_step && steps[start..] == list.steps[..]
     }
 
+    /// The safety scanner's report on the cycle just driven (see
+    /// [`VelocityControl::scanner_held`]); without a scanner, never called.
+    pub fn scanner_held(&mut self, held: bool) {
+        self.velocity.scanner_held(held);
+    }
+
     /// One control cycle at the best pose estimate `pose`, at time `now_s`.
     pub fn cycle(
         &mut self,

@@ -5,7 +5,8 @@
 //! those errors call for, and returns the body velocities of the resulting state (eqs. 3.6-3.13).
 //! Rotate turns in place toward the target, GoForward drives at nominal speed while steering,
 //! Decelerate slows in proportion to the remaining distance, FinalRot turns in place to the
-//! target heading, and Stop holds until a different target arrives.
+//! target heading, and Stop holds until a different target arrives. Settle (ours) backs a turn
+//! that the safety scanner holds onto its node first (see [`MotionState::Settle`]).
 
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
@@ -24,6 +25,13 @@ const SAME_TARGET_TOLERANCE: f64 = 1e-9;
 /// straight drive), so only a jump of the pose or the target meets it.
 pub const REALIGN_ABOVE_RAD: f64 = 0.35;
 
+/// Settle ends once the target is this close along the robot's axis (metres).
+pub const SETTLE_WITHIN_M: f64 = 0.005;
+
+/// Settle's speed along the robot's axis: a quarter of LINVELNOM, about 1 cm/s, so a cycle of
+/// 80 ms moves it 0.8 mm and it stops within [`SETTLE_WITHIN_M`] without overshoot.
+pub const SETTLE_SPEED_MPS: f64 = 0.01;
+
 /// The states of Fig. 3.9.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum MotionState {
@@ -31,17 +39,25 @@ pub enum MotionState {
     GoForward,
     Decelerate,
     FinalRot,
+    /// Ours, not in Fig. 3.9: a turn on the spot that the safety scanner holds (another body
+    /// inside the circle the footprint sweeps) while the robot stands off its target drives,
+    /// forward or back along its own axis, onto the target first, then turns. Decelerate stops
+    /// a robot up to TOL_FINDIST (3 cm) short, and a body 3 cm off a node sweeps 3 cm into the
+    /// next one; two robots turning on neighbouring nodes 15.6 cm apart, each short toward the
+    /// other, held each other for good (soak cases 12051, 12542).
+    Settle,
     #[default]
     Stop,
 }
 
 impl MotionState {
     /// Every state; a chain of transitions in one cycle visits each at most once.
-    pub const ALL: [MotionState; 5] = [
+    pub const ALL: [MotionState; 6] = [
         MotionState::Rotate,
         MotionState::GoForward,
         MotionState::Decelerate,
         MotionState::FinalRot,
+        MotionState::Settle,
         MotionState::Stop,
     ];
 
@@ -52,6 +68,7 @@ impl MotionState {
             MotionState::GoForward => "Go_Forward",
             MotionState::Decelerate => "Decelerate",
             MotionState::FinalRot => "Final_Rot",
+            MotionState::Settle => "Settle",
             MotionState::Stop => "Stop",
         }
     }
@@ -113,6 +130,11 @@ impl VelocityCommand {
 pub struct VelocityControl {
     state: MotionState,
     target: Option<Pose>,
+    /// Whether the last command turned on the spot and the scanner held it (see
+    /// [`VelocityControl::scanner_held`]).
+    turn_held: bool,
+    /// Whether the last command turned on the spot.
+    turning: bool,
 }
 
 impl VelocityControl {
@@ -142,6 +164,13 @@ impl VelocityControl {
         self.state = MotionState::Rotate;
     }
 
+    /// The safety scanner's report for the cycle just driven: `held` when it cut the drives
+    /// (an industrial scanner's "protective field interrupted" output). Only a held turn on the
+    /// spot matters here: it may send the robot to Settle.
+    pub fn scanner_held(&mut self, held: bool) {
+        self.turn_held = held && self.turning;
+    }
+
     /// Drops the target; the robot stops.
     pub fn clear(&mut self) {
         self.target = None;
@@ -150,11 +179,18 @@ impl VelocityControl {
 
     /// One control cycle at the measured `pose`.
     pub fn update(&mut self, pose: Pose, params: &VelocityParams) -> VelocityCommand {
+        let turn_held = std::mem::take(&mut self.turn_held);
         let Some(target) = self.target else {
             self.state = MotionState::Stop;
+            self.turning = false;
             return command(MotionState::Stop, 0.0, 0.0);
         };
         let errors = TargetErrors::between(pose, target);
+        // A held turn is settled only once per report: Settle drives, so the next report says
+        // nothing about turning, and the chain below cannot go back to Settle on the same one.
+        if turn_held && should_settle(self.state, &errors, params) {
+            self.state = MotionState::Settle;
+        }
         // Several transitions may hold at once (a new target already within DIST_DA goes
         // Rotate -> GoForward -> Decelerate); follow them, at most one per state, so a bad
         // parameter set cannot loop.
@@ -165,6 +201,7 @@ impl VelocityControl {
             }
         }
         let (linear_mps, angular_radps) = velocities(self.state, &errors, params);
+        self.turning = linear_mps == 0.0 && angular_radps != 0.0;
         command(self.state, linear_mps, angular_radps)
     }
 }
@@ -181,6 +218,23 @@ fn same_target(a: Pose, b: Pose) -> bool {
     (a.x_m - b.x_m).abs() <= SAME_TARGET_TOLERANCE
         && (a.y_m - b.y_m).abs() <= SAME_TARGET_TOLERANCE
         && wrap_angle_rad(a.theta_rad - b.theta_rad).abs() <= SAME_TARGET_TOLERANCE
+}
+
+/// Whether a turn in `state` that the scanner held should first settle onto the target: only
+/// the turns at a near target (FinalRot, or Rotate within DIST_DA), so Settle never drives far
+/// along a heading that is not the link's, and only when the target is off along the axis.
+fn should_settle(state: MotionState, errors: &TargetErrors, params: &VelocityParams) -> bool {
+    let near = match state {
+        MotionState::FinalRot => true,
+        MotionState::Rotate => errors.distance_m < params.dist_da_m,
+        _ => false,
+    };
+    near && along_axis_m(errors).abs() > SETTLE_WITHIN_M
+}
+
+/// How far ahead of the robot (negative: behind) the target lies along its axis.
+fn along_axis_m(errors: &TargetErrors) -> f64 {
+    errors.distance_m * errors.heading_rad.cos()
 }
 
 /// The transition out of `state` that the errors call for, if any (Fig. 3.9).
@@ -222,6 +276,11 @@ fn next_state(
         MotionState::FinalRot if errors.final_heading_rad.abs() < params.theta_da_rad => {
             Some(MotionState::Stop)
         }
+        // Settled (or the target moved away along the axis): turn again, from Rotate, which
+        // goes on to FinalRot at once if the target is reached.
+        MotionState::Settle if along_axis_m(errors).abs() <= SETTLE_WITHIN_M => {
+            Some(MotionState::Rotate)
+        }
         // Ours, not in Fig. 3.9: stopped farther than DIST_DA from its target, the robot is not
         // where it thought it stopped (a fresh camera pose corrected an estimate that drifted
         // offline, or it was pushed): it approaches again. Within DIST_DA, Stop holds whatever
@@ -259,6 +318,8 @@ fn velocities(state: MotionState, errors: &TargetErrors, params: &VelocityParams
             0.0,
             bounded(params.gain_da_per_s * errors.final_heading_rad),
         ),
+        // Straight along the axis toward the target, forward or back.
+        MotionState::Settle => (SETTLE_SPEED_MPS.copysign(along_axis_m(errors)), 0.0),
         MotionState::Stop => (0.0, 0.0),
     }
 }

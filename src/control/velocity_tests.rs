@@ -278,7 +278,14 @@ fn thesis_state_names() {
     let names: Vec<_> = MotionState::ALL.iter().map(|s| s.name()).collect();
     assert_eq!(
         names,
-        ["Rotate", "Go_Forward", "Decelerate", "Final_Rot", "Stop"]
+        [
+            "Rotate",
+            "Go_Forward",
+            "Decelerate",
+            "Final_Rot",
+            "Settle",
+            "Stop"
+        ]
     );
     assert_eq!(MotionState::GoForward.to_string(), "Go_Forward");
 }
@@ -304,4 +311,107 @@ fn a_target_well_off_the_bow_is_turned_to_on_the_spot() {
                 && REALIGN_ABOVE_RAD < FRAC_PI_2
         )
     };
+}
+
+/// Drives `control` at `target` from `pose` for one cycle, with the scanner's report `held`
+/// on the cycle before.
+fn cycle_held(control: &mut VelocityControl, pose: Pose, held: bool) -> VelocityCommand {
+    control.scanner_held(held);
+    control.update(pose, &params())
+}
+
+/// A turn at the target that the scanner holds while the robot stands short of the target
+/// (Decelerate stops it up to TOL_FINDIST short) drives straight onto the target first, then
+/// turns; without the hold the robot turns where it stopped, as Fig. 3.9 does.
+#[test]
+fn a_held_turn_short_of_its_target_settles_onto_it_first() {
+    let target = Pose::new(0.5, 0.4, FRAC_PI_2);
+    let short = Pose::new(0.475, 0.4, 0.0);
+    let mut free = VelocityControl::new();
+    free.set_target(target);
+    let turn = cycle_held(&mut free, short, false);
+    assert_eq!(turn.state, MotionState::FinalRot);
+    // Not held: the next cycle turns on.
+    assert_eq!(
+        cycle_held(&mut free, short, false).state,
+        MotionState::FinalRot
+    );
+
+    let mut held = VelocityControl::new();
+    held.set_target(target);
+    assert_eq!(
+        cycle_held(&mut held, short, false).state,
+        MotionState::FinalRot
+    );
+    let settle = cycle_held(&mut held, short, true);
+    assert_eq!(settle.state, MotionState::Settle);
+    assert_eq!(
+        (settle.linear_mps, settle.angular_radps),
+        (SETTLE_SPEED_MPS, 0.0)
+    );
+    // It keeps settling while the report (now on a drive) says nothing of turning...
+    let nearer = Pose::new(0.49, 0.4, 0.0);
+    assert_eq!(
+        cycle_held(&mut held, nearer, true).state,
+        MotionState::Settle
+    );
+    // ...and turns again once within SETTLE_WITHIN_M along its axis.
+    let on = Pose::new(0.5 - SETTLE_WITHIN_M / 2.0, 0.4, 0.0);
+    let turn = cycle_held(&mut held, on, false);
+    assert_eq!(turn.state, MotionState::FinalRot);
+    assert!(turn.linear_mps == 0.0 && turn.angular_radps > 0.0);
+    // Held again there, it has nothing left to settle: it waits, turning, for the scanner.
+    assert_eq!(cycle_held(&mut held, on, true).state, MotionState::FinalRot);
+}
+
+/// Past the target (an overshoot within DIST_DA), a held turn backs onto it.
+#[test]
+fn a_held_turn_past_its_target_backs_onto_it() {
+    let target = Pose::new(0.5, 0.4, FRAC_PI_2);
+    let past = Pose::new(0.52, 0.4, 0.0);
+    let mut control = VelocityControl::new();
+    control.set_target(target);
+    assert_eq!(
+        cycle_held(&mut control, past, false).state,
+        MotionState::FinalRot
+    );
+    let settle = cycle_held(&mut control, past, true);
+    assert_eq!(settle.state, MotionState::Settle);
+    assert_eq!(settle.linear_mps, -SETTLE_SPEED_MPS);
+}
+
+/// Only a turn at a near target settles: a held drive, a held turn toward a target beyond
+/// DIST_DA (where the axis is not the link's) and a hold while already on the target do not.
+#[test]
+fn only_a_held_turn_at_a_near_target_settles() {
+    let p = params();
+    let off_axis = errors(0.3, 0.02, 1.0);
+    assert!(should_settle(MotionState::FinalRot, &off_axis, &p));
+    assert!(should_settle(
+        MotionState::Rotate,
+        &errors(PI, 0.05, 0.0),
+        &p
+    ));
+    assert!(!should_settle(
+        MotionState::Rotate,
+        &errors(PI, p.dist_da_m + 0.01, 0.0),
+        &p
+    ));
+    assert!(!should_settle(MotionState::GoForward, &off_axis, &p));
+    assert!(!should_settle(MotionState::Decelerate, &off_axis, &p));
+    assert!(!should_settle(MotionState::Stop, &off_axis, &p));
+    // Abeam of the target: nothing to gain along the axis.
+    assert!(!should_settle(
+        MotionState::FinalRot,
+        &errors(FRAC_PI_2, 0.02, 1.0),
+        &p
+    ));
+    // A held drive is not a held turn.
+    let mut control = VelocityControl::new();
+    let target = Pose::new(0.7, 0.4, 0.0);
+    control.set_target(target);
+    let drive = cycle_held(&mut control, Pose::new(0.5, 0.4, 0.0), false);
+    assert_eq!(drive.state, MotionState::GoForward);
+    let still = cycle_held(&mut control, Pose::new(0.5, 0.4, 0.0), true);
+    assert_eq!(still.state, MotionState::GoForward);
 }

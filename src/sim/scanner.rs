@@ -19,6 +19,10 @@ pub struct ScannerParams {
     pub field_m: f64,
     /// How far beyond the circle a turning body sweeps the field reaches, metres.
     pub turn_margin_m: f64,
+    /// How far beyond each side of the body the field of a driving robot reaches, metres. A
+    /// held body brakes at the wheels' acceleration limit, up to 8 mm from full speed, so a
+    /// corner braking into the lane from the side must be seen before it is in it.
+    pub side_margin_m: f64,
 }
 
 impl Default for ScannerParams {
@@ -28,13 +32,15 @@ impl Default for ScannerParams {
         Self {
             field_m: 0.02,
             turn_margin_m: 0.005,
+            side_margin_m: 0.005,
         }
     }
 }
 
 /// Whether a body at `pose` (`length_m` x `width_m`) about to drive at `v_mps` and turn at
 /// `w_radps` has another body of `others` inside its protective field. Driving, the field is
-/// the footprint stretched by `field_m` in the direction of travel; turning in place, it is the
+/// the footprint stretched by `field_m` in the direction of travel and widened by
+/// `side_margin_m` on each side; turning in place, it is the
 /// circle the footprint sweeps plus `turn_margin_m`. A body already touching this one does not
 /// hold a move that leads away from it.
 pub fn field_blocked<'a>(
@@ -47,7 +53,7 @@ pub fn field_blocked<'a>(
     params: &ScannerParams,
 ) -> bool {
     // Farther than this, centre to centre, no body can reach the field: a cheap test first.
-    let reach_m = length_m + width_m + params.field_m + params.turn_margin_m;
+    let reach_m = length_m + width_m + params.field_m + params.turn_margin_m + params.side_margin_m;
     let mut others = others
         .filter(|o| centre(o).distance_m(pose.position()) < reach_m)
         .peekable();
@@ -59,7 +65,11 @@ pub fn field_blocked<'a>(
         let (sin, cos) = pose.theta_rad.sin_cos();
         // Forward is (cos, -sin) on the map (its Y axis points down, see `footprint`).
         let shifted = |d: f64| Pose::new(pose.x_m + cos * d, pose.y_m - sin * d, pose.theta_rad);
-        let field = footprint(shifted(ahead / 2.0), length_m + params.field_m, width_m);
+        let field = footprint(
+            shifted(ahead / 2.0),
+            length_m + params.field_m,
+            width_m + 2.0 * params.side_margin_m,
+        );
         let body = footprint(pose, length_m, width_m);
         let front = footprint(shifted(ahead), length_m, width_m);
         return others.any(|o| {
@@ -225,6 +235,19 @@ mod tests {
             !drive(Pose::new(0.0, 0.0, 0.0), 0.04, Point::new(0.25, 0.06)),
             "far"
         );
+    }
+
+    /// A corner that creeps into the lane from the side while this robot drives is seen before
+    /// it is in the lane: both bodies brake over a few millimetres after a hold (soak case
+    /// 17873, a robot crossing in front of another's corner that was braking into its lane).
+    #[test]
+    fn the_field_reaches_past_the_sides_by_the_side_margin() {
+        let p = ScannerParams::default();
+        // The other body's near side is 3 mm beside this one's, within the field's length.
+        let beside = body_at(0.05, W + 0.003);
+        assert!(blocked(Pose::new(0.0, 0.0, 0.0), 0.04, 0.0, &[beside]));
+        let clear = body_at(0.05, W + p.side_margin_m + 0.002);
+        assert!(!blocked(Pose::new(0.0, 0.0, 0.0), 0.04, 0.0, &[clear]));
     }
 
     #[test]

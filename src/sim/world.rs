@@ -484,6 +484,11 @@ impl World {
         self.deliver_downlinks(now_s);
         if control {
             for (i, robot) in self.robots.iter_mut().enumerate() {
+                // The scanner's output reaches the control module as on an industrial AGV:
+                // whether it held the drives on the last tick.
+                robot
+                    .controller
+                    .scanner_held(self.floor.odometry_at(i).held);
                 let out = robot.controller.cycle(
                     robot.estimate,
                     now_s,
