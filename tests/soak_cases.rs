@@ -274,6 +274,25 @@ fn case_17873_a_corner_braking_into_the_lane_is_seen_from_the_side() {
     assert!(verdict.passed(), "{:?}", verdict.problems);
 }
 
+/// Robot 3, silent, was sent its Recovery Mode path at 66.4 s and a replan while heard for
+/// 30 ms at 67.5 s; neither reached it, and lost again it planned its retreat from the end of
+/// the list it held since 60.3 s, which the central, taking the 30 ms for a link, never
+/// foresaw. Every plan replaced since the link was last trusted is now foreseen
+/// (`RobotTrack::trusted_s`, `lists_maybe_held`).
+#[test]
+fn case_17099_a_robot_heard_for_a_moment_may_still_hold_an_older_list() {
+    case_passes_with_its_restarts(17099);
+}
+
+/// Robot 4 was heard again 2.4 s after the central sent it off to station 23, before its own
+/// timer ran out: it never planned that retreat, and lost again it went to 23 from its new
+/// rest, while the central, counting 23 as tried, foresaw other stations. Retreats are now
+/// also foreseen without the last activation's station (`Recovery::maybe_untried`).
+#[test]
+fn case_18265_a_robot_heard_before_its_own_timer_ran_out_never_tried_that_station() {
+    case_passes_with_its_restarts(18265);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

@@ -364,8 +364,35 @@ struct Recovery {
     tried_alt: Option<Vec<NodeIdx>>,
     /// When `tried_alt` is forgotten, if the robot stays heard until then.
     tried_alt_until_s: Option<f64>,
+    /// The station of the last activation, when the robot was heard again after it: the
+    /// robot's own timer runs out a little after the central's, so heard in between it never
+    /// planned that retreat nor counted the station as tried (held-out soak case 18265).
+    /// Retreats are also foreseen from `tried` and `tried_alt` without it, until `tried_alt`
+    /// is forgotten. Not journaled: a resumed central foresees a little less.
+    maybe_untried: Option<NodeIdx>,
     /// The robot is on a recovery path or rests at its end.
     active: bool,
+}
+
+impl Recovery {
+    /// The lists of tried stations the robot may hold besides `tried` and `tried_alt`: each of
+    /// them without `maybe_untried`, where that differs from both.
+    fn untried_variants(&self) -> Vec<Vec<NodeIdx>> {
+        let Some(station) = self.maybe_untried else {
+            return Vec::new();
+        };
+        let mut variants: Vec<Vec<NodeIdx>> = Vec::new();
+        for tried in std::iter::once(&self.tried).chain(self.tried_alt.as_ref()) {
+            let without: Vec<NodeIdx> = tried.iter().copied().filter(|&n| n != station).collect();
+            let known = without == self.tried
+                || self.tried_alt.as_ref() == Some(&without)
+                || variants.contains(&without);
+            if !known {
+                variants.push(without);
+            }
+        }
+        variants
+    }
 }
 
 /// A robot not heard since the central resumed from its journal.
@@ -463,6 +490,7 @@ impl Central {
                 tried: Vec::new(),
                 tried_alt: None,
                 tried_alt_until_s: None,
+                maybe_untried: None,
                 active: false,
             })
             .collect();
@@ -576,6 +604,11 @@ impl Central {
         track.node = associate(map, pose.position(), last_node, config.association_jump_m);
         track.pose = pose;
         track.seen_s = now_s;
+        // A relink still to be confirmed is not trusted yet (`confirm_relinks`); the first
+        // frame after a silence opens one below.
+        if !track.silent && track.relink_confirm_at_s.is_none() {
+            track.trusted_s = now_s;
+        }
         // Heard for the first time after Recovery Mode sent it off silent from the start: the
         // station in front of its mission was only where it could be heard, and it is heard
         // now, so it goes on with the mission from here (see `recover_due`). Kept, it would
@@ -631,6 +664,9 @@ impl Central {
             // long enough to forget the stations it tried.
             if !recovery.tried.is_empty() && recovery.tried_alt.is_none() {
                 recovery.tried_alt = Some(Vec::new());
+            }
+            if recovery.active {
+                recovery.maybe_untried = recovery.tried.last().copied();
             }
             // Random datagram loss makes a few losses an hour (3 frames in a row go at 10 %
             // loss about 20 times an hour): heard again this soon, it never left radio, so its
@@ -1334,11 +1370,13 @@ impl Central {
             {
                 recovery.tried_alt = None;
                 recovery.tried_alt_until_s = None;
+                recovery.maybe_untried = None;
             }
             if track.silent || track.relink_confirm_at_s.is_none_or(|at| now_s < at) {
                 continue;
             }
             track.relink_confirm_at_s = None;
+            track.trusted_s = now_s;
             track.relink_reserved.clear();
             // The robot may not have heard the central for long enough to forget them.
             if !recovery.tried.is_empty() {
@@ -1386,14 +1424,24 @@ impl Central {
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
-            let list_before = track.list_maybe_held();
+            let lists_before = track.lists_maybe_held();
             let events = self.comm.robot_lost(track.id, track.node, &path);
             for event in events {
                 self.events
                     .push(CentralEvent::Communication { t_s: now_s, event });
             }
-            if let Some(before) = list_before {
-                foreseen.push((i, before));
+            // Lists that end alike lead to the same retreat: foreseen once, from the first;
+            // the rest of each is held all the same, as the robot may be driving it.
+            let mut ends = Vec::new();
+            for (steps, current) in lists_before {
+                let end = steps.last().map(|s| (s.node, s.heading));
+                if ends.contains(&end) {
+                    let rest = steps[current.min(steps.len())..].iter().map(|s| s.node);
+                    track.hold(rest);
+                } else {
+                    ends.push(end);
+                    foreseen.push((i, (steps, current)));
+                }
             }
             // Thesis 5.1: the timer is the robot's remaining steps times the step time; and
             // not before the loss could still prove false (`FALSE_LOSS_WITHIN_S`), so lost
@@ -1428,7 +1476,11 @@ impl Central {
             .collect();
         let recovery = &mut self.recovery[i];
         let mut retreats = Vec::new();
-        for tried in std::iter::once(&recovery.tried).chain(recovery.tried_alt.as_ref()) {
+        let variants = recovery.untried_variants();
+        let lists = std::iter::once(&recovery.tried)
+            .chain(recovery.tried_alt.as_ref())
+            .chain(&variants);
+        for tried in lists {
             let mut tried = tried.clone();
             if let Some(retreat) =
                 recovery
@@ -1487,6 +1539,7 @@ impl Central {
             _ => self.robots[i].final_pose_of_plan(),
         };
         let recovery = &mut self.recovery[i];
+        let variants = recovery.untried_variants();
         let retreat = recovery.rules.retreat(
             &self.map,
             &mut self.planner,
@@ -1505,6 +1558,16 @@ impl Central {
                 .rules
                 .retreat(&self.map, &mut self.planner, from, heading, tried)
         });
+        let mut alternatives: Vec<_> = alternative.into_iter().collect();
+        for mut tried in variants {
+            alternatives.extend(recovery.rules.retreat(
+                &self.map,
+                &mut self.planner,
+                from,
+                heading,
+                &mut tried,
+            ));
+        }
         let sent_before = std::mem::replace(&mut recovery.active, true);
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
         // Its path joins the fault: no longer a loss that could be taken back.
@@ -1546,7 +1609,9 @@ impl Central {
             self.events
                 .push(CentralEvent::Communication { t_s: now_s, event });
         }
-        if let Some((station, alternative)) = alternative.filter(|(_, a)| a.steps != plan.steps) {
+        alternatives.retain(|(_, a)| a.steps != plan.steps);
+        alternatives.dedup_by(|a, b| a.1.steps == b.1.steps);
+        for (station, alternative) in alternatives {
             self.foreseen_retreat(i, from, station, &alternative, Vec::new(), now_s);
         }
         Some(robot)
@@ -1858,6 +1923,33 @@ mod tests {
         assert!(central.recovery[i].tried_alt.is_some());
         central.confirm_relinks(10.0 + LOST_AFTER_S + 0.01 + ALT_TRIED_FORGET_S);
         assert!(central.recovery[i].tried_alt.is_none());
+    }
+
+    /// Heard again after an activation, a robot may never have planned that retreat (its own
+    /// timer runs out later): the station may be missing from its tried list, so each list is
+    /// also taken without it, until the alternative is forgotten.
+    #[test]
+    fn a_robot_heard_after_an_activation_may_not_count_its_station_as_tried() {
+        let mut central = central("missions/test-h.toml");
+        heard_where_they_are(&mut central, 1.0);
+        let (i, id) = (0, central.robots[0].id);
+        let (a, b) = (NodeIdx(1), NodeIdx(2));
+        central.recovery[i].tried = vec![a, b];
+        central.recovery[i].active = true;
+        central.robots[i].silent = true;
+        let pose = central.robots[i].pose;
+        central.localise(id, pose, 2.0);
+        let recovery = &central.recovery[i];
+        assert_eq!(recovery.maybe_untried, Some(b));
+        assert_eq!(recovery.tried_alt, Some(Vec::new()), "or forgot them all");
+        assert_eq!(recovery.untried_variants(), vec![vec![a]]);
+        // Once the link has lasted, the central forgets the lists and the doubt with them.
+        central.confirm_relinks(2.0 + LOST_AFTER_S + 0.01);
+        assert_eq!(central.recovery[i].tried_alt, Some(vec![a, b]));
+        assert_eq!(central.recovery[i].untried_variants(), vec![vec![a]]);
+        central.confirm_relinks(2.0 + LOST_AFTER_S + 0.01 + ALT_TRIED_FORGET_S);
+        assert_eq!(central.recovery[i].maybe_untried, None);
+        assert!(central.recovery[i].untried_variants().is_empty());
     }
 
     /// Localises every robot where the central last saw it, at `t_s`, so none is stale.

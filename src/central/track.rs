@@ -27,6 +27,10 @@ pub struct RobotTrack {
     pub pose: Pose,
     pub node: NodeIdx,
     pub seen_s: f64,
+    /// The last localisation on a link the central trusts: any outside a relink not yet
+    /// confirmed, and the confirmation itself. One frame heard through a flickering link proves
+    /// the uplink for a moment, not that a list reached the robot (`lists_maybe_held`).
+    pub trusted_s: f64,
     /// Workstations still to visit, in order, then the rest station.
     pub goals: Vec<NodeIdx>,
     pub steps: Vec<PlanStep>,
@@ -47,7 +51,7 @@ pub struct RobotTrack {
     pub heard: bool,
     /// Seen to complete a move or a rotation of a list it was sent: proof that a list reached
     /// it. A pose heard proves the uplink only; a robot lost before this may never have had a
-    /// list, and its own Recovery Mode then plans from where it stands (`list_maybe_held`).
+    /// list, and its own Recovery Mode then plans from where it stands (`lists_maybe_held`).
     pub driven: bool,
     /// Since when the silent robot's schedule runs: its loss, or its recovery path.
     pub schedule_start_s: f64,
@@ -58,9 +62,10 @@ pub struct RobotTrack {
     /// back: until then the nodes it held while silent are kept here (see `Central::localise`).
     pub relink_confirm_at_s: Option<f64>,
     pub relink_reserved: Vec<NodeIdx>,
-    /// When the plan was last installed, and the plan and current step it replaced: until a
-    /// pose after that, the robot may hold the list before (`list_maybe_held`).
-    replaced: Option<(f64, Vec<PlanStep>, usize)>,
+    /// The plans replaced since the robot was last heard on a trusted link (`trusted_s`), each
+    /// with when it was replaced and its current step: the robot may still hold any of them
+    /// (`lists_maybe_held`).
+    replaced: Vec<(f64, Vec<PlanStep>, usize)>,
     /// When the start step of the plan installed last is done (`install`, `install_way_out`).
     start: StartRule,
 }
@@ -82,6 +87,7 @@ impl RobotTrack {
             pose,
             node,
             seen_s: 0.0,
+            trusted_s: 0.0,
             goals,
             steps: Vec::new(),
             current: 0,
@@ -97,25 +103,31 @@ impl RobotTrack {
             reserved: Vec::new(),
             relink_confirm_at_s: None,
             relink_reserved: Vec::new(),
-            replaced: None,
+            replaced: Vec::new(),
             start: StartRule::AtGoalOnArrival,
         }
     }
 
-    /// The list the robot may still hold instead of its plan's: the one its plan replaced, if
-    /// that happened after the robot was last heard (the new list may never have reached it);
+    /// The lists the robot may still hold instead of its plan's, each with its current step:
+    /// every plan replaced after the robot was last heard on a trusted link (`trusted_s`), as
+    /// the new lists may never have reached it (soak case 17099: a Recovery Mode path installed
+    /// while the robot was silent, and a replan while it was heard for 30 ms, neither received);
     /// else none at all, for a robot never seen to drive a list (`driven`): its lists may all
     /// have been lost (held-out soak case 14472: heard at once, in a zone 0.2 s into the run).
-    pub fn list_maybe_held(&self) -> Option<(Vec<PlanStep>, usize)> {
+    pub fn lists_maybe_held(&self) -> Vec<(Vec<PlanStep>, usize)> {
         if !self.heard {
-            return None;
+            return Vec::new();
         }
-        match self.replaced.as_ref() {
-            Some((installed_s, steps, current)) if *installed_s > self.seen_s => {
-                Some((steps.clone(), *current))
-            }
-            _ => (!self.driven).then(|| (Vec::new(), 0)),
+        let lists: Vec<_> = self
+            .replaced
+            .iter()
+            .filter(|(installed_s, ..)| *installed_s > self.trusted_s)
+            .map(|(_, steps, current)| (steps.clone(), *current))
+            .collect();
+        if lists.is_empty() && !self.driven {
+            return vec![(Vec::new(), 0)];
         }
+        lists
     }
 
     /// Takes a new plan. Its start step (k = 0, the node the robot belongs to) is done at once,
@@ -135,7 +147,10 @@ impl RobotTrack {
     fn install_from(&mut self, plan: &RobotPlan, start: StartRule, now_s: f64) {
         let before = std::mem::replace(&mut self.steps, plan.steps.clone());
         if before != self.steps {
-            self.replaced = Some((now_s, before, self.current));
+            let trusted_s = self.trusted_s;
+            self.replaced
+                .retain(|(installed_s, ..)| *installed_s > trusted_s);
+            self.replaced.push((now_s, before, self.current));
         }
         self.current = 0;
         self.step_started_s = now_s;
@@ -532,19 +547,63 @@ mod tests {
             ],
         );
         assert_eq!(
-            t.list_maybe_held(),
-            None,
+            t.lists_maybe_held(),
+            Vec::new(),
             "never heard: it has no list to hold"
         );
         t.heard = true;
         t.seen_s = 0.1;
         t.advance(&map, &config(), 6.0);
         assert_eq!(t.current, 2, "the wait is done");
-        assert_eq!(t.list_maybe_held(), Some((Vec::new(), 0)));
+        assert_eq!(t.lists_maybe_held(), vec![(Vec::new(), 0)]);
         at(&mut t, 0.2, 0.0);
         t.advance(&map, &config(), 7.0);
         assert!(t.driven);
-        assert_eq!(t.list_maybe_held(), None);
+        assert_eq!(t.lists_maybe_held(), Vec::new());
+    }
+
+    /// Every plan replaced since the robot was last heard on a trusted link may still be the
+    /// list it holds: a frame heard through a flickering link (`seen_s` moves on, `trusted_s`
+    /// does not) proves no list reached it. Once the link is trusted again, none is.
+    #[test]
+    fn the_lists_replaced_since_the_link_was_last_trusted_may_be_held() {
+        let map = row();
+        let path = |nodes: &[u32]| -> RobotPlan {
+            let n = |id| map.index_of(NodeId(id)).unwrap();
+            RobotPlan {
+                id: RobotId(1),
+                priority: 1,
+                steps: nodes
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &id)| PlanStep {
+                        k: Step(k as u32),
+                        node: n(id),
+                        heading: Heading::new(2).unwrap(),
+                        action: if k == 0 { Action::Start } else { Action::Move },
+                    })
+                    .collect(),
+            }
+        };
+        let mut t = track(&map, &[3], &[(1, 2, Action::Start), (2, 2, Action::Move)]);
+        let first = t.steps.clone();
+        (t.heard, t.driven, t.seen_s, t.trusted_s) = (true, true, 1.0, 1.0);
+        assert_eq!(t.lists_maybe_held(), Vec::new());
+        t.install(&path(&[1, 2, 3]), 2.0);
+        let second = t.steps.clone();
+        // Heard for one frame at 2.5 s, on a relink not yet confirmed.
+        t.seen_s = 2.5;
+        t.install(&path(&[2, 3]), 3.0);
+        let held: Vec<_> = t.lists_maybe_held().into_iter().map(|(s, _)| s).collect();
+        assert_eq!(held, vec![first, second.clone()]);
+        // Trusted at 3.5 s: the plan of 3.0 s has reached it, and an older one is dropped at the
+        // next install.
+        t.trusted_s = 3.5;
+        assert_eq!(t.lists_maybe_held(), Vec::new());
+        t.install(&path(&[2, 1]), 4.0);
+        assert_eq!(t.replaced.len(), 1);
+        assert_eq!(t.lists_maybe_held().len(), 1);
+        assert_ne!(t.lists_maybe_held()[0].0, second);
     }
 
     /// A plan kept through a replan is re-based on it: the last step done becomes k = 0 and the

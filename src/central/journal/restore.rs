@@ -382,6 +382,7 @@ impl Decoder<'_> {
         }
         track.current = r.current as usize;
         track.seen_s = self.time("robots.seen_s", r.seen_s)?;
+        track.trusted_s = track.seen_s;
         track.step_started_s = self.time("robots.step_started_s", r.step_started_s)?;
         track.done = r.done;
         track.done_at_s = self.time_opt("robots.done_at_s", r.done_at_s)?;
