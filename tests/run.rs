@@ -381,13 +381,15 @@ fn fault_zones_are_counted_and_recorded() {
 
 /// `agv soak`: the same cases give the same report (but for its time), every failure names a
 /// replay line, the replay fails the same way under `agv run` (exit 3), and the last line
-/// counts what ran; a failed case makes the exit code 3.
+/// counts what ran; a failed case makes the exit code 3. The first failure is shrunk: its
+/// small case is written beside it and fails the same way.
 #[test]
 fn soak_reports_each_failure_with_a_line_that_replays_it() {
     let out_dir = std::env::temp_dir().join(format!("agv-soak-test-{}", std::process::id()));
-    let soak = || {
+    let soak = |shrink: &str| {
         let out = Command::new(env!("CARGO_BIN_EXE_agv"))
             .args(["soak", "--missions", "25", "--seed", "1", "--jobs", "2"])
+            .args(["--shrink", shrink])
             .arg("--out")
             .arg(&out_dir)
             .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")))
@@ -400,9 +402,47 @@ fn soak_reports_each_failure_with_a_line_that_replays_it() {
             .map_or(text.clone(), |(a, _)| a.to_owned());
         (out.status.code(), text, without_time)
     };
-    let (code, text, first) = soak();
-    let (_, _, second) = soak();
-    assert_eq!(first, second, "the same cases, the same report");
+    let (code, text, first) = soak("1");
+    let (_, _, second) = soak("0");
+    let without_shrunk = |report: &str| -> Vec<String> {
+        let lines: Vec<&str> = report.lines().collect();
+        lines
+            .iter()
+            .filter(|l| !l.trim_start().starts_with("shrunk") && !l.contains("replay shrunk:"))
+            .map(|l| l.to_string())
+            .collect()
+    };
+    assert_eq!(
+        without_shrunk(&first),
+        without_shrunk(&second),
+        "the same cases, the same report"
+    );
+    // The first failure, shrunk: its replay names the small case's files, which hold no more
+    // robots and zones than the original's and replay a failure too.
+    if let Some(shrunk) = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("replay shrunk: agv "))
+    {
+        let args: Vec<&str> = shrunk.split_whitespace().collect();
+        let count = |file: &str, table: &str| {
+            std::fs::read_to_string(file)
+                .unwrap()
+                .matches(&format!("[[{table}]]"))
+                .count()
+        };
+        let (mission, faults) = (args[2], args[4]);
+        assert!(mission.ends_with("-min.toml") && faults.ends_with("-min-faults.toml"));
+        let original = mission.replace("-min.toml", ".toml");
+        let original_faults = faults.replace("-min-faults.toml", "-faults.toml");
+        assert!(count(mission, "robots") <= count(&original, "robots"));
+        assert!(count(faults, "zones") <= count(&original_faults, "zones"));
+        assert_ne!(
+            std::fs::read_to_string(mission).unwrap() + &std::fs::read_to_string(faults).unwrap(),
+            std::fs::read_to_string(&original).unwrap()
+                + &std::fs::read_to_string(&original_faults).unwrap(),
+            "something was taken out"
+        );
+    }
     let last = text.lines().last().unwrap();
     let number_before = |word: &str| -> usize {
         let at = last

@@ -100,6 +100,10 @@ enum Command {
         /// Where the files of failing cases go (default: a folder in the temporary directory).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// How many failing cases (the first ones) are shrunk to a small case that fails the
+        /// same way, written beside the original as `soak-N-min.toml` (0: none).
+        #[arg(long, default_value_t = 20)]
+        shrink: usize,
     },
     /// The operator console: the simulated fleet in the terminal, with fault injection and
     /// the replan history (also what `agv` alone opens).
@@ -356,6 +360,7 @@ pub fn run() -> ExitCode {
             max_robots,
             restarts,
             out,
+            shrink,
         } => soak::soak(soak::SoakArgs {
             missions,
             seed,
@@ -366,6 +371,7 @@ pub fn run() -> ExitCode {
             max_robots: max_robots as usize,
             restarts,
             out: out.as_deref(),
+            shrink,
         }),
         Command::Run {
             mission,

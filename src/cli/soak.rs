@@ -1,8 +1,11 @@
 //! `agv soak`: the seeded campaign of `soak` on threads; each failing case is written out as a
-//! mission file and a fault file, with the `agv run` line that replays it.
+//! mission file and a fault file, with the `agv run` line that replays it, and the first ones
+//! are shrunk to small cases that fail the same way (`soak::shrink`).
 
-use crate::map::read_map;
-use crate::soak::{add_central_restarts, draw_case, run_case, Case, Verdict, SOAK_SALT};
+use crate::map::{read_map, Map};
+use crate::soak::{
+    add_central_restarts, draw_case, run_case, shrink, Case, Shrunk, Verdict, SOAK_SALT,
+};
 use anyhow::{Context, Result};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -19,7 +22,14 @@ pub struct SoakArgs<'a> {
     /// The share of cases (0 to 1) whose central is also killed and resumed from its journal.
     pub restarts: f64,
     pub out: Option<&'a Path>,
+    /// How many failing cases (the first ones) are shrunk.
+    pub shrink: usize,
 }
+
+/// Candidate runs one shrink may take: a failing case has at most 8 robots, 3 zones of a few
+/// windows, 2 restarts and 16 workstations, so a pass over its steps is about 40 runs, and a
+/// shrink that keeps finding smaller cases stops here (about 10 s of runs on 2 cores).
+const SHRINK_RUNS: usize = 150;
 
 /// Some cases failed: `agv soak` exits 3 after its report, as `agv run` does.
 #[derive(Debug, thiserror::Error)]
@@ -87,24 +97,61 @@ pub fn soak(args: SoakArgs) -> Result<()> {
             CaseResult::Skipped => skipped += 1,
             CaseResult::Broken(number, error) => {
                 ran += 1;
-                failed.push(format!("case {number}: does not load: {error}"));
+                failed.push((None, format!("case {number}: does not load: {error}")));
             }
             CaseResult::Judged(case, verdict) => {
                 ran += 1;
                 if !verdict.passed() {
                     let replay = write_case(&out_dir, case)?;
-                    failed.push(format!(
-                        "case {} (seed {}): {}\n  replay: {replay}",
-                        case.number,
-                        case.seed,
-                        verdict.problems.join("; ")
+                    failed.push((
+                        Some(case.number),
+                        format!(
+                            "case {} (seed {}): {}\n  replay: {replay}",
+                            case.number,
+                            case.seed,
+                            verdict.problems.join("; ")
+                        ),
                     ));
                 }
             }
         }
     }
-    for line in &failed {
+    let to_shrink: Vec<(&Case, &Verdict)> = results
+        .iter()
+        .filter_map(|(_, result)| match result {
+            CaseResult::Judged(case, verdict) if !verdict.passed() => Some((&**case, verdict)),
+            _ => None,
+        })
+        .take(args.shrink)
+        .collect();
+    let shrunk = shrink_all(&to_shrink, &map, args.jobs);
+    let mut shrunk_lines = std::collections::BTreeMap::new();
+    for ((case, _), small) in to_shrink.iter().zip(&shrunk) {
+        if small.case == **case {
+            shrunk_lines.insert(
+                case.number,
+                "  shrunk: nothing smaller fails the same way".into(),
+            );
+            continue;
+        }
+        let mut small_case = small.case.clone();
+        small_case.number = case.number;
+        let replay = write_case_named(&out_dir, &small_case, "-min")?;
+        shrunk_lines.insert(
+            case.number,
+            format!(
+                "  shrunk in {} runs to {}: {}\n  replay shrunk: {replay}",
+                small.runs,
+                small.size,
+                small.verdict.problems.join("; ")
+            ),
+        );
+    }
+    for (number, line) in &failed {
         println!("{line}");
+        if let Some(shrunk) = number.and_then(|n| shrunk_lines.get(&n)) {
+            println!("{shrunk}");
+        }
     }
     println!(
         "soak {}: {ran} cases ran, {skipped} skipped (no plan up front), {} failed, in {:.1} s with {} jobs",
@@ -124,11 +171,39 @@ pub fn soak(args: SoakArgs) -> Result<()> {
     }
 }
 
+/// Shrinks each case on `jobs` threads; the results in the cases' order.
+fn shrink_all(cases: &[(&Case, &Verdict)], map: &Map, jobs: usize) -> Vec<Shrunk> {
+    let next = AtomicU64::new(0);
+    let done: Mutex<Vec<(usize, Shrunk)>> = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.max(1) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed) as usize;
+                let Some((case, verdict)) = cases.get(i) else {
+                    break;
+                };
+                let small = shrink(case, verdict, map, SHRINK_RUNS);
+                done.lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .push((i, small));
+            });
+        }
+    });
+    let mut done = done.into_inner().unwrap_or_else(|e| e.into_inner());
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, small)| small).collect()
+}
+
 /// Writes the case's two files into `dir` and returns the command that replays it.
 fn write_case(dir: &Path, case: &Case) -> Result<String> {
+    write_case_named(dir, case, "")
+}
+
+/// As `write_case`, with `suffix` after the case number in the file names.
+fn write_case_named(dir: &Path, case: &Case, suffix: &str) -> Result<String> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mission: PathBuf = dir.join(format!("soak-{}.toml", case.number));
-    let faults: PathBuf = dir.join(format!("soak-{}-faults.toml", case.number));
+    let mission: PathBuf = dir.join(format!("soak-{}{suffix}.toml", case.number));
+    let faults: PathBuf = dir.join(format!("soak-{}{suffix}-faults.toml", case.number));
     std::fs::write(&mission, &case.mission_toml)
         .with_context(|| format!("cannot write {}", mission.display()))?;
     std::fs::write(&faults, &case.faults_toml)

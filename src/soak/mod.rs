@@ -13,9 +13,11 @@
 
 pub mod case;
 pub mod rng;
+pub mod shrink;
 
 pub use case::{add_central_restarts, draw_case, random_mission, Case};
 pub use rng::Rng;
+pub use shrink::{shrink, CaseSize, FailureKind, Shrunk};
 
 use crate::map::Map;
 use crate::mission::parse_mission;
