@@ -1372,7 +1372,18 @@ impl Central {
                 recovery.tried_alt_until_s = None;
                 recovery.maybe_untried = None;
             }
-            if track.silent || track.relink_confirm_at_s.is_none_or(|at| now_s < at) {
+            let Some(at) = track
+                .relink_confirm_at_s
+                .filter(|&at| !track.silent && now_s >= at)
+            else {
+                continue;
+            };
+            // Heard through to the end: after the first frame of the relink, and not already
+            // unheard for as long as a loss takes (soak fault case 260: a robot heard for one
+            // frame had its relink confirmed 0.51 s later, one cycle before its loss).
+            let lost_after_s = self.config.lost_after_s;
+            let heard_since = track.seen_s > at - lost_after_s;
+            if !heard_since || now_s - track.seen_s >= lost_after_s {
                 continue;
             }
             track.relink_confirm_at_s = None;
@@ -1881,6 +1892,7 @@ mod tests {
         central.robots[i].silent = true;
         let pose = central.robots[i].pose;
         central.localise(id, pose, 2.0);
+        central.localise(id, pose, 2.0 + LOST_AFTER_S);
         central.confirm_relinks(2.0 + LOST_AFTER_S + 0.01);
         assert!(central.recovery[i].tried.is_empty());
         assert_eq!(central.recovery[i].tried_alt, Some(vec![nearest]));
@@ -1919,6 +1931,7 @@ mod tests {
         // Heard again and for good: the alternative is forgotten once the link has lasted.
         let pose = central.robots[i].pose;
         central.localise(id, pose, 10.0);
+        central.localise(id, pose, 10.0 + LOST_AFTER_S);
         central.confirm_relinks(10.0 + LOST_AFTER_S + 0.01);
         assert!(central.recovery[i].tried_alt.is_some());
         central.confirm_relinks(10.0 + LOST_AFTER_S + 0.01 + ALT_TRIED_FORGET_S);
@@ -1944,12 +1957,36 @@ mod tests {
         assert_eq!(recovery.tried_alt, Some(Vec::new()), "or forgot them all");
         assert_eq!(recovery.untried_variants(), vec![vec![a]]);
         // Once the link has lasted, the central forgets the lists and the doubt with them.
+        central.localise(id, pose, 2.0 + LOST_AFTER_S);
         central.confirm_relinks(2.0 + LOST_AFTER_S + 0.01);
         assert_eq!(central.recovery[i].tried_alt, Some(vec![a, b]));
         assert_eq!(central.recovery[i].untried_variants(), vec![vec![a]]);
         central.confirm_relinks(2.0 + LOST_AFTER_S + 0.01 + ALT_TRIED_FORGET_S);
         assert_eq!(central.recovery[i].maybe_untried, None);
         assert!(central.recovery[i].untried_variants().is_empty());
+    }
+
+    /// A relink is confirmed only for a robot heard through it: after its first frame, and not
+    /// already unheard for as long as a loss takes when the confirmation is due.
+    #[test]
+    fn a_relink_is_confirmed_only_for_a_robot_heard_through_it() {
+        let mut central = central("missions/test-h.toml");
+        heard_where_they_are(&mut central, 1.0);
+        let id = central.robots[0].id;
+        let pose = central.robots[0].pose;
+        central.robots[0].silent = true;
+        central.localise(id, pose, 2.0);
+        let due = 2.0 + LOST_AFTER_S;
+        central.confirm_relinks(due + 0.01);
+        assert!(
+            central.robots[0].relink_confirm_at_s.is_some(),
+            "one frame heard: not confirmed"
+        );
+        assert_eq!(central.robots[0].trusted_s, 1.0);
+        central.localise(id, pose, due - 0.1);
+        central.confirm_relinks(due + 0.01);
+        assert!(central.robots[0].relink_confirm_at_s.is_none());
+        assert_eq!(central.robots[0].trusted_s, due + 0.01);
     }
 
     /// Localises every robot where the central last saw it, at `t_s`, so none is stale.
