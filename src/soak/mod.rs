@@ -103,7 +103,7 @@ mod tests {
     use super::*;
     use crate::map::read_map;
 
-    fn shop_floor() -> (Map, std::path::PathBuf) {
+    pub(super) fn shop_floor() -> (Map, std::path::PathBuf) {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
         (read_map(&path).unwrap(), path)
     }

@@ -152,18 +152,21 @@ fn candidates(case: &Case) -> Option<Vec<Case>> {
     let mut out = Vec::new();
     let robots = array(&mission, "robots").len();
     if robots > 1 {
-        out.extend((0..robots).map(|i| with_mission(without(&mission, &["robots"], i))));
+        out.extend((0..robots).map(|i| with_mission(without(&mission, "robots", i))));
     }
     let zones = array(&faults, "zones");
-    out.extend((0..zones.len()).map(|i| with_faults(without(&faults, &["zones"], i))));
+    out.extend((0..zones.len()).map(|i| with_faults(without(&faults, "zones", i))));
     for (z, zone) in zones.iter().enumerate() {
         let windows = array_in(zone, "windows").len();
         if windows > 1 {
-            out.extend((0..windows).map(|w| with_faults(without_window(&faults, z, w))));
+            out.extend(
+                (0..windows)
+                    .map(|w| with_faults(without_nested(&faults, "zones", z, "windows", w))),
+            );
         }
     }
     let restarts = array(&faults, "central_restarts").len();
-    out.extend((0..restarts).map(|i| with_faults(without(&faults, &["central_restarts"], i))));
+    out.extend((0..restarts).map(|i| with_faults(without(&faults, "central_restarts", i))));
     if faults.contains_key("packets") {
         let mut f = faults.clone();
         f.remove("packets");
@@ -171,60 +174,48 @@ fn candidates(case: &Case) -> Option<Vec<Case>> {
     }
     for (r, robot) in array(&mission, "robots").iter().enumerate() {
         for w in 0..array_in(robot, "workstations").len() {
-            out.push(with_mission(without_workstation(&mission, r, w)));
+            out.push(with_mission(without_nested(
+                &mission,
+                "robots",
+                r,
+                "workstations",
+                w,
+            )));
         }
     }
     Some(out)
 }
 
-/// `table` with element `i` of its array at `path` taken out.
-fn without(table: &Table, path: &[&str], i: usize) -> Table {
+/// `table` with element `i` of its array `key` taken out.
+fn without(table: &Table, key: &str, i: usize) -> Table {
     let mut t = table.clone();
-    if let Some(Value::Array(items)) = t.get_mut(path[0]) {
+    if let Some(Value::Array(items)) = t.get_mut(key) {
         items.remove(i);
     }
     t
 }
 
-fn without_window(faults: &Table, zone: usize, window: usize) -> Table {
-    let mut f = faults.clone();
-    if let Some(Value::Array(zones)) = f.get_mut("zones") {
-        if let Some(Value::Array(windows)) = zones
-            .get_mut(zone)
+/// `table` with element `i` of the array `inner` of element `at` of its array `outer` taken
+/// out (a zone's window, a robot's workstation).
+fn without_nested(table: &Table, outer: &str, at: usize, inner: &str, i: usize) -> Table {
+    let mut t = table.clone();
+    if let Some(Value::Array(items)) = t.get_mut(outer) {
+        if let Some(Value::Array(list)) = items
+            .get_mut(at)
             .and_then(Value::as_table_mut)
-            .and_then(|z| z.get_mut("windows"))
+            .and_then(|item| item.get_mut(inner))
         {
-            windows.remove(window);
+            list.remove(i);
         }
     }
-    f
-}
-
-fn without_workstation(mission: &Table, robot: usize, workstation: usize) -> Table {
-    let mut m = mission.clone();
-    if let Some(Value::Array(robots)) = m.get_mut("robots") {
-        if let Some(Value::Array(list)) = robots
-            .get_mut(robot)
-            .and_then(Value::as_table_mut)
-            .and_then(|r| r.get_mut("workstations"))
-        {
-            list.remove(workstation);
-        }
-    }
-    m
+    t
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::read_map;
+    use crate::soak::tests::shop_floor;
     use crate::soak::{add_central_restarts, draw_case, DEFAULT_RESTART_SHARE, SOAK_SALT};
-    use std::path::Path;
-
-    fn shop_floor() -> (Map, std::path::PathBuf) {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
-        (read_map(&path).unwrap(), path)
-    }
 
     /// Every candidate is one step smaller, still loads, and the steps cover robots, zones,
     /// windows, restarts, the radio and workstations.
