@@ -1,5 +1,6 @@
 //! Full TEA* replans: every thesis mission on the shop floor, and 10, 50 and 100 robots with
-//! random tasks on the warehouse map. The planner is warm (heuristic tables cached), as it is
+//! random tasks on the warehouse map; and the complete fallback on crowded shop floors that
+//! prioritised TEA* finds no plan for. The planner is warm (heuristic tables cached), as it is
 //! during a run, where every replan reuses the planner of the map.
 
 use agv_supervisor::geometry::Heading;
@@ -39,19 +40,23 @@ fn shopfloor_replan(bencher: divan::Bencher, mission: &str) {
     bencher.bench_local(|| planner.plan(divan::black_box(&request)).map(|p| p.makespan));
 }
 
-/// `robots` robots parked on distinct random aisle nodes (not stations, nor the node in front of
-/// one, where a parked robot would wall the station off); each fetches from a random station and
-/// returns to its parking node. A fixed seed, so every run plans the same fleet.
-fn random_fleet(map: &Map, robots: usize, seed: u64) -> PlanRequest {
+/// The bench's own seeded generator (SplitMix64): each call gives a number below `bound`.
+fn seeded_below(seed: u64) -> impl FnMut(usize) -> usize {
     let mut state = seed;
-    let mut next = move |bound: usize| {
-        // SplitMix64: the bench's own seeded generator.
+    move |bound: usize| {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = state;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) % bound as u64) as usize
-    };
+    }
+}
+
+/// `robots` robots parked on distinct random aisle nodes (not stations, nor the node in front of
+/// one, where a parked robot would wall the station off); each fetches from a random station and
+/// returns to its parking node. A fixed seed, so every run plans the same fleet.
+fn random_fleet(map: &Map, robots: usize, seed: u64) -> PlanRequest {
+    let mut next = seeded_below(seed);
     let stations: Vec<NodeIdx> = map.stations().values().copied().collect();
     let in_front = |n: &NodeIdx| map.neighbours(*n).any(|(m, _)| stations.contains(&m));
     let mut parking: Vec<NodeIdx> = (0..map.node_count() as u32)
@@ -91,4 +96,58 @@ fn warehouse_replan(bencher: divan::Bencher, robots: usize) {
         .plan(&request)
         .expect("the seeded warehouse fleet plans");
     bencher.bench_local(|| planner.plan(divan::black_box(&request)).map(|p| p.makespan));
+}
+
+/// Eight robots on the shop floor's ten stations, each sent to another station of the ten: the
+/// first `count` seeds whose request prioritised TEA* cannot plan, so the complete fallback
+/// (`plan::complete`) does. Each replan runs TEA*'s rounds first, as in a run.
+fn crowds_for_the_fallback(map: &Map, count: usize) -> Vec<PlanRequest> {
+    let stations: Vec<NodeIdx> = map.stations().values().copied().collect();
+    let mut planner = Planner::new(map);
+    let mut found = Vec::new();
+    for seed in 1..2000u64 {
+        let mut next = seeded_below(seed);
+        let mut starts = stations.clone();
+        let mut rests = stations.clone();
+        let robots = (0..8)
+            .map(|i| RobotRequest {
+                id: RobotId(i + 1),
+                node: starts.swap_remove(next(starts.len())),
+                heading: Heading::wrapping(2 * next(4)),
+                goals: vec![rests.swap_remove(next(rests.len()))],
+                priority: i + 1,
+                ignore_faults: false,
+            })
+            .collect();
+        let request = PlanRequest {
+            robots,
+            fault_probability: Vec::new(),
+            fault_cost: 10.0,
+            locked: Vec::new(),
+            heuristic_weight: 1.0,
+            one_step_robust: true,
+        };
+        if planner.plan(&request).is_ok_and(|p| p.fallback) {
+            found.push(request);
+            if found.len() == count {
+                break;
+            }
+        }
+    }
+    found
+}
+
+#[divan::bench(sample_count = 20)]
+fn shopfloor_fallback_8_robots(bencher: divan::Bencher) {
+    let map = read_map(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml"))
+        .expect("shop floor loads");
+    let crowds = crowds_for_the_fallback(&map, 5);
+    assert_eq!(crowds.len(), 5, "five crowds that need the fallback");
+    let mut planner = Planner::new(&map);
+    bencher.bench_local(|| {
+        crowds
+            .iter()
+            .map(|request| planner.plan(divan::black_box(request)).map(|p| p.makespan))
+            .count()
+    });
 }

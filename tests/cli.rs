@@ -61,9 +61,10 @@ fn every_thesis_mission_plans_conflict_free() {
             .unwrap_or_else(|e| panic!("{mission}: bad JSON: {e}"));
         assert_eq!(
             keys_of(&plan),
-            ["makespan", "planning_us", "robots"],
+            ["makespan", "planner", "planning_us", "robots"],
             "{mission}"
         );
+        assert_eq!(plan["planner"], "tea*", "{mission}: TEA* plans every thesis mission");
         let robots = plan["robots"].as_array().unwrap();
         assert!(!robots.is_empty());
         let mut paths = Vec::new();

@@ -276,14 +276,18 @@ proptest! {
     fn fleet_plans_are_conflict_free_and_legal((floor, tasks) in scenario(8)) {
         let map = build(&floor);
         let req = request(&tasks);
-        match Planner::new(&map).plan(&req) {
+        let mut planner = Planner::new(&map);
+        // Crowded floors: a fallback bound that keeps 300 cases quick in a debug build.
+        planner.limit_fallback(20_000);
+        match planner.plan(&req) {
             Ok(plan) => prop_assert_eq!(check(&map, &req, &plan), Ok(())),
-            // Prioritised planning is incomplete: a crowded random floor may have no plan in any
-            // order the adaptive priority tries. That must be reported, never a broken plan.
+            // A crowded random floor may have no plan (the complete fallback proves it), or
+            // none within the search budgets. That must be reported, never a broken plan.
             Err(e) => prop_assert!(
                 matches!(
                     e,
-                    PlanError::NoConflictFreePath { .. }
+                    PlanError::NoPlanExists { .. }
+                        | PlanError::NoConflictFreePath { .. }
                         | PlanError::GoalHeld { .. }
                         | PlanError::WalledOff { .. }
                         | PlanError::SearchBudget { .. }
@@ -305,26 +309,45 @@ proptest! {
     }
 }
 
-/// The planner solves most random missions of up to four robots (adaptive priority included;
-/// 1-robust plans need more room, so 85%, not more, on these corridor-heavy floors);
-/// a regression in completeness shows here before it shows on the floor.
+/// Random missions of up to four robots: each gets a plan, or a proof from the complete
+/// fallback (`plan::complete`) that no 1-robust plan exists; at most 1 in 100 is left to the
+/// search budget (1 of these 400: case 322, whose proof takes more than the budget).
+/// Prioritised TEA* alone plans about 85% of them on these corridor-heavy floors; the rest
+/// used to be called "mostly truly infeasible" without proof. Every plan meets every invariant.
 #[test]
-fn most_random_missions_have_a_plan() {
+fn every_random_mission_gets_a_plan_or_a_proof_that_none_exists() {
     let mut runner = TestRunner::deterministic();
     let strategy = scenario(4);
-    let (mut solved, total) = (0, 400);
-    for _ in 0..total {
+    let (mut by_tea, mut by_fallback, mut proven, total) = (0, 0, 0, 400);
+    let mut open = Vec::new();
+    for case in 0..total {
         let (floor, tasks) = strategy.new_tree(&mut runner).unwrap().current();
         let map = build(&floor);
         let req = request(&tasks);
-        if let Ok(plan) = Planner::new(&map).plan(&req) {
-            assert_eq!(check(&map, &req, &plan), Ok(()));
-            solved += 1;
+        match Planner::new(&map).plan(&req) {
+            Ok(plan) => {
+                assert_eq!(check(&map, &req, &plan), Ok(()), "case {case}");
+                if plan.fallback {
+                    by_fallback += 1;
+                } else {
+                    by_tea += 1;
+                }
+            }
+            Err(PlanError::NoPlanExists { .. }) => proven += 1,
+            // A goal cut off from its robot: a proof too, from a flood fill.
+            Err(PlanError::Unreachable { .. }) => proven += 1,
+            Err(other) => open.push(format!("case {case}: {other}")),
         }
     }
-    println!("{solved} of {total} planned");
+    println!(
+        "{by_tea} planned by TEA*, {by_fallback} by the fallback, {proven} proven unsolvable, \
+         {} left to the budget, of {total}",
+        open.len()
+    );
+    // The search budget may still run out on a rare hard proof: at most 1 in 100.
+    assert!(open.len() * 100 <= total, "left open: {open:?}");
     assert!(
-        solved * 100 >= total * 85,
-        "only {solved} of {total} random missions planned"
+        by_tea * 100 >= total * 80,
+        "TEA* planned only {by_tea} of {total}"
     );
 }

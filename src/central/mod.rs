@@ -265,6 +265,8 @@ pub enum CentralEvent {
         makespan: u32,
         priority_raises: u32,
         expansions: u64,
+        /// Planned by the complete fallback (`plan::complete`), TEA* having found no plan.
+        fallback: bool,
     },
     ReplanFailed {
         t_s: f64,
@@ -1262,6 +1264,7 @@ impl Central {
                     makespan: plan.makespan.0,
                     priority_raises: plan.priority_raises,
                     expansions: plan.expansions,
+                    fallback: plan.fallback,
                 });
                 Ok(())
             }
@@ -1342,7 +1345,15 @@ impl Central {
                 Some(robot_plan) if sent_off.contains(&track.id) => {
                     track.install_way_out(robot_plan, now_s)
                 }
-                Some(robot_plan) => track.install(robot_plan, now_s),
+                Some(robot_plan) => {
+                    // The complete fallback may send a robot at rest aside and back: until it
+                    // is back it has its rest node to reach again.
+                    let start = robot_plan.steps.first().map(|s| s.node);
+                    if track.done && robot_plan.steps.iter().any(|s| Some(s.node) != start) {
+                        track.reopen(start.into_iter().collect());
+                    }
+                    track.install(robot_plan, now_s)
+                }
                 None => track.rebase(),
             }
         }

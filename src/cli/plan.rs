@@ -1,4 +1,5 @@
-//! `agv plan`: one TEA* plan of a mission, as a step table or as JSON.
+//! `agv plan`: one TEA* plan of a mission (or the complete fallback's), as a step table or as
+//! JSON.
 
 use super::Format;
 use crate::central::command_list;
@@ -11,11 +12,13 @@ use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
 
-/// The JSON layout other tools read: `{"makespan", "planning_us", "robots": [...]}`.
+/// The JSON layout other tools read: `{"makespan", "planning_us", "planner", "robots": [...]}`.
 #[derive(Serialize)]
 struct PlanReport {
     makespan: u32,
     planning_us: u64,
+    /// `"tea*"`, or `"complete"` when the complete fallback planned it.
+    planner: &'static str,
     robots: Vec<RobotReport>,
 }
 
@@ -50,6 +53,7 @@ pub fn run(mission_path: &Path, map_override: Option<&Path>, format: Format) -> 
             let report = PlanReport {
                 makespan: plan.makespan.0,
                 planning_us,
+                planner: if plan.fallback { "complete" } else { "tea*" },
                 robots: plan.robots.iter().map(|r| robot_report(&map, r)).collect(),
             };
             super::emit(&format!("{}\n", serde_json::to_string_pretty(&report)?))?;
@@ -100,7 +104,9 @@ fn text_report(name: &str, map: &Map, plan: &FleetPlan, planning_us: u64) -> Str
         plan.robots.len(),
         plan.makespan,
         planning_us,
-        if plan.priority_raises > 0 {
+        if plan.fallback {
+            ", by the complete fallback (TEA* found no plan)".to_string()
+        } else if plan.priority_raises > 0 {
             format!(", {} priority raises", plan.priority_raises)
         } else {
             String::new()

@@ -617,10 +617,17 @@ fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
             makespan,
             priority_raises,
             expansions,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "replanned", "cause": cause(c),
-            "makespan": makespan, "priority_raises": priority_raises, "expansions": expansions,
-        }),
+            fallback,
+        } => {
+            let mut value = serde_json::json!({
+                "seed": seed, "t_s": t_s, "event": "replanned", "cause": cause(c),
+                "makespan": makespan, "priority_raises": priority_raises, "expansions": expansions,
+            });
+            if *fallback {
+                value["planner"] = "complete".into();
+            }
+            value
+        }
         CentralEvent::ReplanFailed {
             t_s,
             cause: c,

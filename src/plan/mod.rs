@@ -23,6 +23,7 @@
 //!
 //! Pure: no I/O, no clock, no randomness; the same request gives the same plan.
 
+pub mod complete;
 mod heuristic;
 mod reservation;
 mod search;
@@ -36,6 +37,7 @@ use crate::mission::{Mission, RobotId};
 use heuristic::{Heuristics, UNREACHABLE};
 use reservation::Reservations;
 use search::{Failure, Obstacles, Query, Scratch, NO_NODE, STEP_COST};
+use std::collections::VecDeque;
 
 /// How long robots not yet planned block their current node, tried in turn: the thesis's
 /// k = 0 and 1 first (2.2.2.2), then 8 layers, then for good. Longer windows make robots planned
@@ -137,6 +139,8 @@ pub struct FleetPlan {
     pub priority_raises: u32,
     /// Search expansions over all robots and attempts.
     pub expansions: u64,
+    /// Made by the complete fallback (`complete`), prioritised TEA* having found no plan.
+    pub fallback: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -169,6 +173,15 @@ pub enum PlanError {
     WalledOff { robot: RobotId },
     #[error("robot {robot}: no path found within the planner's search budget (a crowded or walled-in floor)")]
     SearchBudget { robot: RobotId },
+    /// The complete fallback tried every configuration the fleet can reach: no 1-robust plan
+    /// exists with these locks (`cause` is what prioritised TEA* ran into).
+    #[error("{cause}; and no plan exists at all: {}", proof_of_no_plan(*.configurations))]
+    NoPlanExists {
+        /// The robot TEA* found no path for.
+        robot: Option<RobotId>,
+        cause: String,
+        configurations: usize,
+    },
     #[error("too many robots for one plan ({0}; at most 65534)")]
     TooManyRobots(usize),
 }
@@ -185,6 +198,7 @@ impl PlanError {
             | PlanError::GoalHeld { robot }
             | PlanError::WalledOff { robot }
             | PlanError::SearchBudget { robot } => Some(*robot),
+            PlanError::NoPlanExists { robot, .. } => *robot,
             PlanError::UnknownLockedNode { .. }
             | PlanError::SharedNode(..)
             | PlanError::TooManyRobots(_) => None,
@@ -215,7 +229,23 @@ pub struct Planner {
     pending_starts: Vec<u16>,
     locked: Vec<bool>,
     fault_extra: Vec<u32>,
+    /// Requests the complete fallback failed on lately (a digest each, with what it found): a
+    /// central asks the same thing again every cycle while a robot is stuck, and the answer
+    /// does not change.
+    fallback_failures: VecDeque<(u64, FallbackFailure)>,
+    /// The complete fallback's bound (`complete::MAX_POPS`), lower for tests of many requests.
+    fallback_pops: usize,
 }
+
+/// How the complete fallback failed on a request.
+#[derive(Clone, Copy)]
+enum FallbackFailure {
+    Unsolvable { configurations: usize },
+    Budget,
+}
+
+/// Fallback failures remembered (`Planner::fallback_failures`).
+const FALLBACK_FAILURES_KEPT: usize = 64;
 
 impl Planner {
     pub fn new(map: &Map) -> Self {
@@ -242,11 +272,20 @@ impl Planner {
             pending_starts: vec![0; nodes],
             locked: vec![false; nodes],
             fault_extra: vec![0; nodes],
+            fallback_failures: VecDeque::new(),
+            fallback_pops: complete::MAX_POPS,
         }
     }
 
     fn nodes(&self) -> usize {
         self.node_ids.len()
+    }
+
+    /// Bounds the complete fallback's search to `pops` constraint pops (never above
+    /// `complete::MAX_POPS`); 0 turns the fallback off.
+    pub fn limit_fallback(&mut self, pops: usize) {
+        self.fallback_pops = pops.min(complete::MAX_POPS);
+        self.fallback_failures.clear();
     }
 
     /// Plans every robot of the request (thesis TEA*, with adaptive priority).
@@ -367,6 +406,7 @@ impl Planner {
                             makespan,
                             priority_raises,
                             expansions,
+                            fallback: false,
                         });
                     }
                     Err((slot, failure)) => {
@@ -387,7 +427,102 @@ impl Planner {
             }
         }
         let (robot, failure, horizon) = last_failure.expect("an attempt ran and failed");
-        Err(self.explain(&request.robots[robot], failure, horizon))
+        let error = self.explain(&request.robots[robot], failure, horizon);
+        if matches!(
+            error,
+            PlanError::CutOff { .. } | PlanError::Unreachable { .. }
+        ) {
+            return Err(error);
+        }
+        match self.fall_back(request) {
+            complete::Outcome::Solved(paths) => {
+                let mut robots = Vec::with_capacity(request.robots.len());
+                let mut makespan = Step(0);
+                for (i, (robot, states)) in request.robots.iter().zip(paths).enumerate() {
+                    makespan = makespan.max(Step(states.len() as u32 - 1));
+                    robots.push(RobotPlan {
+                        id: robot.id,
+                        priority: i as u32 + 1,
+                        steps: steps_of(&states),
+                    });
+                }
+                Ok(FleetPlan {
+                    robots,
+                    makespan,
+                    priority_raises,
+                    expansions,
+                    fallback: true,
+                })
+            }
+            complete::Outcome::Unsolvable { configurations } => Err(PlanError::NoPlanExists {
+                robot: error.robot(),
+                cause: error.to_string(),
+                configurations,
+            }),
+            complete::Outcome::Budget => Err(error),
+        }
+    }
+
+    /// The complete configuration search (`complete`), every robot of the request taking part:
+    /// one at rest may step aside and come back. A request it failed on lately fails again at
+    /// once.
+    fn fall_back(&mut self, request: &PlanRequest) -> complete::Outcome {
+        let digest = fallback_digest(request);
+        if let Some(&(_, failure)) = self.fallback_failures.iter().find(|(d, _)| *d == digest) {
+            return match failure {
+                FallbackFailure::Unsolvable { configurations } => {
+                    complete::Outcome::Unsolvable { configurations }
+                }
+                FallbackFailure::Budget => complete::Outcome::Budget,
+            };
+        }
+        let outcome = self.search_configurations(request);
+        let failure = match outcome {
+            complete::Outcome::Solved(_) => None,
+            complete::Outcome::Unsolvable { configurations } => {
+                Some(FallbackFailure::Unsolvable { configurations })
+            }
+            complete::Outcome::Budget => Some(FallbackFailure::Budget),
+        };
+        if let Some(failure) = failure {
+            if self.fallback_failures.len() == FALLBACK_FAILURES_KEPT {
+                self.fallback_failures.pop_front();
+            }
+            self.fallback_failures.push_back((digest, failure));
+        }
+        outcome
+    }
+
+    fn search_configurations(&self, request: &PlanRequest) -> complete::Outcome {
+        let agents: Vec<complete::Agent> = request
+            .robots
+            .iter()
+            .map(|r| complete::Agent {
+                node: r.node.0,
+                heading: r.heading,
+                goals: if r.goals.is_empty() {
+                    vec![r.node.0]
+                } else {
+                    r.goals.iter().map(|g| g.0).collect()
+                },
+                ignore_faults: r.ignore_faults,
+            })
+            .collect();
+        let floor = complete::Floor {
+            nodes: self.nodes(),
+            move_target: &self.move_target,
+            no_node: NO_NODE,
+            locked: &self.locked,
+        };
+        let max_pops = if request.locked.is_empty() {
+            self.fallback_pops
+        } else {
+            self.fallback_pops.min(complete::MAX_POPS_WHILE_LOCKED)
+        };
+        if max_pops == 0 {
+            return complete::Outcome::Budget;
+        }
+        complete::solve(&floor, &agents, max_pops)
     }
 
     /// Plans the robots in `ctx.order`; on failure, the slot of the robot that found no path.
@@ -538,6 +673,38 @@ impl Planner {
             },
         }
     }
+}
+
+/// How the complete fallback proved that no plan exists.
+fn proof_of_no_plan(configurations: usize) -> String {
+    match configurations {
+        0 => "two robots end on one node".into(),
+        n => format!("the complete fallback tried all {n} configurations the fleet can reach"),
+    }
+}
+
+/// What the complete fallback's failure depends on: the robots (where, their goals, whether
+/// they cross faults) and the locked nodes. Not their headings: a turn costs time, not room,
+/// so a plan exists or not whichever way the robots face (a robot turning on its node, or a
+/// pose read a few degrees off, would otherwise make every request new).
+fn fallback_digest(request: &PlanRequest) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = rustc_hash::FxHasher::default();
+    for r in &request.robots {
+        (r.node.0, r.ignore_faults).hash(&mut hasher);
+        r.goals
+            .iter()
+            .map(|g| g.0)
+            .collect::<Vec<_>>()
+            .hash(&mut hasher);
+    }
+    request
+        .locked
+        .iter()
+        .map(|n| n.0)
+        .collect::<Vec<_>>()
+        .hash(&mut hasher);
+    hasher.finish()
 }
 
 /// Labels each state of a path with the action that reached it.

@@ -316,8 +316,76 @@ fn errors_name_the_robot_and_the_cause() {
     ]);
     assert_eq!(
         planner.plan(&same_rest).unwrap_err().to_string(),
-        "robot R2: a goal is held for good by a robot that rests there first, in every order tried"
+        "robot R2: a goal is held for good by a robot that rests there first, in every order \
+         tried; and no plan exists at all: two robots end on one node"
     );
+}
+
+/// A corridor 1-2-3 with a siding 4 off node 2: robot 2 rests on node 2, in robot 1's way.
+/// Prioritised TEA* plans a robot at rest as a static obstacle and finds nothing; the
+/// complete fallback sends robot 2 into the siding and back.
+#[test]
+fn the_fallback_sends_a_robot_at_rest_aside_and_back() {
+    let map = grid(3, 2, &[(1, 2), (2, 3), (2, 5)]);
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[3]),
+        robot(&map, 2, 2, EAST, &[]),
+    ]);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert!(plan.fallback);
+    assert_eq!(nodes_of(&map, &plan.robots[0]).last(), Some(&3));
+    let aside = nodes_of(&map, &plan.robots[1]);
+    assert!(aside.contains(&5), "{aside:?}");
+    assert_eq!((aside[0], aside.last()), (2, Some(&2)));
+    assert_conflict_free(&plan);
+}
+
+/// Two robots swapping the ends of a corridor with no siding: no 1-robust plan exists, and the
+/// fallback proves it by trying every configuration.
+#[test]
+fn the_fallback_proves_a_swap_in_a_bare_corridor_unsolvable() {
+    let map = grid(4, 1, &[(1, 2), (2, 3), (3, 4)]);
+    let req = request(vec![
+        robot(&map, 1, 1, EAST, &[4]),
+        robot(&map, 2, 4, WEST, &[1]),
+    ]);
+    match Planner::new(&map).plan(&req) {
+        Err(PlanError::NoPlanExists {
+            robot,
+            configurations,
+            ..
+        }) => {
+            assert!(robot.is_some());
+            // Two robots on four nodes in a row, in their order: at most 6 configurations.
+            assert!((1..=6).contains(&configurations), "{configurations}");
+        }
+        other => panic!("expected a proof of no plan, got {other:?}"),
+    }
+}
+
+/// Eight robots on a 4 x 3 grid, every one to the mirror node: a crowd prioritised planning
+/// leaves to the fallback or solves; whichever plans it, the plan is 1-robust and ends every
+/// robot at its goal, and the same request gives the same plan (the legality of every step is
+/// checked on random floors, `tests/planner_props.rs`).
+#[test]
+fn a_crowd_gets_a_legal_plan_every_time() {
+    let map = grid(4, 3, &full_grid_links(4, 3));
+    let starts = [1, 2, 3, 4, 9, 10, 11, 12];
+    let robots = starts
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| robot(&map, i as u32 + 1, s, EAST, &[13 - s]))
+        .collect();
+    let req = request(robots);
+    let plan = Planner::new(&map).plan(&req).unwrap();
+    assert_conflict_free(&plan);
+    for (robot, want) in plan.robots.iter().zip(&req.robots) {
+        assert_eq!(
+            robot.steps.last().map(|s| s.node),
+            want.goals.last().copied()
+        );
+    }
+    assert_eq!(Planner::new(&map).plan(&req).unwrap(), plan);
 }
 
 #[test]

@@ -108,13 +108,19 @@ pub fn describe(map: &Map, event: &CentralEvent) -> String {
             makespan,
             priority_raises,
             expansions,
+            fallback,
             ..
         } => {
             let raises = match priority_raises {
                 0 => String::new(),
                 n => format!(", {n} priority raises"),
             };
-            format!("makespan {makespan} steps, {expansions} expansions{raises}")
+            let by = if *fallback {
+                ", by the complete fallback (TEA* found no plan)"
+            } else {
+                ""
+            };
+            format!("makespan {makespan} steps, {expansions} expansions{raises}{by}")
         }
         other => module_and_text(map, other, &|_| None).1,
     }
