@@ -293,6 +293,29 @@ fn case_18265_a_robot_heard_before_its_own_timer_ran_out_never_tried_that_statio
     case_passes_with_its_restarts(18265);
 }
 
+/// Eight robots; once the zones healed at 21 s, prioritised TEA* found no plan in any order it
+/// tried, every cycle, for the rest of the run (seven robots never completed a step). The
+/// complete fallback (`plan::complete`) plans it.
+#[test]
+fn case_23636_a_fleet_tea_cannot_replan_gets_a_plan_from_the_complete_fallback() {
+    case_passes_with_its_restarts(23636);
+}
+
+/// Robot 3's goals were walled off by robots resting on the way, in every order TEA* tried:
+/// robots at rest are static obstacles to it. The complete fallback sends them aside and back.
+#[test]
+fn case_22168_robots_at_rest_in_the_way_step_aside_and_back() {
+    case_passes_with_its_restarts(22168);
+}
+
+/// Two robots stopped short of node 19 on two of its links were both placed on it, and every
+/// replan failed ("both on node 19") until the time limit. The farther one now belongs to the
+/// other end of its link while they share the node (`Central::separate_shared_nodes`).
+#[test]
+fn case_22514_two_robots_short_of_one_node_are_planned_apart() {
+    case_passes_with_its_restarts(22514);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

@@ -724,6 +724,7 @@ impl Central {
     /// One control cycle (thesis 3.4.2: every 80 ms): advance steps, supervise, maybe replan, and
     /// return every robot's command list.
     pub fn cycle(&mut self, now_s: f64) -> Vec<(RobotId, CommandList)> {
+        self.separate_shared_nodes();
         let mut communication_cause = None;
         let lost = self.detect_losses(now_s);
         self.confirm_relinks(now_s);
@@ -1150,6 +1151,53 @@ impl Central {
             .is_some()
             || self.held_at[j] == Some(other.current);
         step.node == node && (!not_begun || j < i)
+    }
+
+    /// Two connected robots that the association puts on one node, each short of it on another
+    /// link (held there by each other's scanner field), cannot both be planned from it: the
+    /// planner refuses the request and the Planning Supervision's condition 3 asks again every
+    /// cycle (held-out soak case 23212: R5 8.4 cm from node 18 toward 12, R6 8.8 cm from it
+    /// toward 42, for good). The farther one belongs to the other end of its link, the free
+    /// neighbour nearest its body, while they share the node.
+    fn separate_shared_nodes(&mut self) {
+        for i in 0..self.robots.len() {
+            let node = self.robots[i].node;
+            let Some(j) = (0..self.robots.len()).find(|&j| {
+                j != i
+                    && !self.robots[i].silent
+                    && !self.robots[j].silent
+                    && self.robots[j].node == node
+            }) else {
+                continue;
+            };
+            let from_node = |k: usize| {
+                self.map
+                    .position(node)
+                    .distance_m(self.robots[k].pose.position())
+            };
+            let farther = if (from_node(i), i) > (from_node(j), j) {
+                i
+            } else {
+                j
+            };
+            let body = self.robots[farther].pose.position();
+            let taken: BTreeSet<NodeIdx> = self.robots.iter().map(|t| t.node).collect();
+            let other_end = self
+                .map
+                .neighbours(node)
+                .map(|(n, _)| n)
+                .filter(|n| !taken.contains(n))
+                .min_by(|a, b| {
+                    let (da, db) = (
+                        self.map.position(*a).distance_m(body),
+                        self.map.position(*b).distance_m(body),
+                    );
+                    da.total_cmp(&db).then(a.cmp(b))
+                });
+            if let Some(n) = other_end {
+                self.robots[farther].node = n;
+            }
+        }
     }
 
     /// Plans every robot from where it stands now (thesis 4.1: all plans restart at k = 0).
@@ -2106,6 +2154,26 @@ mod tests {
             central.map.id(central.robots()[0].node),
             NodeId(16),
             "not 15, the neighbour of 22 nearest to it"
+        );
+    }
+
+    /// Two robots stopped short of node 18 on two of its links (held-out soak case 23212) are
+    /// both nearest to it; the farther belongs to the other end of its link, so the fleet can
+    /// be planned (the planner refuses two robots on one node).
+    #[test]
+    fn two_robots_short_of_one_node_are_placed_apart() {
+        let mut central = central("missions/test-a.toml");
+        let node = |id: u32| central.map.index_of(NodeId(id)).unwrap();
+        let (n18, n42) = (node(18), node(42));
+        let (r1, r2) = (central.robots[0].id, central.robots[1].id);
+        central.localise(r1, Pose::new(1.024, 0.22, std::f64::consts::PI), 0.1);
+        central.localise(r2, Pose::new(0.94, 0.308, 0.0), 0.1);
+        assert_eq!((central.robots[0].node, central.robots[1].node), (n18, n18));
+        central.cycle(0.1);
+        assert_eq!(central.robots[0].node, n18, "the nearer keeps the node");
+        assert_eq!(
+            central.robots[1].node, n42,
+            "the farther is on its link's other end"
         );
     }
 
