@@ -64,7 +64,10 @@ fn every_thesis_mission_plans_conflict_free() {
             ["makespan", "planner", "planning_us", "robots"],
             "{mission}"
         );
-        assert_eq!(plan["planner"], "tea*", "{mission}: TEA* plans every thesis mission");
+        assert_eq!(
+            plan["planner"], "tea*",
+            "{mission}: TEA* plans every thesis mission"
+        );
         let robots = plan["robots"].as_array().unwrap();
         assert!(!robots.is_empty());
         let mut paths = Vec::new();
