@@ -86,7 +86,9 @@ impl Floor<'_> {
         dist[goal as usize] = 0;
         while let Some(u) = queue.pop_front() {
             for (v, _) in self.neighbours(u) {
-                let passable = ignore_faults || !self.locked[v as usize] || v == goal;
+                // As `Search::may_enter`: a locked node, the goal too, is no way for an
+                // agent that heeds faults (TEA* calls such a goal cut off).
+                let passable = ignore_faults || !self.locked[v as usize];
                 if passable && dist[v as usize] == FAR {
                     dist[v as usize] = dist[u as usize] + 1;
                     queue.push_back(v);
@@ -128,8 +130,9 @@ struct Search<'a> {
     agents: &'a [Agent],
     /// Per agent, per goal: links to it from every node.
     dist: Vec<Vec<Vec<u32>>>,
-    /// Scratch, per node: `epoch` when a robot stands there in the configuration being
-    /// expanded, `epoch + 1` when a robot enters it in the transition being built.
+    /// Scratch, per node: `epoch` once a robot stands there in the configuration being expanded
+    /// or enters it in the transition being built (`epoch` moves on per transition, so nothing
+    /// is cleared).
     marks: Vec<u32>,
     epoch: u32,
 }
