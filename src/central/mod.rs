@@ -40,7 +40,7 @@ use crate::supervise::association::associate;
 use crate::supervise::communication::{CommEvent, CommunicationSupervisor};
 use crate::supervise::planning::{self, RobotProgress, Trigger};
 use crate::supervise::recovery::RecoveryRules;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Parameters of the control cycle.
 #[derive(Clone, Debug, PartialEq)]
@@ -1160,14 +1160,15 @@ impl Central {
     /// toward 42, for good). The farther one belongs to the other end of its link, the free
     /// neighbour nearest its body, while they share the node.
     fn separate_shared_nodes(&mut self) {
+        // One pass: the first connected robot on each node (a fleet of hundreds each cycle).
+        let mut first_on: BTreeMap<NodeIdx, usize> = BTreeMap::new();
         for i in 0..self.robots.len() {
+            if self.robots[i].silent {
+                continue;
+            }
             let node = self.robots[i].node;
-            let Some(j) = (0..self.robots.len()).find(|&j| {
-                j != i
-                    && !self.robots[i].silent
-                    && !self.robots[j].silent
-                    && self.robots[j].node == node
-            }) else {
+            let Some(&j) = first_on.get(&node) else {
+                first_on.insert(node, i);
                 continue;
             };
             let from_node = |k: usize| {
@@ -1196,6 +1197,8 @@ impl Central {
                 });
             if let Some(n) = other_end {
                 self.robots[farther].node = n;
+                // The one left on the node is its first robot now.
+                first_on.insert(node, if farther == i { j } else { i });
             }
         }
     }
