@@ -141,6 +141,10 @@ pub struct RobotController {
     /// schedule). Online it stays 0. Invariant: the previous cycle aimed the Velocity Control
     /// Function at this step of this list, so its state says whether the step is done.
     offline_step: usize,
+    /// The last step of the last list that had any: where the central's plan for the robot
+    /// ends. An empty list (every step done) does not move it, as the central's own plan keeps
+    /// its last step.
+    plan_end: Option<TargetStep>,
     /// The robot's own Recovery Mode (thesis 5.1), if it carries the map.
     recovery: Option<Box<RobotRecovery>>,
     /// Offline: when the robot plans its shift of rest station if still silent.
@@ -208,6 +212,9 @@ impl RobotController {
         }
         if matches!(self.mode, LinkMode::Offline { .. }) {
             self.online_again_s = Some(now_s);
+        }
+        if let Some(&last) = list.steps.last() {
+            self.plan_end = Some(last);
         }
         self.list = Some(list);
         self.mode = LinkMode::Online;
@@ -384,11 +391,16 @@ impl RobotController {
             return;
         }
         self.recovery_due_s = None;
-        let last = self.steps().to_vec();
+        // The path starts where the central's plan for the robot ends, as the central's
+        // prediction does (`RobotTrack::final_pose_of_plan`): with an empty last list (every
+        // step done) that is the last step of the list before, not the nearest node, which
+        // differs for a robot that stopped past the middle of a link (soak case 18613).
+        let last = self.plan_end;
         let Some(recovery) = self.recovery.as_mut() else {
             return;
         };
-        if let Some(steps) = recovery.plan(&last, pose, now_s) {
+        if let Some(steps) = recovery.plan(last.as_slice(), pose, now_s) {
+            self.plan_end = steps.last().copied().or(self.plan_end);
             self.list = Some(CommandList {
                 steps,
                 at_destination: false,

@@ -413,6 +413,33 @@ fn a_recovery_timer_runs_out_no_earlier_than_the_centrals_could() {
     );
 }
 
+/// Soak case 18613: the central replanned a robot onto the node it had just left (its last
+/// list one step there), then sent an empty list (that step done) while the robot, braking,
+/// stood past the middle of the link, nearer the next node. Lost there, the robot plans from
+/// where the central's plan for it ends, as the central predicts, not from the nearest node.
+#[test]
+fn a_recovery_path_starts_where_the_last_list_with_steps_ended() {
+    let mut robot = test_h_robot();
+    // Shop floor nodes 22 (0.58, 0.77) and 15 (0.76, 0.77); the body stands nearer node 15.
+    robot.pose = Pose::new(0.68, 0.77, 0.0);
+    let node_22 = TargetStep {
+        index: 0,
+        x_m: 0.58,
+        y_m: 0.77,
+        heading: east(),
+    };
+    robot.cycle(Some(&list(&[node_22])));
+    robot.cycle(Some(&list(&[])));
+    let out = cycles_until(&mut robot, 3.0, None);
+    assert!(matches!(out.mode, LinkMode::Offline { .. }), "{out:?}");
+    let recovery = robot.controller.recovery().expect("it carries the map");
+    let first = recovery.log.first().expect("it planned its path");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/shopfloor.xml");
+    let map = crate::map::read_map(&path).unwrap();
+    assert_eq!(map.id(first.from), crate::map::NodeId(22), "{first:?}");
+    assert_eq!(first.steps[0].1, east());
+}
+
 #[test]
 fn the_centrals_frozen_copy_neither_stops_nor_restarts_the_recovery_timer() {
     // Heard for a moment, the copy of its last list only pushes the timer back as a pose does.
