@@ -381,7 +381,8 @@ fn a_held_turn_past_its_target_backs_onto_it() {
 }
 
 /// Only a turn at a near target settles: a held drive, a held turn toward a target beyond
-/// DIST_DA (where the axis is not the link's) and a hold while already on the target do not.
+/// DIST_DA (where the axis is not the link's) unless it is not far behind the tail, and a hold
+/// while already on the target do not.
 #[test]
 fn only_a_held_turn_at_a_near_target_settles() {
     let p = params();
@@ -392,9 +393,30 @@ fn only_a_held_turn_at_a_near_target_settles() {
         &errors(PI, 0.05, 0.0),
         &p
     ));
-    assert!(!should_settle(
+    // Beyond DIST_DA only a target behind the tail, and not far: the robot backs toward it.
+    assert!(should_settle(
         MotionState::Rotate,
         &errors(PI, p.dist_da_m + 0.01, 0.0),
+        &p
+    ));
+    assert!(should_settle(
+        MotionState::Rotate,
+        &errors(-PI + 0.7, BACK_OFF_WITHIN_M - 0.01, 0.0),
+        &p
+    ));
+    assert!(!should_settle(
+        MotionState::Rotate,
+        &errors(PI, BACK_OFF_WITHIN_M + 0.01, 0.0),
+        &p
+    ));
+    assert!(!should_settle(
+        MotionState::Rotate,
+        &errors(FRAC_PI_2 + 0.7, p.dist_da_m + 0.01, 0.0),
+        &p
+    ));
+    assert!(!should_settle(
+        MotionState::Rotate,
+        &errors(0.0, p.dist_da_m + 0.01, 0.0),
         &p
     ));
     assert!(!should_settle(MotionState::GoForward, &off_axis, &p));
