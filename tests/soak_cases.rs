@@ -316,6 +316,23 @@ fn case_22514_two_robots_short_of_one_node_are_planned_apart() {
     case_passes_with_its_restarts(22514);
 }
 
+/// Replanned onto the node it had just left, robot 1 braked past the middle of the link, and
+/// the central's next list was empty (the step done). Lost there, the robot planned its
+/// recovery path from the node nearest its body, the central from where its plan ended: the
+/// robot now plans from the last step of the last list that had steps.
+#[test]
+fn case_18613_a_recovery_path_starts_where_the_centrals_plan_ended() {
+    case_passes_with_its_restarts(18613);
+}
+
+/// Robot 6 stood mid-link facing robot 1, resting on the next node and facing it: neither
+/// could turn on the spot (each body in the other's circle) nor drive forward, for 3400 s. A
+/// held turn toward a target not far behind the tail now backs toward it first.
+#[test]
+fn case_22936_a_held_turn_backs_off_a_robot_it_faces() {
+    case_passes_with_its_restarts(22936);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of
