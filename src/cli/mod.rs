@@ -97,6 +97,11 @@ enum Command {
         /// from its journal (`[[central_restarts]]` in the case's fault file).
         #[arg(long, default_value_t = crate::soak::DEFAULT_RESTART_SHARE, value_parser = parse_share)]
         restarts: f64,
+        /// The share of cases (0 to 1) drawn on a generated floor instead of `--map`: a grid
+        /// with obstacles, a one-lane loop with dead-end bays, or two rooms joined by a
+        /// corridor with a passing siding; a failing case writes its map as `soak-N-map.xml`.
+        #[arg(long, default_value_t = crate::soak::DEFAULT_GENERATED_SHARE, value_parser = parse_share)]
+        generated_maps: f64,
         /// Where the files of failing cases go (default: a folder in the temporary directory).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -359,6 +364,7 @@ pub fn run() -> ExitCode {
             map,
             max_robots,
             restarts,
+            generated_maps,
             out,
             shrink,
         } => soak::soak(soak::SoakArgs {
@@ -370,6 +376,7 @@ pub fn run() -> ExitCode {
             map: &map,
             max_robots: max_robots as usize,
             restarts,
+            generated_maps,
             out: out.as_deref(),
             shrink,
         }),
@@ -463,7 +470,7 @@ fn parse_console_speed(text: &str) -> Result<crate::tui::snapshot::Speed, String
     parse_speed(text).map(Speed::Factor)
 }
 
-/// A share for `agv soak --restarts`: a number from 0 to 1.
+/// A share for `agv soak --restarts` and `--generated-maps`: a number from 0 to 1.
 fn parse_share(text: &str) -> Result<f64, String> {
     let share: f64 = text
         .parse()

@@ -4,7 +4,8 @@
 
 use crate::map::{read_map, Map};
 use crate::soak::{
-    add_central_restarts, draw_case, run_case, shrink, Case, Shrunk, Verdict, SOAK_SALT,
+    add_central_restarts, draw_soak_case, generated_map_file, run_case, shrink, Case, Shrunk,
+    Verdict, SOAK_SALT,
 };
 use anyhow::{Context, Result};
 use std::io::IsTerminal;
@@ -21,6 +22,8 @@ pub struct SoakArgs<'a> {
     pub max_robots: usize,
     /// The share of cases (0 to 1) whose central is also killed and resumed from its journal.
     pub restarts: f64,
+    /// The share of cases (0 to 1) drawn on a generated floor instead of `map`.
+    pub generated_maps: f64,
     pub out: Option<&'a Path>,
     /// How many failing cases (the first ones) are shrunk.
     pub shrink: usize,
@@ -42,7 +45,8 @@ pub struct SoakFailed {
 enum CaseResult {
     /// No plan up front: nothing to judge.
     Skipped,
-    Judged(Box<Case>, Verdict),
+    /// A case, what it did, and the generated floor it ran on (`None`: the campaign's map).
+    Judged(Box<Case>, Verdict, Option<(&'static str, Box<Map>)>),
     /// The generator made a case that does not load (a bug of ours, reported as a failure).
     Broken(u64, String),
 }
@@ -67,13 +71,22 @@ pub fn soak(args: SoakArgs) -> Result<()> {
                     break;
                 }
                 let number = args.seed.wrapping_add(i);
-                let drawn = draw_case(&map, &map_file, number, args.max_robots, SOAK_SALT);
+                let drawn = draw_soak_case(
+                    &map,
+                    &map_file,
+                    number,
+                    args.max_robots,
+                    SOAK_SALT,
+                    args.generated_maps,
+                );
                 let result = match drawn {
                     None => CaseResult::Skipped,
-                    Some(mut case) => {
+                    Some((mut case, generated)) => {
                         add_central_restarts(&mut case, SOAK_SALT, args.restarts);
-                        match run_case(&case, &map) {
-                            Ok(verdict) => CaseResult::Judged(Box::new(case), verdict),
+                        let floor = generated.map(|g| (g.kind, Box::new(g.map)));
+                        let case_map = floor.as_ref().map_or(&map, |(_, m)| &**m);
+                        match run_case(&case, case_map) {
+                            Ok(verdict) => CaseResult::Judged(Box::new(case), verdict, floor),
                             Err(e) => CaseResult::Broken(number, e),
                         }
                     }
@@ -92,6 +105,7 @@ pub fn soak(args: SoakArgs) -> Result<()> {
     let mut results = results.into_inner().unwrap_or_else(|e| e.into_inner());
     results.sort_by_key(|(i, _)| *i);
     let (mut ran, mut skipped, mut failed) = (0usize, 0usize, Vec::new());
+    let mut on_generated = 0usize;
     for (_, result) in &results {
         match result {
             CaseResult::Skipped => skipped += 1,
@@ -99,14 +113,18 @@ pub fn soak(args: SoakArgs) -> Result<()> {
                 ran += 1;
                 failed.push((None, format!("case {number}: does not load: {error}")));
             }
-            CaseResult::Judged(case, verdict) => {
+            CaseResult::Judged(case, verdict, floor) => {
                 ran += 1;
+                on_generated += usize::from(floor.is_some());
                 if !verdict.passed() {
                     let replay = write_case(&out_dir, case)?;
+                    let on = floor.as_ref().map_or(String::new(), |(kind, _)| {
+                        format!(", on a generated {kind} floor")
+                    });
                     failed.push((
                         Some(case.number),
                         format!(
-                            "case {} (seed {}): {}\n  replay: {replay}",
+                            "case {} (seed {}{on}): {}\n  replay: {replay}",
                             case.number,
                             case.seed,
                             verdict.problems.join("; ")
@@ -116,17 +134,20 @@ pub fn soak(args: SoakArgs) -> Result<()> {
             }
         }
     }
-    let to_shrink: Vec<(&Case, &Verdict)> = results
+    let to_shrink: Vec<(&Case, &Verdict, &Map)> = results
         .iter()
         .filter_map(|(_, result)| match result {
-            CaseResult::Judged(case, verdict) if !verdict.passed() => Some((&**case, verdict)),
+            CaseResult::Judged(case, verdict, floor) if !verdict.passed() => {
+                let case_map = floor.as_ref().map_or(&map, |(_, m)| &**m);
+                Some((&**case, verdict, case_map))
+            }
             _ => None,
         })
         .take(args.shrink)
         .collect();
-    let shrunk = shrink_all(&to_shrink, &map, args.jobs);
+    let shrunk = shrink_all(&to_shrink, args.jobs);
     let mut shrunk_lines = std::collections::BTreeMap::new();
-    for ((case, _), small) in to_shrink.iter().zip(&shrunk) {
+    for ((case, _, _), small) in to_shrink.iter().zip(&shrunk) {
         if small.case == **case {
             shrunk_lines.insert(
                 case.number,
@@ -154,7 +175,7 @@ pub fn soak(args: SoakArgs) -> Result<()> {
         }
     }
     println!(
-        "soak {}: {ran} cases ran, {skipped} skipped (no plan up front), {} failed, in {:.1} s with {} jobs",
+        "soak {} ({on_generated} of the cases on generated floors): {ran} cases ran, {skipped} skipped (no plan up front), {} failed, in {:.1} s with {} jobs",
         map_file.display(),
         failed.len(),
         started.elapsed().as_secs_f64(),
@@ -171,15 +192,15 @@ pub fn soak(args: SoakArgs) -> Result<()> {
     }
 }
 
-/// Shrinks each case on `jobs` threads; the results in the cases' order.
-fn shrink_all(cases: &[(&Case, &Verdict)], map: &Map, jobs: usize) -> Vec<Shrunk> {
+/// Shrinks each case (on its map) on `jobs` threads; the results in the cases' order.
+fn shrink_all(cases: &[(&Case, &Verdict, &Map)], jobs: usize) -> Vec<Shrunk> {
     let next = AtomicU64::new(0);
     let done: Mutex<Vec<(usize, Shrunk)>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
         for _ in 0..jobs.max(1) {
             scope.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed) as usize;
-                let Some((case, verdict)) = cases.get(i) else {
+                let Some((case, verdict, map)) = cases.get(i) else {
                     break;
                 };
                 let small = shrink(case, verdict, map, SHRINK_RUNS);
@@ -194,7 +215,8 @@ fn shrink_all(cases: &[(&Case, &Verdict)], map: &Map, jobs: usize) -> Vec<Shrunk
     done.into_iter().map(|(_, small)| small).collect()
 }
 
-/// Writes the case's two files into `dir` and returns the command that replays it.
+/// Writes the case's files (mission, faults, and the generated floor if it has one) into
+/// `dir` and returns the command that replays it.
 fn write_case(dir: &Path, case: &Case) -> Result<String> {
     write_case_named(dir, case, "")
 }
@@ -208,6 +230,10 @@ fn write_case_named(dir: &Path, case: &Case, suffix: &str) -> Result<String> {
         .with_context(|| format!("cannot write {}", mission.display()))?;
     std::fs::write(&faults, &case.faults_toml)
         .with_context(|| format!("cannot write {}", faults.display()))?;
+    if let Some(xml) = &case.map_xml {
+        let floor = dir.join(generated_map_file(case.number));
+        std::fs::write(&floor, xml).with_context(|| format!("cannot write {}", floor.display()))?;
+    }
     Ok(format!(
         "agv run --mission {} --faults {} --seed {}",
         mission.display(),

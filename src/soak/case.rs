@@ -7,6 +7,7 @@
 //! world seed, so `agv run --mission M --faults F --seed S` replays it. Pure: the numbers come
 //! from the case number alone.
 
+use super::maps::{draw_map, GeneratedMap};
 use super::rng::Rng;
 use crate::geometry::Heading;
 use crate::map::{Map, NodeIdx, StationId};
@@ -24,6 +25,9 @@ pub struct Case {
     pub seed: u64,
     pub mission_toml: String,
     pub faults_toml: String,
+    /// The file of the generated floor the case runs on (`soak::maps`), which its mission
+    /// names as `soak-N-map.xml` beside it; `None` on the campaign's own map.
+    pub map_xml: Option<String>,
 }
 
 /// Robots start on distinct stations and rest on distinct stations; workstations are drawn from
@@ -239,7 +243,35 @@ pub fn draw_case(
         seed: number,
         mission_toml: mission_toml(&mission, map, map_file, number),
         faults_toml: random_faults(map, &anchors, &mut rng),
+        map_xml: None,
     })
+}
+
+/// The file name a case on a generated floor gives its map, beside its mission file.
+pub fn generated_map_file(number: u64) -> PathBuf {
+    PathBuf::from(format!("soak-{number}-map.xml"))
+}
+
+/// Draws case `number` as `agv soak` does: on a generated floor for about `generated_share` of
+/// the numbers (`maps::draw_map`), else on `map` (read from `map_file`). The generated map
+/// comes back beside the case, which runs on it. `None` when the mission has no plan up front.
+pub fn draw_soak_case(
+    map: &Map,
+    map_file: &Path,
+    number: u64,
+    max_robots: usize,
+    salt: u64,
+    generated_share: f64,
+) -> Option<(Case, Option<GeneratedMap>)> {
+    match draw_map(number, salt, generated_share) {
+        None => draw_case(map, map_file, number, max_robots, salt).map(|case| (case, None)),
+        Some(generated) => {
+            let file = generated_map_file(number);
+            let mut case = draw_case(&generated.map, &file, number, max_robots, salt)?;
+            case.map_xml = Some(generated.xml.clone());
+            Some((case, Some(generated)))
+        }
+    }
 }
 
 /// Mixed into the case number for the restarts' own stream: drawing them leaves the case's

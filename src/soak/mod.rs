@@ -12,10 +12,14 @@
 //! case with central restarts, every resume from the journal succeeded.
 
 pub mod case;
+pub mod maps;
 pub mod rng;
 pub mod shrink;
 
-pub use case::{add_central_restarts, draw_case, random_mission, Case};
+pub use case::{
+    add_central_restarts, draw_case, draw_soak_case, generated_map_file, random_mission, Case,
+};
+pub use maps::GeneratedMap;
 pub use rng::Rng;
 pub use shrink::{shrink, CaseSize, FailureKind, Shrunk};
 
@@ -30,6 +34,9 @@ pub const SOAK_SALT: u64 = 0x50A4_0000_0000;
 
 /// The share of `agv soak`'s cases whose central is killed and resumed (`add_central_restarts`).
 pub const DEFAULT_RESTART_SHARE: f64 = 0.2;
+
+/// The share of `agv soak`'s cases drawn on a generated floor (`maps`) instead of its map.
+pub const DEFAULT_GENERATED_SHARE: f64 = 0.25;
 
 /// What a case did.
 #[derive(Clone, Debug)]
@@ -168,8 +175,36 @@ mod tests {
             mission_toml:
                 "name = \"x\"\nmap = \"m.xml\"\n[[robots]]\nid = 1\nstart = 999\nrest = 1\n".into(),
             faults_toml: String::new(),
+            map_xml: None,
         };
         assert!(run_case(&case, &map).is_err());
+    }
+
+    /// A case on a generated floor names its map file beside it, carries the map's text, and
+    /// runs on that map with no contact; the same number on the shop floor (share 0) is the
+    /// case `draw_case` draws there.
+    #[test]
+    fn a_case_on_a_generated_floor_names_its_map_and_runs_on_it() {
+        let (map, path) = shop_floor();
+        let (case, generated) = (1..100)
+            .find_map(|n| {
+                let (case, generated) = draw_soak_case(&map, &path, n, 4, SOAK_SALT, 1.0)?;
+                Some((case, generated?))
+            })
+            .expect("some case on a generated floor has a plan");
+        let file = generated_map_file(case.number);
+        assert!(
+            case.mission_toml
+                .contains(&format!("map = \"{}\"", file.display())),
+            "{}",
+            case.mission_toml
+        );
+        assert_eq!(case.map_xml.as_deref(), Some(generated.xml.as_str()));
+        let verdict = run_case(&case, &generated.map).unwrap();
+        assert_eq!(verdict.first_contact_s, None, "{:?}", verdict.problems);
+        let (plain, none) = draw_soak_case(&map, &path, 17, 8, SOAK_SALT, 0.0).unwrap();
+        assert!(none.is_none());
+        assert_eq!(Some(plain), draw_case(&map, &path, 17, 8, SOAK_SALT));
     }
 
     #[test]
