@@ -325,6 +325,15 @@ fn case_18613_a_recovery_path_starts_where_the_centrals_plan_ended() {
     case_passes_with_its_restarts(18613);
 }
 
+/// Robot 1 fell silent as the central released it from a hold (held where it stood until the
+/// node ahead was clear): it held the one-step hold list, and planned its recovery path from
+/// that node 5 s after its loss, where the central timed and predicted it from the end of the
+/// plan it had just sent. A hold list the robot may hold is now foreseen too.
+#[test]
+fn case_24_a_robot_lost_as_its_hold_ends_has_its_path_foreseen() {
+    case_passes_with_its_restarts(24);
+}
+
 /// Robot 6 stood mid-link facing robot 1, resting on the next node and facing it: neither
 /// could turn on the spot (each body in the other's circle) nor drive forward, for 3400 s. A
 /// held turn toward a target not far behind the tail now backs toward it first.

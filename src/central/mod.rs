@@ -823,7 +823,10 @@ impl Central {
         let holds: Vec<bool> = (0..self.robots.len())
             .map(|i| self.node_ahead_taken(i))
             .collect();
-        for ((held_at, track), &hold) in self.held_at.iter_mut().zip(&self.robots).zip(&holds) {
+        for ((held_at, track), &hold) in self.held_at.iter_mut().zip(&mut self.robots).zip(&holds) {
+            if held_at.is_some() && !hold {
+                track.hold_ended(now_s);
+            }
             *held_at = hold.then_some(track.current);
         }
         self.robots
@@ -1497,7 +1500,12 @@ impl Central {
             track.reserve_remaining(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
-            let lists_before = track.lists_maybe_held();
+            let mut lists_before = track.lists_maybe_held();
+            // Held where it stands when it fell silent, it may hold the hold list, or the plan
+            // it was sent before the hold (which the central predicts from, as its own).
+            if self.held_at[i].is_some() {
+                lists_before.extend(track.hold_step().map(|step| (vec![step], 0)));
+            }
             let events = self.comm.robot_lost(track.id, track.node, &path);
             for event in events {
                 self.events

@@ -130,6 +130,27 @@ impl RobotTrack {
         lists
     }
 
+    /// The central stops holding the robot where it stands (`Central::cycle`, `hold_list`) and
+    /// sends its plan again: until it is heard on a trusted link, the robot may still hold the
+    /// hold list, one step on the node and heading of the step before the current one, and its
+    /// own Recovery Mode would plan from there (soak case 24: lost as it was released, the
+    /// robot planned from the node it was held on, 30 s before the central's timer for the
+    /// plan it was sent).
+    pub fn hold_ended(&mut self, now_s: f64) {
+        if let Some(held_on) = self.hold_step() {
+            let trusted_s = self.trusted_s;
+            self.replaced
+                .retain(|(installed_s, ..)| *installed_s > trusted_s);
+            self.replaced.push((now_s, vec![held_on], 0));
+        }
+    }
+
+    /// The step a hold list holds the robot on, if it is not the current one's list anyway.
+    pub fn hold_step(&self) -> Option<PlanStep> {
+        let before = self.current.checked_sub(1)?;
+        self.steps.get(before).copied()
+    }
+
     /// Takes a new plan. Its start step (k = 0, the node the robot belongs to) is done at once,
     /// unless that node is the robot's next goal (see `start_waits_for_arrival`).
     pub fn install(&mut self, plan: &RobotPlan, now_s: f64) {
@@ -428,9 +449,8 @@ impl RobotTrack {
     /// The list that holds the robot where it stands, on the node and heading of the step
     /// before its current one (see `Central::cycle`).
     pub fn hold_list(&self, map: &Map) -> CommandList {
-        let before = self.current.checked_sub(1).and_then(|i| self.steps.get(i));
-        match before {
-            Some(step) => command_list(map, std::slice::from_ref(step), false),
+        match self.hold_step() {
+            Some(step) => command_list(map, std::slice::from_ref(&step), false),
             None => self.command_list(map),
         }
     }
@@ -604,6 +624,34 @@ mod tests {
         assert_eq!(t.replaced.len(), 1);
         assert_eq!(t.lists_maybe_held().len(), 1);
         assert_ne!(t.lists_maybe_held()[0].0, second);
+    }
+
+    /// Released from a hold, the robot may still hold the hold list (one step, on the node and
+    /// heading before its current step) until it is heard on a trusted link again.
+    #[test]
+    fn a_hold_list_may_be_held_until_the_link_is_trusted_again() {
+        let map = row();
+        let mut t = track(
+            &map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+            ],
+        );
+        (t.heard, t.driven, t.seen_s, t.trusted_s) = (true, true, 1.0, 1.0);
+        t.current = 2;
+        let held_on = t.steps[1];
+        assert_eq!(t.hold_step(), Some(held_on));
+        assert_eq!(t.hold_list(&map).steps.len(), 1);
+        t.hold_ended(2.0);
+        assert_eq!(t.lists_maybe_held(), vec![(vec![held_on], 0)]);
+        t.trusted_s = 2.5;
+        assert_eq!(t.lists_maybe_held(), Vec::new());
+        // On its plan's first step there is no step before: the hold list is its own list.
+        t.current = 0;
+        assert_eq!(t.hold_step(), None);
     }
 
     /// A plan kept through a replan is re-based on it: the last step done becomes k = 0 and the
