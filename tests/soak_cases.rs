@@ -334,6 +334,15 @@ fn case_24_a_robot_lost_as_its_hold_ends_has_its_path_foreseen() {
     case_passes_with_its_restarts(24);
 }
 
+/// Heard for a moment after its loss, robot 1 took the central's Recovery Mode path as a list
+/// and fell silent again at once: its timer counted the list's 7 steps, the central's the
+/// path's 8 (the start step too), and the robot planned its next shift 2.3 s before the
+/// central predicted it. The central now counts the steps after the start.
+#[test]
+fn case_473_the_centrals_recovery_timer_runs_out_first() {
+    case_passes_with_its_restarts(473);
+}
+
 /// Robot 6 stood mid-link facing robot 1, resting on the next node and facing it: neither
 /// could turn on the spot (each body in the other's circle) nor drive forward, for 3400 s. A
 /// held turn toward a target not far behind the tail now backs toward it first.

@@ -1650,7 +1650,13 @@ impl Central {
             ));
         }
         let sent_before = std::mem::replace(&mut recovery.active, true);
-        recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * self.config.step_time_s);
+        // The path's slots as the robot counts them if it hears the path as a list (its start
+        // step is done at once, so the list holds the steps after it) and falls silent again
+        // at once; planned by itself, the robot counts one slot more, and the central is
+        // first either way (soak case 473: heard for a moment, the robot took the list and its
+        // timer ran out 2.3 s before the central's, which counted the start step too).
+        let slots = plan.steps.len().saturating_sub(1).max(1);
+        recovery.deadline_s = Some(now_s + slots as f64 * self.config.step_time_s);
         // Its path joins the fault: no longer a loss that could be taken back.
         self.comm.settle(robot);
         self.recovery_activations += 1;
