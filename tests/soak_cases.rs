@@ -337,7 +337,8 @@ fn case_24_a_robot_lost_as_its_hold_ends_has_its_path_foreseen() {
 /// Heard for a moment after its loss, robot 1 took the central's Recovery Mode path as a list
 /// and fell silent again at once: its timer counted the list's 7 steps, the central's the
 /// path's 8 (the start step too), and the robot planned its next shift 2.3 s before the
-/// central predicted it. The central now counts the steps after the start.
+/// central predicted it. The central now foresees the next shift one step time before its
+/// deadline.
 #[test]
 fn case_473_the_centrals_recovery_timer_runs_out_first() {
     case_passes_with_its_restarts(473);

@@ -353,6 +353,10 @@ struct Recovery {
     rules: RecoveryRules,
     /// When the timer runs out, while the robot is silent.
     deadline_s: Option<f64>,
+    /// After an activation: when the robot, had it heard the path as a list, could plan its
+    /// next retreat by itself (`Central::foresee_next_retreats`). Not journaled: a resumed
+    /// central foresees it at the deadline instead.
+    foresee_next_s: Option<f64>,
     /// Stations it was sent to (so a second activation does not send it back).
     tried: Vec<NodeIdx>,
     /// The stations the robot's own Recovery Mode may count as tried instead of `tried`. Each
@@ -489,6 +493,7 @@ impl Central {
             .map(|task| Recovery {
                 rules: RecoveryRules::for_robot(mission, &map, task.id),
                 deadline_s: None,
+                foresee_next_s: None,
                 tried: Vec::new(),
                 tried_alt: None,
                 tried_alt_until_s: None,
@@ -640,6 +645,7 @@ impl Central {
             self.push_steps_done(robot, &caught_up, now_s);
             let recovery = &mut self.recovery[i];
             recovery.deadline_s = None;
+            recovery.foresee_next_s = None;
             if recovery.active {
                 self.recovered_robots.insert(robot);
             }
@@ -659,6 +665,7 @@ impl Central {
             self.push_steps_done(robot, &caught_up, now_s);
             let recovery = &mut self.recovery[i];
             recovery.deadline_s = None;
+            recovery.foresee_next_s = None;
             if recovery.active {
                 self.recovered_robots.insert(robot);
             }
@@ -748,6 +755,7 @@ impl Central {
         while let Some(robot) = self.recover_due(now_s) {
             recovered.get_or_insert(robot);
         }
+        self.foresee_next_retreats(now_s);
         if let Some(robot) = recovered {
             communication_cause = Some(ReplanCause::Recovery(robot));
         }
@@ -1605,6 +1613,21 @@ impl Central {
         }
     }
 
+    /// Silent robots on a recovery path whose `Recovery::foresee_next_s` has come: the retreat
+    /// each may plan from the path's end is foreseen (its nodes held, the others planned
+    /// around it) before the robot could plan it, had it heard the path as a list.
+    fn foresee_next_retreats(&mut self, now_s: f64) {
+        for i in 0..self.robots.len() {
+            let due = self.recovery[i].foresee_next_s.is_some_and(|d| now_s >= d);
+            if !due || !self.robots[i].silent {
+                continue;
+            }
+            self.recovery[i].foresee_next_s = None;
+            let (steps, current) = (self.robots[i].steps.clone(), self.robots[i].current);
+            self.foresee_recovery(i, &steps, current, now_s);
+        }
+    }
+
     /// Recovery Mode (thesis 5.1) for the first silent robot whose timer ran out; `cycle` calls
     /// it until none is left.
     fn recover_due(&mut self, now_s: f64) -> Option<RobotId> {
@@ -1630,6 +1653,7 @@ impl Central {
         );
         let Some((station, plan)) = retreat else {
             recovery.deadline_s = None;
+            recovery.foresee_next_s = None;
             self.events
                 .push(CentralEvent::RecoveryImpossible { t_s: now_s, robot });
             return None;
@@ -1650,13 +1674,15 @@ impl Central {
             ));
         }
         let sent_before = std::mem::replace(&mut recovery.active, true);
-        // The path's slots as the robot counts them if it hears the path as a list (its start
-        // step is done at once, so the list holds the steps after it) and falls silent again
-        // at once; planned by itself, the robot counts one slot more, and the central is
-        // first either way (soak case 473: heard for a moment, the robot took the list and its
-        // timer ran out 2.3 s before the central's, which counted the start step too).
-        let slots = plan.steps.len().saturating_sub(1).max(1);
-        recovery.deadline_s = Some(now_s + slots as f64 * self.config.step_time_s);
+        let step_s = self.config.step_time_s;
+        recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * step_s);
+        // A robot that hears the path as a list (its start step done at once, so the list
+        // holds the steps after it) and falls silent again at once counts one slot fewer than
+        // the central: its next retreat is foreseen by then, and activated at the deadline if
+        // the robot is still silent (soak case 473: the robot planned it 2.3 s before the
+        // central predicted it; activated that early, a robot that planned the path itself
+        // was sent on from a station it was about to reach).
+        recovery.foresee_next_s = Some(now_s + plan.steps.len().saturating_sub(1) as f64 * step_s);
         // Its path joins the fault: no longer a loss that could be taken back.
         self.comm.settle(robot);
         self.recovery_activations += 1;
