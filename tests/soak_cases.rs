@@ -6,7 +6,8 @@
 use agv_supervisor::map::read_map;
 use agv_supervisor::sim::Outcome;
 use agv_supervisor::soak::{
-    add_central_restarts, draw_case, run_case, Verdict, DEFAULT_RESTART_SHARE, SOAK_SALT,
+    add_central_restarts, draw_case, draw_soak_case, run_case, Verdict, DEFAULT_GENERATED_SHARE,
+    DEFAULT_RESTART_SHARE, SOAK_SALT,
 };
 use std::path::Path;
 
@@ -384,7 +385,7 @@ fn test_g_seed_1787_completes() {
 }
 
 /// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads,
-/// as `agv soak` draws them (a fifth with central restarts). Safety is the gate: no two bodies
+/// as `agv soak` draws them (a fifth with central restarts, a quarter on generated floors). Safety is the gate: no two bodies
 /// touch in any case, and every restarted central resumed from its journal. Liveness failures (deadlocks, timeouts,
 /// robots stranded silent, recovery paths that differ) are counted and printed, not failed on:
 /// a few percent remain open (README, Known limits), and the cases above stand for the ones
@@ -407,15 +408,19 @@ fn the_campaign_never_collides() {
                     chunk
                         .iter()
                         .map(|&n| {
-                            let verdict =
-                                draw_case(map, map_file, n, 8, SOAK_SALT).map(|mut case| {
-                                    add_central_restarts(
-                                        &mut case,
-                                        SOAK_SALT,
-                                        DEFAULT_RESTART_SHARE,
-                                    );
-                                    run_case(&case, map).unwrap()
-                                });
+                            let drawn = draw_soak_case(
+                                map,
+                                map_file,
+                                n,
+                                8,
+                                SOAK_SALT,
+                                DEFAULT_GENERATED_SHARE,
+                            );
+                            let verdict = drawn.map(|(mut case, generated)| {
+                                add_central_restarts(&mut case, SOAK_SALT, DEFAULT_RESTART_SHARE);
+                                let floor = generated.as_ref().map_or(map, |g| &g.map);
+                                run_case(&case, floor).unwrap()
+                            });
                             (n, verdict)
                         })
                         .collect::<Vec<_>>()
