@@ -143,6 +143,36 @@ pub struct FleetPlan {
     pub fallback: bool,
 }
 
+impl FleetPlan {
+    /// A plan from each robot's (id, priority, states: node index and heading per
+    /// layer, k = 0 first), in the request's order; the makespan is the longest path's. Made
+    /// by TEA* (`fallback` false) unless the caller says otherwise.
+    fn of_states(
+        robots: impl Iterator<Item = (RobotId, u32, Vec<(u32, Heading)>)>,
+        priority_raises: u32,
+        expansions: u64,
+    ) -> Self {
+        let mut makespan = Step(0);
+        let robots = robots
+            .map(|(id, priority, states)| {
+                makespan = makespan.max(Step(states.len().saturating_sub(1) as u32));
+                RobotPlan {
+                    id,
+                    priority,
+                    steps: steps_of(&states),
+                }
+            })
+            .collect();
+        Self {
+            robots,
+            makespan,
+            priority_raises,
+            expansions,
+            fallback: false,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PlanError {
     #[error("robot {0} appears twice in the request")]
@@ -382,9 +412,7 @@ impl Planner {
                 };
                 match self.attempt(&ctx, &mut expansions) {
                     Ok(mut paths) => {
-                        let mut robots = Vec::with_capacity(request.robots.len());
-                        let mut makespan = Step(0);
-                        for (i, robot) in request.robots.iter().enumerate() {
+                        let robots = request.robots.iter().enumerate().map(|(i, robot)| {
                             let rank = order.iter().position(|&a| a == i).or_else(|| {
                                 finished
                                     .iter()
@@ -394,20 +422,10 @@ impl Planner {
                             let states = paths[i]
                                 .take()
                                 .unwrap_or_else(|| vec![(robot.node.0, robot.heading)]);
-                            makespan = makespan.max(Step(states.len() as u32 - 1));
-                            robots.push(RobotPlan {
-                                id: robot.id,
-                                priority: rank.unwrap_or(0) as u32 + 1,
-                                steps: steps_of(&states),
-                            });
-                        }
-                        return Ok(FleetPlan {
-                            robots,
-                            makespan,
-                            priority_raises,
-                            expansions,
-                            fallback: false,
+                            (robot.id, rank.unwrap_or(0) as u32 + 1, states)
                         });
+                        let plan = FleetPlan::of_states(robots, priority_raises, expansions);
+                        return Ok(plan);
                     }
                     Err((slot, failure)) => {
                         last_failure = Some((order[slot], failure, horizon));
@@ -436,22 +454,16 @@ impl Planner {
         }
         match self.fall_back(request) {
             complete::Outcome::Solved(paths) => {
-                let mut robots = Vec::with_capacity(request.robots.len());
-                let mut makespan = Step(0);
-                for (i, (robot, states)) in request.robots.iter().zip(paths).enumerate() {
-                    makespan = makespan.max(Step(states.len() as u32 - 1));
-                    robots.push(RobotPlan {
-                        id: robot.id,
-                        priority: i as u32 + 1,
-                        steps: steps_of(&states),
-                    });
-                }
+                // Every robot takes part at once: the request's order is their priority.
+                let robots = request
+                    .robots
+                    .iter()
+                    .zip(paths)
+                    .enumerate()
+                    .map(|(i, (robot, states))| (robot.id, i as u32 + 1, states));
                 Ok(FleetPlan {
-                    robots,
-                    makespan,
-                    priority_raises,
-                    expansions,
                     fallback: true,
+                    ..FleetPlan::of_states(robots, priority_raises, expansions)
                 })
             }
             complete::Outcome::Unsolvable { configurations } => Err(PlanError::NoPlanExists {
