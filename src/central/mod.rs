@@ -2220,6 +2220,55 @@ mod tests {
         );
     }
 
+    /// The complete fallback may send a robot at rest aside and back: installing such a plan
+    /// reopens it with its rest node as its goal, so it is not done until it is back; a plan
+    /// that keeps it on its node leaves it done.
+    #[test]
+    fn a_robot_at_rest_the_fallback_sends_aside_is_reopened_until_it_is_back() {
+        use crate::plan::{Action, FleetPlan, PlanStep, RobotPlan, Step};
+        let mut central = central("missions/test-a.toml");
+        let (id, rest) = (central.robots[0].id, central.robots[0].node);
+        let aside = central.map.neighbours(rest).next().expect("a neighbour").0;
+        central.robots[0].reopen(Vec::new());
+        central.robots[0].done = true;
+        let heading = Heading::new(0).unwrap();
+        let step = |k: u32, node: NodeIdx, action: Action| PlanStep {
+            k: Step(k),
+            node,
+            heading,
+            action,
+        };
+        let plan = |steps: Vec<PlanStep>| FleetPlan {
+            robots: vec![RobotPlan {
+                id,
+                priority: 1,
+                steps,
+            }],
+            makespan: Step(2),
+            priority_raises: 0,
+            expansions: 0,
+            fallback: true,
+        };
+        central.install(
+            &plan(vec![
+                step(0, rest, Action::Start),
+                step(1, rest, Action::Wait),
+            ]),
+            &[],
+            1.0,
+        );
+        assert!(central.robots[0].done, "kept on its node, it stays done");
+        let there_and_back = vec![
+            step(0, rest, Action::Start),
+            step(1, aside, Action::Move),
+            step(2, rest, Action::Move),
+        ];
+        central.install(&plan(there_and_back), &[], 2.0);
+        let track = &central.robots[0];
+        assert!(!track.done, "sent aside, it is not done");
+        assert_eq!(track.goals, vec![rest], "its rest node is its goal again");
+    }
+
     /// A link that flickers at a fault's edge: one frame heard says where the robot is, not
     /// that it got the new list, so if it falls silent again before the relink is confirmed
     /// the nodes of the list it held stay held (seeded fault-safety case 3: a robot parked on
