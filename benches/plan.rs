@@ -77,12 +77,8 @@ fn random_fleet(map: &Map, robots: usize, seed: u64) -> PlanRequest {
     }
     // Fleet scale: the greedier search, each path within 1.5 x its optimum (see PlanRequest).
     PlanRequest {
-        robots: fleet,
-        fault_probability: Vec::new(),
-        fault_cost: 10.0,
-        locked: Vec::new(),
         heuristic_weight: 1.5,
-        one_step_robust: true,
+        ..PlanRequest::without_faults(fleet, 10.0)
     }
 }
 
@@ -119,14 +115,7 @@ fn crowds_for_the_fallback(map: &Map, count: usize) -> Vec<PlanRequest> {
                 ignore_faults: false,
             })
             .collect();
-        let request = PlanRequest {
-            robots,
-            fault_probability: Vec::new(),
-            fault_cost: 10.0,
-            locked: Vec::new(),
-            heuristic_weight: 1.0,
-            one_step_robust: true,
-        };
+        let request = PlanRequest::without_faults(robots, 10.0);
         if planner.plan(&request).is_ok_and(|p| p.fallback) {
             found.push(request);
             if found.len() == count {

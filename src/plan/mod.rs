@@ -109,10 +109,16 @@ impl PlanRequest {
                 }
             })
             .collect();
+        Self::without_faults(robots, mission.planner.fault_cost)
+    }
+
+    /// `robots` on a floor with no fault known yet and nothing locked: plain A* (weight 1),
+    /// 1-robust; `fault_cost` is what a fault-prone node will cost (thesis eq. 4.2).
+    pub fn without_faults(robots: Vec<RobotRequest>, fault_cost: f64) -> Self {
         Self {
             robots,
             fault_probability: Vec::new(),
-            fault_cost: mission.planner.fault_cost,
+            fault_cost,
             locked: Vec::new(),
             heuristic_weight: 1.0,
             one_step_robust: true,

@@ -62,14 +62,7 @@ fn robot(map: &Map, id: u32, node: u32, heading: u8, goals: &[u32]) -> RobotRequ
 }
 
 fn request(robots: Vec<RobotRequest>) -> PlanRequest {
-    PlanRequest {
-        robots,
-        fault_probability: Vec::new(),
-        fault_cost: 10.0,
-        locked: Vec::new(),
-        heuristic_weight: 1.0,
-        one_step_robust: true,
-    }
+    PlanRequest::without_faults(robots, 10.0)
 }
 
 fn nodes_of(map: &Map, plan: &RobotPlan) -> Vec<u32> {
