@@ -42,11 +42,19 @@ pub struct SoakFailed {
     pub ran: usize,
 }
 
+/// A generated floor a case ran on: its kind and its map.
+type Floor = (&'static str, Box<Map>);
+
+/// The map a case ran on: its generated floor, else the campaign's `map`.
+fn floor_map<'a>(floor: &'a Option<Floor>, map: &'a Map) -> &'a Map {
+    floor.as_ref().map_or(map, |(_, m)| &**m)
+}
+
 enum CaseResult {
     /// No plan up front: nothing to judge.
     Skipped,
     /// A case, what it did, and the generated floor it ran on (`None`: the campaign's map).
-    Judged(Box<Case>, Verdict, Option<(&'static str, Box<Map>)>),
+    Judged(Box<Case>, Verdict, Option<Floor>),
     /// The generator made a case that does not load (a bug of ours, reported as a failure).
     Broken(u64, String),
 }
@@ -84,8 +92,7 @@ pub fn soak(args: SoakArgs) -> Result<()> {
                     Some((mut case, generated)) => {
                         add_central_restarts(&mut case, SOAK_SALT, args.restarts);
                         let floor = generated.map(|g| (g.kind, Box::new(g.map)));
-                        let case_map = floor.as_ref().map_or(&map, |(_, m)| &**m);
-                        match run_case(&case, case_map) {
+                        match run_case(&case, floor_map(&floor, &map)) {
                             Ok(verdict) => CaseResult::Judged(Box::new(case), verdict, floor),
                             Err(e) => CaseResult::Broken(number, e),
                         }
@@ -138,8 +145,7 @@ pub fn soak(args: SoakArgs) -> Result<()> {
         .iter()
         .filter_map(|(_, result)| match result {
             CaseResult::Judged(case, verdict, floor) if !verdict.passed() => {
-                let case_map = floor.as_ref().map_or(&map, |(_, m)| &**m);
-                Some((&**case, verdict, case_map))
+                Some((&**case, verdict, floor_map(floor, &map)))
             }
             _ => None,
         })
