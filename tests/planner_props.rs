@@ -1,11 +1,12 @@
 //! Property tests of the TEA* planner over random connected floors and random missions
-//! (1-8 robots): conflict-free with a step to spare (1-robust), legal, goals in order, and
+//! (1-8 robots): conflict-free with a step to spare (1-robust), legal, goals in order (all
+//! checked by `plan::verify`, which the central runs on every plan before it sends one), and
 //! optimal for a single robot.
 
 use agv_supervisor::geometry::{Heading, Point};
 use agv_supervisor::map::{Map, MapBuilder, NodeId, NodeIdx};
 use agv_supervisor::mission::RobotId;
-use agv_supervisor::plan::{Action, FleetPlan, PlanError, PlanRequest, Planner, RobotRequest};
+use agv_supervisor::plan::{verify, PlanError, PlanRequest, Planner, RobotRequest};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, TestRunner};
@@ -156,76 +157,6 @@ fn request(tasks: &[Task]) -> PlanRequest {
     }
 }
 
-/// Checks every invariant of a fleet plan; returns a description of the first breach.
-fn check(map: &Map, req: &PlanRequest, plan: &FleetPlan) -> Result<(), String> {
-    let at = |r: usize, k: usize| {
-        let steps = &plan.robots[r].steps;
-        steps.get(k).unwrap_or(steps.last().unwrap()).node
-    };
-    for (r, (robot, want)) in plan.robots.iter().zip(&req.robots).enumerate() {
-        let steps = &robot.steps;
-        if steps[0].node != want.node
-            || steps[0].heading != want.heading
-            || steps[0].action != Action::Start
-        {
-            return Err(format!("robot {r}: plan does not start where the robot is"));
-        }
-        for (k, pair) in steps.windows(2).enumerate() {
-            let (a, b) = (pair[0], pair[1]);
-            if b.k.0 != a.k.0 + 1 {
-                return Err(format!("robot {r}: k jumps from {} to {}", a.k, b.k));
-            }
-            let legal = match b.action {
-                Action::Move => {
-                    a.heading == b.heading && map.move_target(a.node, a.heading) == Some(b.node)
-                }
-                Action::Rotate => a.node == b.node && a.heading.turn_steps(b.heading) == 1,
-                Action::Wait => a.node == b.node && a.heading == b.heading,
-                Action::Start => false,
-            };
-            if !legal {
-                return Err(format!(
-                    "robot {r}: illegal {:?} at k = {}",
-                    b.action,
-                    k + 1
-                ));
-            }
-        }
-        // Goals in order: each goal is reached after the previous one; the path ends at the last.
-        let mut k = 0;
-        for g in &want.goals {
-            match steps[k..].iter().position(|s| s.node == *g) {
-                Some(p) => k += p,
-                None => return Err(format!("robot {r}: goal {} missed or out of order", g.0)),
-            }
-        }
-        if steps.last().unwrap().node != *want.goals.last().unwrap() {
-            return Err(format!("robot {r}: does not end at its rest node"));
-        }
-    }
-    let horizon = plan.makespan.0 as usize + 2;
-    for k in 0..horizon {
-        for a in 0..plan.robots.len() {
-            for b in a + 1..plan.robots.len() {
-                if at(a, k) == at(b, k) {
-                    return Err(format!(
-                        "robots {a} and {b} share node {} at k = {k}",
-                        at(a, k).0
-                    ));
-                }
-                // 1-robust: a node is never taken one layer after another robot held it
-                // (which also rules out swaps along a link).
-                if k > 0 && (at(a, k) == at(b, k - 1) || at(b, k) == at(a, k - 1)) {
-                    return Err(format!(
-                        "robots {a} and {b} one step apart on one node at k = {k}"
-                    ));
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Plain breadth-first search over (node, heading, goals reached): the optimum plan length of a
 /// robot alone on the floor, written independently of the planner.
 fn optimum_steps(map: &Map, start: NodeIdx, heading: Heading, goals: &[NodeIdx]) -> Option<usize> {
@@ -280,7 +211,7 @@ proptest! {
         // Crowded floors: a fallback bound that keeps 300 cases quick in a debug build.
         planner.limit_fallback(20_000);
         match planner.plan(&req) {
-            Ok(plan) => prop_assert_eq!(check(&map, &req, &plan), Ok(())),
+            Ok(plan) => prop_assert_eq!(verify(&map, &req, &plan), Ok(())),
             // A crowded random floor may have no plan (the complete fallback proves it), or
             // none within the search budgets. That must be reported, never a broken plan.
             Err(e) => prop_assert!(
@@ -302,7 +233,7 @@ proptest! {
         let map = build(&floor);
         let req = request(&tasks);
         let plan = Planner::new(&map).plan(&req).expect("a lone robot on a connected floor always has a plan");
-        prop_assert_eq!(check(&map, &req, &plan), Ok(()));
+        prop_assert_eq!(verify(&map, &req, &plan), Ok(()));
         let r = &req.robots[0];
         let best = optimum_steps(&map, r.node, r.heading, &r.goals).unwrap();
         prop_assert_eq!(plan.robots[0].steps.len() - 1, best);
@@ -326,7 +257,7 @@ fn every_random_mission_gets_a_plan_or_a_proof_that_none_exists() {
         let req = request(&tasks);
         match Planner::new(&map).plan(&req) {
             Ok(plan) => {
-                assert_eq!(check(&map, &req, &plan), Ok(()), "case {case}");
+                assert_eq!(verify(&map, &req, &plan), Ok(()), "case {case}");
                 if plan.fallback {
                     by_fallback += 1;
                 } else {

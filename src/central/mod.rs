@@ -435,6 +435,8 @@ pub struct Central {
     /// Robots not heard since the central resumed from its journal (see `journal`).
     restart_holds: std::collections::BTreeMap<RobotId, Hold>,
     false_losses: u32,
+    /// Plans refused because they broke the planner's rules (`plan::verify`; must stay 0).
+    plans_refused: u32,
     /// No stall retry (`stalled`) before this time.
     stall_retry_at_s: f64,
     /// Per robot (mission order), the progress watchdog: since when it has completed no step
@@ -531,6 +533,7 @@ impl Central {
             locked: Vec::new(),
             restart_holds: std::collections::BTreeMap::new(),
             false_losses: 0,
+            plans_refused: 0,
             stall_retry_at_s: 0.0,
             watch: vec![Watch::default(); mission.robots.len()],
             detours: Vec::new(),
@@ -563,6 +566,11 @@ impl Central {
 
     /// Robots Recovery Mode moved that were heard again afterwards.
     /// Losses taken back because the robot was heard again too soon to have been in a fault.
+    /// Plans the planner made that `plan::verify` refused (a fault of ours: must be 0).
+    pub fn plans_refused(&self) -> u32 {
+        self.plans_refused
+    }
+
     pub fn false_losses(&self) -> u32 {
         self.false_losses
     }
@@ -1317,6 +1325,7 @@ impl Central {
             }
             result = self.planner.plan(&request);
         }
+        let result = result.and_then(|plan| self.checked(&request, plan));
         match result {
             Ok(plan) => {
                 self.install(&plan, &sent_off, now_s);
@@ -1337,6 +1346,19 @@ impl Central {
                     error: error.clone(),
                 });
                 Err(error)
+            }
+        }
+    }
+
+    /// No plan reaches a robot unchecked: one that breaks the planner's own rules
+    /// (`plan::verify`) is refused, and the robots keep the lists they have (a fault of ours,
+    /// counted in `plans_refused`).
+    fn checked(&mut self, request: &PlanRequest, plan: FleetPlan) -> Result<FleetPlan, PlanError> {
+        match crate::plan::verify(&self.map, request, &plan) {
+            Ok(()) => Ok(plan),
+            Err(breach) => {
+                self.plans_refused += 1;
+                Err(PlanError::Breach(breach))
             }
         }
     }
@@ -1931,6 +1953,30 @@ mod tests {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(mission);
         let (mission, map) = load_mission(&path, None).expect("mission loads");
         Central::new(map, &mission, 0.0).expect("plans")
+    }
+
+    /// A plan that breaks the planner's rules (here two robots' plans swapped, so neither
+    /// starts where its robot stands) is refused and counted, and the robots keep theirs.
+    #[test]
+    fn a_plan_that_breaks_the_rules_is_refused_and_counted() {
+        let mut central = central("missions/test-a.toml");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-a.toml");
+        let (mission, map) = load_mission(&path, None).unwrap();
+        let request = PlanRequest::from_mission(&mission, &map);
+        let mut plan = Planner::new(&map).plan(&request).unwrap();
+        assert!(central.checked(&request, plan.clone()).is_ok());
+        let first = plan.robots[0].steps.clone();
+        plan.robots[0].steps = plan.robots[1].steps.clone();
+        plan.robots[1].steps = first;
+        let kept = central.robots[0].steps.clone();
+        match central.checked(&request, plan) {
+            Err(PlanError::Breach(crate::plan::PlanBreach::Start { robot })) => {
+                assert_eq!(robot, mission.robots[0].id)
+            }
+            other => panic!("refused for a wrong start, not {other:?}"),
+        }
+        assert_eq!(central.plans_refused(), 1);
+        assert_eq!(central.robots[0].steps, kept);
     }
 
     /// Two robots whose current steps are moves into node 20 of Test G from 21 and from 8, each

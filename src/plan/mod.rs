@@ -28,8 +28,10 @@ mod heuristic;
 mod reservation;
 mod search;
 mod step;
+mod verify;
 
 pub use step::{Action, PlanStep, Step};
+pub use verify::{verify, PlanBreach};
 
 use crate::geometry::Heading;
 use crate::map::{Map, NodeId, NodeIdx};
@@ -220,6 +222,9 @@ pub enum PlanError {
     },
     #[error("too many robots for one plan ({0}; at most 65534)")]
     TooManyRobots(usize),
+    /// The plan found breaks the planner's own rules (`verify`): refused, never sent.
+    #[error("the plan found breaks the planner's rules and is refused: {0}")]
+    Breach(PlanBreach),
 }
 
 impl PlanError {
@@ -237,7 +242,8 @@ impl PlanError {
             PlanError::NoPlanExists { robot, .. } => *robot,
             PlanError::UnknownLockedNode { .. }
             | PlanError::SharedNode(..)
-            | PlanError::TooManyRobots(_) => None,
+            | PlanError::TooManyRobots(_)
+            | PlanError::Breach(_) => None,
         }
     }
 }

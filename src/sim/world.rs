@@ -137,7 +137,8 @@ pub struct RobotView {
 enum Downlink {
     /// The camera's measurement of the robot, relayed to it (it resets the odometry estimate).
     Pose(Pose),
-    Commands(CommandList),
+    /// The `number`th list the central sent this robot (from 1, across central restarts).
+    Commands { number: u64, list: CommandList },
 }
 
 /// A body that moved this far, or turned this much, since the last progress is progress.
@@ -213,6 +214,11 @@ pub struct RunSummary {
     pub robot_recoveries: u32,
     /// Times a robot's safety scanner cut its drives (`WorldConfig::scanner`).
     pub safety_stops: u32,
+    /// Plans the central refused because they broke the planner's rules (`plan::verify`;
+    /// must be 0).
+    pub plans_refused: u32,
+    /// Command lists a robot applied after a newer one (must be 0).
+    pub lists_out_of_order: u32,
     /// How the run ended.
     pub outcome: Outcome,
     /// The robots that had not finished, in mission order.
@@ -243,6 +249,13 @@ pub struct World {
     recoveries_checked: Vec<usize>,
     recovery_mismatches: u32,
     restarts: CentralRestarts,
+    /// Per robot, the command lists the central sent it, and the newest number it applied.
+    lists_sent: Vec<u64>,
+    lists_applied: Vec<u64>,
+    /// Lists a robot applied after a newer one (must be 0).
+    lists_out_of_order: u32,
+    /// Plans refused by the centrals replaced at a restart (`Central::plans_refused`).
+    plans_refused_before: u32,
 }
 
 /// The central's restarts of a run (`FaultSet::central_restarts`): what it needs to resume
@@ -307,6 +320,7 @@ impl World {
         };
         let central = Central::with_config(map, mission, central_config, 0.0)?;
         let progress_poses = floor.poses().map(|(_, pose)| pose).collect();
+        let robots_len = robots.len();
         Ok(Self {
             floor,
             central,
@@ -323,6 +337,10 @@ impl World {
             predicted_recoveries: Vec::new(),
             recovery_mismatches: 0,
             restarts,
+            lists_sent: vec![0; robots_len],
+            lists_applied: vec![0; robots_len],
+            lists_out_of_order: 0,
+            plans_refused_before: 0,
         })
     }
 
@@ -474,8 +492,10 @@ impl World {
                 match self.radios.as_mut().map(|radios| &mut radios[i]) {
                     None => self.robots[i].controller.receive(list, now_s),
                     Some(radio) => {
+                        self.lists_sent[i] += 1;
                         if !self.floor.radio_cut_at(i) {
-                            radio.down.send(now_s, Downlink::Commands(list));
+                            let number = self.lists_sent[i];
+                            radio.down.send(now_s, Downlink::Commands { number, list });
                         }
                     }
                 }
@@ -625,7 +645,10 @@ impl World {
                         .map_err(|e| e.to_string()),
                 };
                 match resumed {
-                    Ok(central) => self.central = central,
+                    Ok(central) => {
+                        self.plans_refused_before += self.central.plans_refused();
+                        self.central = central;
+                    }
                     Err(e) => restarts
                         .failures
                         .push(format!("the central could not resume at {now_s:.2} s: {e}")),
@@ -665,6 +688,7 @@ impl World {
             return;
         };
         for (i, (robot, radio)) in self.robots.iter_mut().zip(radios).enumerate() {
+            let applied = &mut self.lists_applied[i];
             for packet in radio.down.deliver(now_s) {
                 if self.floor.radio_cut_at(i) {
                     continue;
@@ -674,7 +698,16 @@ impl World {
                         robot.estimate = pose;
                         robot.controller.receive_pose(now_s);
                     }
-                    Downlink::Commands(list) => robot.controller.receive(list, now_s),
+                    Downlink::Commands { number, list } => {
+                        // A safety rule the soak checks: a list never replaces a newer one
+                        // (the processes' `SeqFilter`, invariant 12; a copy of the newest is
+                        // harmless).
+                        if number < *applied {
+                            self.lists_out_of_order += 1;
+                        }
+                        *applied = number.max(*applied);
+                        robot.controller.receive(list, now_s);
+                    }
                 }
             }
         }
@@ -809,6 +842,53 @@ impl World {
             robot_recoveries: self.recoveries_checked.iter().sum::<usize>() as u32,
             safety_stops: self.floor.safety_stops(),
             fault_crossings: self.floor.fault_crossings(),
+            plans_refused: self.plans_refused_before + self.central.plans_refused(),
+            lists_out_of_order: self.lists_out_of_order,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::load_mission;
+    use crate::sim::FaultSet;
+    use std::path::Path;
+
+    /// Test A with a perfect radio that still goes through the packet links.
+    fn world_with_radios() -> World {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-a.toml");
+        let (mission, map) = load_mission(&path, None).unwrap();
+        let config = WorldConfig {
+            faults: Some(FaultSet::default()),
+            ..WorldConfig::new(&mission, &map, 1)
+        };
+        World::new(map, &mission, config).unwrap()
+    }
+
+    #[test]
+    fn a_command_list_applied_after_a_newer_one_is_counted_and_a_copy_is_not() {
+        let mut world = world_with_radios();
+        while world.lists_sent[0] < 3 {
+            world.tick();
+        }
+        assert_eq!(world.summary().lists_out_of_order, 0);
+        let now_s = world.time_s();
+        let newest = world.lists_sent[0];
+        let list = world.robots[0].controller.list().cloned().unwrap();
+        let radio = &mut world.radios.as_mut().unwrap()[0];
+        // A copy of the newest list, then one older: only the older counts.
+        let copy = Downlink::Commands {
+            number: newest,
+            list: list.clone(),
+        };
+        radio.down.send(now_s, copy);
+        let older = Downlink::Commands {
+            number: newest - 1,
+            list,
+        };
+        radio.down.send(now_s, older);
+        world.deliver_downlinks(now_s);
+        assert_eq!(world.summary().lists_out_of_order, 1);
     }
 }

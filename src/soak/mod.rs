@@ -5,7 +5,10 @@
 //! Pure core: a case is drawn from its number alone (`case`), run on a `World` and checked here;
 //! the command line writes the files and runs cases on threads.
 //!
-//! Checks: at every tick, no new contact between two bodies (safety); at the end, the run's
+//! Checks: at every tick, no new contact between two bodies; at every replan, a plan that
+//! keeps the planner's rules (`plan::verify`: no two robots' reservations overlap, no locked
+//! node entered; the central refuses any other); at every delivery, no command list applied
+//! after a newer one (safety); at the end, the run's
 //! outcome (`sim::Outcome`: every robot done and heard, else the failure with its stuck robots),
 //! judged on liveness once every case's zones have healed (`case::HEAL_AT_S`)
 //! and every recovery path a robot planned for itself equal to the central's prediction; in a
@@ -80,6 +83,18 @@ pub fn run_case(case: &Case, map: &Map) -> Result<Verdict, String> {
     let mut problems = Vec::new();
     if let Some(t_s) = first_contact_s {
         problems.push(format!("collision at {t_s:.2} s"));
+    }
+    if summary.plans_refused > 0 {
+        problems.push(format!(
+            "{} plans broke the planner's rules and were refused",
+            summary.plans_refused
+        ));
+    }
+    if summary.lists_out_of_order > 0 {
+        problems.push(format!(
+            "{} command lists applied after a newer one",
+            summary.lists_out_of_order
+        ));
     }
     if summary.outcome != Outcome::Complete && summary.outcome != Outcome::Collision {
         let stuck: Vec<String> = summary

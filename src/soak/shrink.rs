@@ -16,6 +16,9 @@ use toml::{Table, Value};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FailureKind {
     Collision,
+    /// A plan the central refused (`plan::verify`), or a command list applied after a newer
+    /// one: a safety rule broken, whether or not two bodies touched.
+    SafetyRule,
     /// A central restart that could not resume from its journal.
     ResumeFailure,
     /// A deadlock, a timeout or a robot stranded silent (`sim::Outcome`).
@@ -29,6 +32,8 @@ impl FailureKind {
     pub fn of(verdict: &Verdict) -> Option<Self> {
         if verdict.first_contact_s.is_some() {
             Some(Self::Collision)
+        } else if verdict.summary.plans_refused > 0 || verdict.summary.lists_out_of_order > 0 {
+            Some(Self::SafetyRule)
         } else if !verdict.resume_failures.is_empty() {
             Some(Self::ResumeFailure)
         } else if verdict.summary.outcome != Outcome::Complete {
