@@ -345,6 +345,15 @@ fn case_473_the_centrals_recovery_timer_runs_out_first() {
     case_passes_with_its_restarts(473);
 }
 
+/// Robot 6 sat silent at rest in a zone when the central went down (76.4 s to 81.4 s); its
+/// own Recovery Mode timer ran out at 77.8 s and it planned its retreat, and the resumed
+/// central heard it 30 ms before its first cycle, so it never predicted the path. A timer run
+/// out before a pose is now acted on before the pose is taken.
+#[test]
+fn case_1599_a_retreat_due_before_a_pose_is_predicted_before_the_pose_is_taken() {
+    case_passes_with_its_restarts(1599);
+}
+
 /// Robot 6 stood mid-link facing robot 1, resting on the next node and facing it: neither
 /// could turn on the spot (each body in the other's circle) nor drive forward, for 3400 s. A
 /// held turn toward a target not far behind the tail now backs toward it first.

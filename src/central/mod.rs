@@ -600,10 +600,18 @@ impl Central {
 
     /// A localisation for `robot` (thesis 3.3, every 170 ms). Unknown robots are ignored.
     pub fn localise(&mut self, robot: RobotId, pose: Pose, now_s: f64) {
-        let (map, config) = (&self.map, &self.config);
         let Some(i) = self.robots.iter().position(|r| r.id == robot) else {
             return;
         };
+        // A Recovery Mode timer that ran out before this pose came is acted on first, as a
+        // cycle between the two would have: the robot's own timer, no earlier, may have sent
+        // it on its path by now, and the central predicts that path before it hears where the
+        // robot is (soak case 1599: a central back from an outage heard a robot 30 ms before
+        // its first cycle, 4 s after the robot planned its path).
+        if self.recovery_due(i, now_s) {
+            self.recover(i, now_s);
+        }
+        let (map, config) = (&self.map, &self.config);
         let silent_s = now_s - self.robots[i].seen_s;
         let track = &mut self.robots[i];
         // Not heard since a restart of the central: its silence was the central's, not a fault's.
@@ -1653,9 +1661,18 @@ impl Central {
     /// Recovery Mode (thesis 5.1) for the first silent robot whose timer ran out; `cycle` calls
     /// it until none is left.
     fn recover_due(&mut self, now_s: f64) -> Option<RobotId> {
-        let i = (0..self.robots.len()).find(|&i| {
-            self.robots[i].silent && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
-        })?;
+        let i = (0..self.robots.len()).find(|&i| self.recovery_due(i, now_s))?;
+        self.recover(i, now_s)
+    }
+
+    /// Whether silent robot `i`'s Recovery Mode timer has run out by `now_s`.
+    fn recovery_due(&self, i: usize, now_s: f64) -> bool {
+        self.robots[i].silent && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
+    }
+
+    /// Recovery Mode for silent robot `i`, whose timer ran out: its station and path, held for
+    /// it and announced; `None` when no station is left (also announced).
+    fn recover(&mut self, i: usize, now_s: f64) -> Option<RobotId> {
         let robot = self.robots[i].id;
         // After an activation the robot's last list is the recovery path (it planned the same
         // one), so the next starts where that path ends, as the robot's own does; also for a
