@@ -362,6 +362,24 @@ fn case_22936_a_held_turn_backs_off_a_robot_it_faces() {
     case_passes_with_its_restarts(22936);
 }
 
+/// Robot 6, heard again halfway between nodes 18 and 42, was sent back to node 18 and turned
+/// round toward it mid-link, until its circle met robot 5 on node 42, which could then
+/// neither turn nor settle onto its node: both stood still from 83 s to the end. A held turn
+/// toward a target within a link's length now settles along its axis first, at any bearing.
+#[test]
+fn case_4_a_held_turn_mid_link_drives_its_circle_clear_first() {
+    case_passes_with_its_restarts(4);
+}
+
+/// Robot 6 stood 9 cm from node 10 on the link to node 9, sent to node 9 and turning toward
+/// it, its body in the way of robot 1 settling onto node 10 and robot 1 in its circle: a
+/// livelock of replans from 600 s to the time limit, four robots unfinished. Held, it now
+/// backs toward node 9 along its axis first.
+#[test]
+fn case_1396_a_held_turn_toward_the_farther_node_backs_toward_it_first() {
+    case_passes_with_its_restarts(1396);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

@@ -8,7 +8,7 @@
 //! target heading, and Stop holds until a different target arrives. Settle (ours) backs a turn
 //! that the safety scanner holds onto its node first (see [`MotionState::Settle`]).
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 
 use super::params::VelocityParams;
@@ -28,12 +28,14 @@ pub const REALIGN_ABOVE_RAD: f64 = 0.35;
 /// Settle ends once the target is this close along the robot's axis (metres).
 pub const SETTLE_WITHIN_M: f64 = 0.005;
 
-/// A held turn toward a target behind the robot, within 45 degrees of its tail and this close
-/// (half of a 0.26 m link, the longest on the shop floor), backs toward it before it turns.
-/// Such a robot stands near the middle of its link, facing the way it drove; a body on the
-/// node ahead (13 cm off, facing it) cannot turn either while the two stand so close, and
-/// neither can drive forward (soak case 22936: two robots held each other for 3400 s).
-pub const BACK_OFF_WITHIN_M: f64 = 0.13;
+/// A held turn toward a target this close (a link's length on the shop floor, less the
+/// smallest gap) first settles along the robot's axis to abeam of it, at any bearing. Such a
+/// robot stands off its node, often mid-link facing the way it drove, and a body near the
+/// next node (in its circle) can neither turn nor pass it: behind, it backs toward its target
+/// (soak case 22936: two robots held each other for 3400 s); ahead or aside, it drives the
+/// few centimetres that take its circle clear (soak cases 4 and 1396: held mid-link between
+/// two nodes, a robot sent to the farther one held a robot beside the nearer for good).
+pub const HELD_TURN_SETTLES_WITHIN_M: f64 = 0.2;
 
 /// Settle's speed along the robot's axis: a quarter of LINVELNOM, about 1 cm/s, so a cycle of
 /// 80 ms moves it 0.8 mm and it stops within [`SETTLE_WITHIN_M`] without overshoot.
@@ -195,7 +197,7 @@ impl VelocityControl {
         let errors = TargetErrors::between(pose, target);
         // A held turn is settled only once per report: Settle drives, so the next report says
         // nothing about turning, and the chain below cannot go back to Settle on the same one.
-        if turn_held && should_settle(self.state, &errors, params) {
+        if turn_held && should_settle(self.state, &errors) {
             self.state = MotionState::Settle;
         }
         // Several transitions may hold at once (a new target already within DIST_DA goes
@@ -228,17 +230,13 @@ fn same_target(a: Pose, b: Pose) -> bool {
 }
 
 /// Whether a turn in `state` that the scanner held should first settle onto the target: only
-/// the turns at a near target (FinalRot, or Rotate within DIST_DA), or at a target not far
-/// behind the robot's tail (`BACK_OFF_WITHIN_M`), so Settle never drives far along a heading
-/// that is not the link's, and only when the target is off along the axis.
-fn should_settle(state: MotionState, errors: &TargetErrors, params: &VelocityParams) -> bool {
+/// the turns at a target no farther than `HELD_TURN_SETTLES_WITHIN_M` (FinalRot's always is),
+/// so Settle never drives far along a heading that is not the link's, and only when the target
+/// is off along the axis.
+fn should_settle(state: MotionState, errors: &TargetErrors) -> bool {
     let near = match state {
         MotionState::FinalRot => true,
-        MotionState::Rotate => {
-            let behind = errors.heading_rad.abs() >= 3.0 * FRAC_PI_4;
-            errors.distance_m < params.dist_da_m
-                || (behind && errors.distance_m < BACK_OFF_WITHIN_M)
-        }
+        MotionState::Rotate => errors.distance_m < HELD_TURN_SETTLES_WITHIN_M,
         _ => false,
     };
     near && along_axis_m(errors).abs() > SETTLE_WITHIN_M

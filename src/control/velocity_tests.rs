@@ -380,53 +380,35 @@ fn a_held_turn_past_its_target_backs_onto_it() {
     assert_eq!(settle.linear_mps, -SETTLE_SPEED_MPS);
 }
 
-/// Only a turn at a near target settles: a held drive, a held turn toward a target beyond
-/// DIST_DA (where the axis is not the link's) unless it is not far behind the tail, and a hold
-/// while already on the target do not.
+/// Only a turn at a near target settles: a held drive, a held turn toward a target farther
+/// than `HELD_TURN_SETTLES_WITHIN_M`, and a hold abeam of or already on the target do not. At
+/// any bearing within reach it does: behind, the robot backs; ahead or aside, it drives on.
 #[test]
 fn only_a_held_turn_at_a_near_target_settles() {
-    let p = params();
     let off_axis = errors(0.3, 0.02, 1.0);
-    assert!(should_settle(MotionState::FinalRot, &off_axis, &p));
-    assert!(should_settle(
-        MotionState::Rotate,
-        &errors(PI, 0.05, 0.0),
-        &p
-    ));
-    // Beyond DIST_DA only a target behind the tail, and not far: the robot backs toward it.
-    assert!(should_settle(
-        MotionState::Rotate,
-        &errors(PI, p.dist_da_m + 0.01, 0.0),
-        &p
-    ));
-    assert!(should_settle(
-        MotionState::Rotate,
-        &errors(-PI + 0.7, BACK_OFF_WITHIN_M - 0.01, 0.0),
-        &p
-    ));
+    assert!(should_settle(MotionState::FinalRot, &off_axis));
+    let within = HELD_TURN_SETTLES_WITHIN_M - 0.01;
+    for bearing in [PI, -PI + 0.7, FRAC_PI_2 + 0.7, 1.0, 0.0] {
+        assert!(
+            should_settle(MotionState::Rotate, &errors(bearing, within, 0.0)),
+            "{bearing}"
+        );
+        assert!(!should_settle(
+            MotionState::Rotate,
+            &errors(bearing, HELD_TURN_SETTLES_WITHIN_M + 0.01, 0.0)
+        ));
+    }
     assert!(!should_settle(
         MotionState::Rotate,
-        &errors(PI, BACK_OFF_WITHIN_M + 0.01, 0.0),
-        &p
+        &errors(FRAC_PI_2, within, 0.0)
     ));
-    assert!(!should_settle(
-        MotionState::Rotate,
-        &errors(FRAC_PI_2 + 0.7, p.dist_da_m + 0.01, 0.0),
-        &p
-    ));
-    assert!(!should_settle(
-        MotionState::Rotate,
-        &errors(0.0, p.dist_da_m + 0.01, 0.0),
-        &p
-    ));
-    assert!(!should_settle(MotionState::GoForward, &off_axis, &p));
-    assert!(!should_settle(MotionState::Decelerate, &off_axis, &p));
-    assert!(!should_settle(MotionState::Stop, &off_axis, &p));
+    assert!(!should_settle(MotionState::GoForward, &off_axis));
+    assert!(!should_settle(MotionState::Decelerate, &off_axis));
+    assert!(!should_settle(MotionState::Stop, &off_axis));
     // Abeam of the target: nothing to gain along the axis.
     assert!(!should_settle(
         MotionState::FinalRot,
-        &errors(FRAC_PI_2, 0.02, 1.0),
-        &p
+        &errors(FRAC_PI_2, 0.02, 1.0)
     ));
     // A held drive is not a held turn.
     let mut control = VelocityControl::new();
