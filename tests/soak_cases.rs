@@ -380,6 +380,15 @@ fn case_1396_a_held_turn_toward_the_farther_node_backs_toward_it_first() {
     case_passes_with_its_restarts(1396);
 }
 
+/// Eight robots, five of them to visit the same two workstations (nodes 16 and 23): from
+/// 350 s every replan failed (TEA* found the goals walled off, the complete fallback ran out
+/// of budget) and six robots stood to the end. A fleet with no plan through all its goals is
+/// now planned to each robot's next goal, the first in priority taking a goal several share.
+#[test]
+fn case_479_a_crowd_with_no_plan_to_all_its_goals_goes_goal_by_goal() {
+    case_passes_with_its_restarts(479);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

@@ -1333,6 +1333,29 @@ impl Central {
             }
             result = self.planner.plan(&request);
         }
+        // No plan through every robot's goals, from TEA* or from the complete fallback within
+        // its budget (a crowd sharing workstations; soak case 479: eight robots, five to visit
+        // the same two stations, and the fallback out of budget at every replan): each robot
+        // is planned to its next goal alone, and on from there once it has arrived (`stalled`).
+        // Of robots with the same next goal, the first in priority goes; the others wait.
+        let cut_off = matches!(
+            result,
+            Err(PlanError::CutOff { .. } | PlanError::Unreachable { .. })
+        );
+        if result.is_err() && !cut_off && request.robots.iter().any(|r| r.goals.len() > 1) {
+            let mut next_goals = request.clone();
+            let mut claimed = BTreeSet::new();
+            for robot in &mut next_goals.robots {
+                robot.goals.truncate(1);
+                if robot.goals.first().is_some_and(|g| !claimed.insert(*g)) {
+                    robot.goals.clear();
+                }
+            }
+            if let Ok(plan) = self.planner.plan(&next_goals) {
+                result = Ok(plan);
+                request = next_goals;
+            }
+        }
         let result = result.and_then(|plan| self.checked(&request, plan));
         match result {
             Ok(plan) => {
