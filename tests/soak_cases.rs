@@ -389,6 +389,15 @@ fn case_479_a_crowd_with_no_plan_to_all_its_goals_goes_goal_by_goal() {
     case_passes_with_its_restarts(479);
 }
 
+/// Robot 6 stopped offline 6.8 cm from node 17, its new rest station: heard again, it held
+/// still (a stopped robot approached again only beyond DIST_DA, 8 cm) while the central,
+/// whose arrival radius is 4 cm, waited for it to arrive, from 121 s to the end. A stopped
+/// robot now approaches again beyond `REAPPROACH_ABOVE_M` (3.5 cm).
+#[test]
+fn case_6805_a_robot_stopped_short_of_its_rest_approaches_it_again() {
+    case_passes_with_its_restarts(6805);
+}
+
 /// After a central restart, two robots stood on node 41 (one out of Recovery Mode) and the
 /// replans failed; one turned on the spot as the other drove up diagonally, and the turning
 /// corner met it inside the circle it sweeps: a driving robot's scanner now also keeps out of

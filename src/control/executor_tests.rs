@@ -122,7 +122,7 @@ fn repeated_identical_lists_do_not_reset_the_motion_state() {
         out = robot.cycle(Some(&l));
     }
     assert_eq!(out.state, MotionState::Stop);
-    robot.pose.x_m -= 0.05;
+    robot.pose.x_m -= 0.002;
     robot.pose.theta_rad += 0.3;
     let out = robot.cycle(Some(&l));
     assert_eq!(out.state, MotionState::Stop);

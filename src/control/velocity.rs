@@ -37,6 +37,14 @@ pub const SETTLE_WITHIN_M: f64 = 0.005;
 /// two nodes, a robot sent to the farther one held a robot beside the nearer for good).
 pub const HELD_TURN_SETTLES_WITHIN_M: f64 = 0.2;
 
+/// A stopped robot farther than this from its target approaches it again: past TOL_FINDIST
+/// (where Decelerate counts a stop as arrival), with room for pose noise, and within the
+/// central's arrival radius (`central::CentralConfig::arrived_within_m`, 4 cm), so a robot
+/// never stands still where the central still waits for it to arrive. DIST_DA (8 cm) was
+/// the bound before: heard again 6.8 cm from the rest station it had stopped at offline, a
+/// robot held still while the central waited for its arrival (soak case 6805).
+pub const REAPPROACH_ABOVE_M: f64 = 0.035;
+
 /// Settle's speed along the robot's axis: a quarter of LINVELNOM, about 1 cm/s, so a cycle of
 /// 80 ms moves it 0.8 mm and it stops within [`SETTLE_WITHIN_M`] without overshoot.
 pub const SETTLE_SPEED_MPS: f64 = 0.01;
@@ -291,13 +299,13 @@ fn next_state(
         MotionState::Settle if along_axis_m(errors).abs() <= SETTLE_WITHIN_M => {
             Some(MotionState::Rotate)
         }
-        // Ours, not in Fig. 3.9: stopped farther than DIST_DA from its target, the robot is not
-        // where it thought it stopped (a fresh camera pose corrected an estimate that drifted
-        // offline, or it was pushed): it approaches again. Within DIST_DA, Stop holds whatever
-        // the pose noise says. Without this the same target, resent every cycle, left it
-        // stopped short for good, and the central waited for its arrival (fault-mission seed
-        // 1346: 10.6 cm short of node 21).
-        MotionState::Stop if errors.distance_m > params.dist_da_m => Some(MotionState::Rotate),
+        // Ours, not in Fig. 3.9: stopped farther than `REAPPROACH_ABOVE_M` from its target, the
+        // robot is not where it thought it stopped (a fresh camera pose corrected an estimate
+        // that drifted offline, or it was pushed): it approaches again. Closer, Stop holds
+        // whatever the pose noise says. Without this the same target, resent every cycle, left
+        // it stopped short for good, and the central waited for its arrival (fault-mission
+        // seed 1346: 10.6 cm short of node 21).
+        MotionState::Stop if errors.distance_m > REAPPROACH_ABOVE_M => Some(MotionState::Rotate),
         _ => None,
     }
 }

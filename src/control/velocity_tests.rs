@@ -172,10 +172,16 @@ fn final_rotation_stops_within_theta_da() {
         Some(MotionState::Stop)
     );
     assert_eq!(next(MotionState::FinalRot, not_yet, target), None);
-    // Stop holds near the target whatever the heading says; farther than DIST_DA it is not
-    // where it stopped, and approaches again.
-    let near = Pose::new(0.65, 0.4, 0.0);
+    // Stop holds near the target whatever the heading says; farther than REAPPROACH_ABOVE_M it
+    // is not where it stopped, and approaches again: 5 cm off, beyond the central's arrival
+    // radius of 4 cm, it would otherwise stand where the central waits for it to arrive.
+    let near = Pose::new(0.6 + REAPPROACH_ABOVE_M - 0.005, 0.4, 0.0);
     assert_eq!(next(MotionState::Stop, near, target), None);
+    let off = Pose::new(0.65, 0.4, 0.0);
+    assert_eq!(
+        next(MotionState::Stop, off, target),
+        Some(MotionState::Rotate)
+    );
     let far = Pose::new(0.0, 0.0, 0.0);
     assert_eq!(
         next(MotionState::Stop, far, target),
@@ -252,8 +258,8 @@ fn stop_holds_near_its_target_and_far_from_it_approaches_again() {
         control.update(Pose::new(0.4, 0.28, 0.0), &p).state,
         MotionState::Stop
     );
-    // Nudged within DIST_DA (pose noise, a push): still Stop, still still.
-    let cmd = control.update(Pose::new(0.45, 0.26, 1.0), &p);
+    // Nudged within REAPPROACH_ABOVE_M (pose noise, a push): still Stop, still still.
+    let cmd = control.update(Pose::new(0.42, 0.27, 1.0), &p);
     assert_eq!(
         (cmd.state, cmd.linear_mps, cmd.angular_radps),
         (MotionState::Stop, 0.0, 0.0)
