@@ -564,17 +564,17 @@ impl Central {
         self.recovery_activations
     }
 
-    /// Robots Recovery Mode moved that were heard again afterwards.
-    /// Losses taken back because the robot was heard again too soon to have been in a fault.
     /// Plans the planner made that `plan::verify` refused (a fault of ours: must be 0).
     pub fn plans_refused(&self) -> u32 {
         self.plans_refused
     }
 
+    /// Losses taken back because the robot was heard again too soon to have been in a fault.
     pub fn false_losses(&self) -> u32 {
         self.false_losses
     }
 
+    /// Robots Recovery Mode moved that were heard again afterwards.
     pub fn recovered_robots(&self) -> usize {
         self.recovered_robots.len()
     }
