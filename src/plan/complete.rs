@@ -37,10 +37,12 @@ pub struct Agent {
     pub ignore_faults: bool,
 }
 
-/// What the search found.
-pub enum Outcome {
-    /// Per agent, (node, heading) at k = 0, 1, ..., its arrival at its last goal.
-    Solved(Vec<Vec<(u32, Heading)>>),
+/// Per agent, (node, heading) at k = 0, 1, ..., its arrival at its last goal.
+pub type Paths = Vec<Vec<(u32, Heading)>>;
+
+/// Why the search found no plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failure {
     /// Every configuration reachable from the start was tried: no 1-robust plan exists.
     Unsolvable { configurations: usize },
     /// The budget ran out first.
@@ -138,14 +140,14 @@ struct Search<'a> {
 }
 
 /// Plans the agents with the complete configuration search, within `max_pops` constraint pops.
-pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Outcome {
+pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, Failure> {
     // Goals reached are counted in 8 bits of a configuration entry.
     if agents.is_empty()
         || agents
             .iter()
             .any(|a| a.goals.is_empty() || a.goals.len() > 255)
     {
-        return Outcome::Budget;
+        return Err(Failure::Budget);
     }
     let dist: Vec<Vec<Vec<u32>>> = agents
         .iter()
@@ -163,7 +165,7 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Outcome {
         .collect();
     ends.sort_unstable();
     if ends.windows(2).any(|w| w[0] == w[1]) {
-        return Outcome::Unsolvable { configurations: 0 };
+        return Err(Failure::Unsolvable { configurations: 0 });
     }
     let mut search = Search {
         floor,
@@ -180,7 +182,7 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Outcome {
     for (i, a) in agents.iter().enumerate() {
         let r = reached_of(start[i]);
         if r < a.goals.len() && search.dist[i][r][a.node as usize] == FAR {
-            return Outcome::Unsolvable { configurations: 1 };
+            return Err(Failure::Unsolvable { configurations: 1 });
         }
     }
     let mut visits: Vec<Visit> = Vec::new();
@@ -197,7 +199,7 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Outcome {
     let mut pops = 0usize;
     while let Some(&top) = open.last() {
         if search.is_goal(&visits[top].config) {
-            return Outcome::Solved(search.paths(&visits, top));
+            return Ok(search.paths(&visits, top));
         }
         let Some(constraint) = visits[top].constraints.pop_front() else {
             open.pop();
@@ -205,7 +207,7 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Outcome {
         };
         pops += 1;
         if pops > max_pops || visits.len() >= MAX_CONFIGURATIONS {
-            return Outcome::Budget;
+            return Err(Failure::Budget);
         }
         // Grow the constraint tree one agent deeper (LaCAM's low level).
         let depth = constraint.bound.len();
@@ -236,9 +238,9 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Outcome {
         known.insert(next, visits.len() - 1);
         open.push(visits.len() - 1);
     }
-    Outcome::Unsolvable {
+    Err(Failure::Unsolvable {
         configurations: visits.len(),
-    }
+    })
 }
 
 impl Search<'_> {

@@ -274,16 +274,9 @@ pub struct Planner {
     /// Requests the complete fallback failed on lately (a digest each, with what it found): a
     /// central asks the same thing again every cycle while a robot is stuck, and the answer
     /// does not change.
-    fallback_failures: VecDeque<(u64, FallbackFailure)>,
+    fallback_failures: VecDeque<(u64, complete::Failure)>,
     /// The complete fallback's bound (`complete::MAX_POPS`), lower for tests of many requests.
     fallback_pops: usize,
-}
-
-/// How the complete fallback failed on a request.
-#[derive(Clone, Copy)]
-enum FallbackFailure {
-    Unsolvable { configurations: usize },
-    Budget,
 }
 
 /// Fallback failures remembered (`Planner::fallback_failures`).
@@ -465,7 +458,7 @@ impl Planner {
             return Err(error);
         }
         match self.fall_back(request) {
-            complete::Outcome::Solved(paths) => {
+            Ok(paths) => {
                 // Every robot takes part at once: the request's order is their priority.
                 let robots = request
                     .robots
@@ -478,37 +471,25 @@ impl Planner {
                     ..FleetPlan::of_states(robots, priority_raises, expansions)
                 })
             }
-            complete::Outcome::Unsolvable { configurations } => Err(PlanError::NoPlanExists {
+            Err(complete::Failure::Unsolvable { configurations }) => Err(PlanError::NoPlanExists {
                 robot: error.robot(),
                 cause: error.to_string(),
                 configurations,
             }),
-            complete::Outcome::Budget => Err(error),
+            Err(complete::Failure::Budget) => Err(error),
         }
     }
 
     /// The complete configuration search (`complete`), every robot of the request taking part:
     /// one at rest may step aside and come back. A request it failed on lately fails again at
     /// once.
-    fn fall_back(&mut self, request: &PlanRequest) -> complete::Outcome {
+    fn fall_back(&mut self, request: &PlanRequest) -> Result<complete::Paths, complete::Failure> {
         let digest = fallback_digest(request);
         if let Some(&(_, failure)) = self.fallback_failures.iter().find(|(d, _)| *d == digest) {
-            return match failure {
-                FallbackFailure::Unsolvable { configurations } => {
-                    complete::Outcome::Unsolvable { configurations }
-                }
-                FallbackFailure::Budget => complete::Outcome::Budget,
-            };
+            return Err(failure);
         }
         let outcome = self.search_configurations(request);
-        let failure = match outcome {
-            complete::Outcome::Solved(_) => None,
-            complete::Outcome::Unsolvable { configurations } => {
-                Some(FallbackFailure::Unsolvable { configurations })
-            }
-            complete::Outcome::Budget => Some(FallbackFailure::Budget),
-        };
-        if let Some(failure) = failure {
+        if let Err(failure) = outcome {
             if self.fallback_failures.len() == FALLBACK_FAILURES_KEPT {
                 self.fallback_failures.pop_front();
             }
@@ -517,7 +498,10 @@ impl Planner {
         outcome
     }
 
-    fn search_configurations(&self, request: &PlanRequest) -> complete::Outcome {
+    fn search_configurations(
+        &self,
+        request: &PlanRequest,
+    ) -> Result<complete::Paths, complete::Failure> {
         let agents: Vec<complete::Agent> = request
             .robots
             .iter()
@@ -544,7 +528,7 @@ impl Planner {
             self.fallback_pops.min(complete::MAX_POPS_WHILE_LOCKED)
         };
         if max_pops == 0 {
-            return complete::Outcome::Budget;
+            return Err(complete::Failure::Budget);
         }
         complete::solve(&floor, &agents, max_pops)
     }
