@@ -5,8 +5,9 @@
 //! those errors call for, and returns the body velocities of the resulting state (eqs. 3.6-3.13).
 //! Rotate turns in place toward the target, GoForward drives at nominal speed while steering,
 //! Decelerate slows in proportion to the remaining distance, FinalRot turns in place to the
-//! target heading, and Stop holds until a different target arrives. Settle (ours) backs a turn
-//! that the safety scanner holds onto its node first (see [`MotionState::Settle`]).
+//! target heading, and Stop holds until a different target arrives. Settle (ours) drives a turn
+//! that the safety scanner holds along the robot's axis to abeam of its near target first (see
+//! [`MotionState::Settle`]).
 
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
@@ -239,8 +240,8 @@ fn same_target(a: Pose, b: Pose) -> bool {
 
 /// Whether a turn in `state` that the scanner held should first settle onto the target: only
 /// the turns at a target no farther than `HELD_TURN_SETTLES_WITHIN_M` (FinalRot's always is),
-/// so Settle never drives far along a heading that is not the link's, and only when the target
-/// is off along the axis.
+/// so Settle drives at most that far along a heading that may not be the link's, and only when
+/// the target is off along the axis.
 fn should_settle(state: MotionState, errors: &TargetErrors) -> bool {
     let near = match state {
         MotionState::FinalRot => true,

@@ -358,10 +358,16 @@ mod tests {
             ),
             (2, vec![step(0, 2, 2, Start)]),
         ]);
-        assert!(matches!(
+        // At k = 4 robot 1 reaches node 3 (index 2), where robot 2 has stood since k = 0.
+        assert_eq!(
             verify(&map, &req, &fleet),
-            Err(PlanBreach::Follows { k: 3, .. } | PlanBreach::SharedNode { k: 4, .. })
-        ));
+            Err(PlanBreach::SharedNode {
+                a: RobotId(1),
+                b: RobotId(2),
+                node: NodeId(3),
+                k: 4
+            })
+        );
     }
 
     #[test]
