@@ -184,8 +184,8 @@ fn run_case(case: &Case, map: &Map) -> (RunSummary, Observed) {
             }
         }
         for (was, track) in silent.iter_mut().zip(world.central().robots()) {
-            observed.losses += u32::from(track.silent && !*was);
-            *was = track.silent;
+            observed.losses += u32::from(track.is_silent() && !*was);
+            *was = track.is_silent();
         }
     }
     let summary = world.summary();

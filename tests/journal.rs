@@ -38,7 +38,7 @@ fn central_config(mission: &Mission, map: &Map) -> CentralConfig {
 /// Runs until a robot is silent inside a mapped fault (after at least `min_cycles` cycles).
 fn run_until_silent(world: &mut World, min_cycles: u32) -> u32 {
     let mut cycles = 0;
-    while cycles < min_cycles || !world.central().robots().iter().any(|r| r.silent) {
+    while cycles < min_cycles || !world.central().robots().iter().any(|r| r.is_silent()) {
         assert!(!world.is_over(), "the run ended with nobody silent");
         if world.tick().central_cycle {
             cycles += 1;
@@ -93,6 +93,7 @@ fn a_resumed_central_journals_what_it_was_given() {
     let mut expected = original.clone();
     expected.now_s = 0.0;
     expected.restart_holds = again.restart_holds.clone();
+    let mut held_ids = Vec::new();
     for (i, (want, got)) in expected.robots.iter_mut().zip(&again.robots).enumerate() {
         if want.silent {
             continue;
@@ -107,11 +108,16 @@ fn a_resumed_central_journals_what_it_was_given() {
         }
         assert!(got.recovery.deadline_s.is_some());
         assert!(again.restart_holds.iter().any(|h| h.robot == got.id));
+        // A relink the restart interrupted is held with the rest: no relink, no replan due.
         want.silent = true;
         want.reserved = got.reserved.clone();
+        want.relink_confirm_at_s = None;
+        want.relink_reserved.clear();
+        held_ids.push(want.id);
         want.schedule_start_s = got.schedule_start_s;
         want.recovery.deadline_s = got.recovery.deadline_s;
     }
+    expected.found.retain(|r| !held_ids.contains(r));
     assert_eq!(again, expected);
     // And a second restart changes nothing more.
     let twice = restart(&resumed, &mission, &map, 0.0, 0.0);
@@ -157,7 +163,7 @@ fn a_restart_changes_no_command_list_when_every_robot_is_heard_at_once() {
         let outcome = world.tick();
         tick += 1;
         let heard: Vec<RobotId> = outcome.localisations.iter().map(|(r, _)| *r).collect();
-        let faulted = world.central().robots().iter().any(|r| r.silent);
+        let faulted = world.central().robots().iter().any(|r| r.is_silent());
         if swap_at.is_none()
             && tick > 1500
             && !connected.is_empty()
@@ -172,7 +178,7 @@ fn a_restart_changes_no_command_list_when_every_robot_is_heard_at_once() {
             .central()
             .robots()
             .iter()
-            .filter(|r| !r.silent)
+            .filter(|r| !r.is_silent())
             .map(|r| r.id)
             .collect();
     }
@@ -299,12 +305,15 @@ fn silent_robots_keep_their_nodes_across_a_restart() {
     let t = world.time_s();
     let before = world.central();
     let silent: Vec<usize> = (0..before.robots().len())
-        .filter(|&i| before.robots()[i].silent)
+        .filter(|&i| before.robots()[i].is_silent())
         .collect();
     let mut resumed = restart(before, &mission, &map, t, t);
     for &i in &silent {
-        assert_eq!(resumed.robots()[i].reserved, before.robots()[i].reserved);
-        assert!(!resumed.robots()[i].reserved.is_empty());
+        assert_eq!(
+            resumed.robots()[i].link().reserved(),
+            before.robots()[i].link().reserved()
+        );
+        assert!(!resumed.robots()[i].link().reserved().is_empty());
     }
     let held: Vec<(usize, Vec<NodeIdx>)> = (0..before.robots().len())
         .filter(|i| !silent.contains(i))
@@ -312,13 +321,13 @@ fn silent_robots_keep_their_nodes_across_a_restart() {
         .collect();
     assert!(!held.is_empty());
     for (i, _) in &held {
-        assert!(resumed.robots()[*i].silent, "held until heard");
+        assert!(resumed.robots()[*i].is_silent(), "held until heard");
     }
     // A replan before anyone is heard plans nobody through those nodes.
     resumed.force_replan(t + 0.01).unwrap();
     let locked = resumed.locked_nodes().to_vec();
     for &i in &silent {
-        for n in &before.robots()[i].reserved {
+        for n in before.robots()[i].link().reserved() {
             assert!(locked.contains(n), "silent robot's node {n:?} freed");
         }
     }
@@ -334,12 +343,18 @@ fn silent_robots_keep_their_nodes_across_a_restart() {
     let id = resumed.robots()[i].id;
     let pose = resumed.robots()[i].pose;
     resumed.localise(id, pose, t + 0.02);
-    assert!(!resumed.robots()[i].silent);
-    assert!(!resumed.robots()[i].relink_reserved.is_empty());
+    assert!(!resumed.robots()[i].is_silent());
+    assert!(resumed.robots()[i]
+        .link()
+        .relink()
+        .is_some_and(|r| !r.held.is_empty()));
     // The silent robot in the fault stays silent and keeps its nodes.
     for &i in &silent {
-        assert!(resumed.robots()[i].silent);
-        assert_eq!(resumed.robots()[i].reserved, before.robots()[i].reserved);
+        assert!(resumed.robots()[i].is_silent());
+        assert_eq!(
+            resumed.robots()[i].link().reserved(),
+            before.robots()[i].link().reserved()
+        );
     }
 }
 
@@ -349,7 +364,7 @@ fn a_robot_unheard_after_the_restart_is_lost() {
     let (mission, map) = mission("missions/test-g.toml");
     let central = Central::new(map.clone(), &mission, 0.0).unwrap();
     let mut resumed = restart(&central, &mission, &map, 0.0, 0.0);
-    assert!(resumed.robots().iter().all(|r| r.silent));
+    assert!(resumed.robots().iter().all(|r| r.is_silent()));
     assert!(resumed.communication().lost().is_empty(), "no fault mapped");
     // Robot 1 is heard, the others are not.
     let first = resumed.robots()[0].clone();
@@ -358,7 +373,7 @@ fn a_robot_unheard_after_the_restart_is_lost() {
         resumed.localise(first.id, first.pose, t);
         resumed.cycle(t);
     }
-    assert!(!resumed.robots()[0].silent);
+    assert!(!resumed.robots()[0].is_silent());
     let lost: Vec<RobotId> = resumed
         .communication()
         .lost()

@@ -126,7 +126,7 @@ fn a_robot_heard_again_after_recovery_is_no_longer_recovering() {
         for track in world.central().robots() {
             let timer = world.central().recovery_timer(track.id).unwrap();
             assert!(
-                track.silent || !timer.active,
+                track.is_silent() || !timer.active,
                 "seed {seed}: R{} heard but still recovering",
                 track.id.0
             );

@@ -12,6 +12,9 @@
 //! robots with their estimates, the per-node lost and heard stays of eq. 4.2's estimator, each
 //! connected robot's ongoing stay), the window and plan locks, the robots heard again whose
 //! replan is due, the robots not heard since an earlier restart, and the mission's identity.
+//! The link fields (silent, heard, reserved, relink, Recovery Mode active, found, restart
+//! holds) are a flat view of each robot's `central::Link`, taken from it and turned back into
+//! it on resume.
 //!
 //! Not in it: the planner's caches (rebuilt from the map), each robot's Recovery Mode rules and
 //! the free stations (rebuilt from the mission), the configuration (the caller's, from the

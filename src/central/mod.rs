@@ -24,10 +24,12 @@
 //! had connected as silent until a fresh pose shows where it is.
 
 pub mod journal;
+pub mod link;
 pub mod operator;
 mod track;
 
 pub use journal::{Journal, JournalError};
+pub use link::Link;
 pub use track::{RobotTrack, StepDone};
 
 use crate::control::{CommandList, TargetStep};
@@ -376,8 +378,6 @@ struct Recovery {
     /// Retreats are also foreseen from `tried` and `tried_alt` without it, until `tried_alt`
     /// is forgotten. Not journaled: a resumed central foresees a little less.
     maybe_untried: Option<NodeIdx>,
-    /// The robot is on a recovery path or rests at its end.
-    active: bool,
 }
 
 impl Recovery {
@@ -401,15 +401,6 @@ impl Recovery {
     }
 }
 
-/// A robot not heard since the central resumed from its journal.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Hold {
-    /// When the central resumed; unheard for `lost_after_s` after, the robot counts as lost.
-    since_s: f64,
-    /// The others were planned around it since: a fresh pose asks for a replan.
-    planned_around: bool,
-}
-
 /// The Central Control Module of one mission.
 pub struct Central {
     map: Map,
@@ -424,16 +415,12 @@ pub struct Central {
     recovery: Vec<Recovery>,
     recovery_activations: u32,
     recovered_robots: BTreeSet<RobotId>,
-    /// Robots seen again since the last cycle (their exit replan is due).
-    found: Vec<RobotId>,
     /// Entry/exit nodes the window lock holds now (to replan when they change).
     window_locks: Vec<NodeIdx>,
     /// Stations no robot works at (for moving a rest station out of a fault).
     free_stations: Vec<NodeIdx>,
     /// The nodes locked in the last plan.
     locked: Vec<NodeIdx>,
-    /// Robots not heard since the central resumed from its journal (see `journal`).
-    restart_holds: std::collections::BTreeMap<RobotId, Hold>,
     false_losses: u32,
     /// Plans refused because they broke the planner's rules (`plan::verify`; must stay 0).
     plans_refused: u32,
@@ -500,7 +487,6 @@ impl Central {
                 tried_alt: None,
                 tried_alt_until_s: None,
                 maybe_untried: None,
-                active: false,
             })
             .collect();
         let workstations: Vec<NodeIdx> = mission
@@ -527,11 +513,9 @@ impl Central {
             recovery,
             recovery_activations: 0,
             recovered_robots: BTreeSet::new(),
-            found: Vec::new(),
             window_locks: Vec::new(),
             free_stations,
             locked: Vec::new(),
-            restart_holds: std::collections::BTreeMap::new(),
             false_losses: 0,
             plans_refused: 0,
             stall_retry_at_s: 0.0,
@@ -595,7 +579,7 @@ impl Central {
         self.robots
             .iter()
             .zip(&self.recovery)
-            .all(|(r, recovery)| r.done && !(r.silent && recovery.deadline_s.is_some()))
+            .all(|(r, recovery)| r.done && !(r.is_silent() && recovery.deadline_s.is_some()))
     }
 
     /// A localisation for `robot` (thesis 3.3, every 170 ms). Unknown robots are ignored.
@@ -615,21 +599,17 @@ impl Central {
         let silent_s = now_s - self.robots[i].seen_s;
         let track = &mut self.robots[i];
         // Not heard since a restart of the central: its silence was the central's, not a fault's.
-        let restart_hold = if track.silent {
-            self.restart_holds.remove(&robot)
-        } else {
-            None
-        };
+        let restart_hold = track.link.held_since_restart().is_some();
         // After a silence the node it was last heard on says nothing about where it is now
         // (it may be several links on), so it is placed on the nearest node of the whole map.
         // After a restart it says as much as ever: a robot farther on is placed afresh anyway.
-        let last_node = (!track.silent || restart_hold.is_some()).then_some(track.node);
+        let last_node = (!track.is_silent() || restart_hold).then_some(track.node);
         track.node = associate(map, pose.position(), last_node, config.association_jump_m);
         track.pose = pose;
         track.seen_s = now_s;
         // A relink still to be confirmed is not trusted yet (`confirm_relinks`); the first
         // frame after a silence opens one below.
-        if !track.silent && track.relink_confirm_at_s.is_none() {
+        if track.link.trusted() {
             track.trusted_s = now_s;
         }
         // Heard for the first time after Recovery Mode sent it off silent from the start: the
@@ -638,51 +618,41 @@ impl Central {
         // send the robot to a station another may rest on for good (soak case 5343). A robot
         // whose mission was already over (at rest from the start) has only that station left:
         // it is its new rest station, as for a robot heard before (thesis 5.1).
-        if !track.heard && self.recovery[i].active && track.goals.len() > 1 {
+        if !track.heard() && track.link.recovering() && track.goals.len() > 1 {
             track.goals.remove(0);
         }
-        track.heard = true;
+        let recovering = track.link.recovering();
         let node = track.node;
-        let events = if let Some(Hold { planned_around, .. }) = restart_hold {
+        let events = if restart_hold {
             // Heard after the restart: positive evidence of where it is. It kept to its list
             // meanwhile, so the steps before this node are done. While the others still follow
             // the plan made with it, it goes on with that plan; once they were planned around
             // it, it is replanned as a robot heard again after a silence is, its held nodes
-            // kept until the link is confirmed.
-            track.silent = false;
-            if planned_around {
-                track.relink_reserved = std::mem::take(&mut track.reserved);
-                track.relink_confirm_at_s = Some(now_s + config.lost_after_s);
-                self.found.push(robot);
-            } else {
-                track.reserved.clear();
-            }
+            // kept until the link is confirmed (`Link::heard_again`).
+            track.link.heard_again(now_s + config.lost_after_s);
             let caught_up = track.catch_up(node, now_s);
             self.push_steps_done(robot, &caught_up, now_s);
             let recovery = &mut self.recovery[i];
             recovery.deadline_s = None;
             recovery.foresee_next_s = None;
-            if recovery.active {
+            if recovering {
                 self.recovered_robots.insert(robot);
             }
             // It was connected when the central stopped, and is now: no fault to correct.
             self.comm.observe_connected(robot, node)
-        } else if track.silent {
+        } else if track.is_silent() {
             // Heard again: positive evidence of where it is (thesis 4.2.1 correction), and it
             // is planned again at once. One frame heard through a flickering link says where
             // the robot is, not that the new list will reach it: until it has stayed heard for
             // as long as a loss takes, the nodes it held are remembered, and held again if it
             // falls silent (it may still be driving its old list).
-            track.silent = false;
-            track.relink_reserved = std::mem::take(&mut track.reserved);
-            track.relink_confirm_at_s = Some(now_s + config.lost_after_s);
-            self.found.push(robot);
+            track.link.heard_again(now_s + config.lost_after_s);
             let caught_up = track.catch_up(node, now_s);
             self.push_steps_done(robot, &caught_up, now_s);
             let recovery = &mut self.recovery[i];
             recovery.deadline_s = None;
             recovery.foresee_next_s = None;
-            if recovery.active {
+            if recovering {
                 self.recovered_robots.insert(robot);
             }
             // Lost again before the link is confirmed, the robot may yet have heard lists for
@@ -690,7 +660,7 @@ impl Central {
             if !recovery.tried.is_empty() && recovery.tried_alt.is_none() {
                 recovery.tried_alt = Some(Vec::new());
             }
-            if recovery.active {
+            if recovering {
                 recovery.maybe_untried = recovery.tried.last().copied();
             }
             // Random datagram loss makes a few losses an hour (3 frames in a row go at 10 %
@@ -714,6 +684,7 @@ impl Central {
                 None => self.comm.robot_found(robot, node),
             }
         } else {
+            track.link.first_heard();
             self.comm.observe_connected(robot, node)
         };
         for event in events {
@@ -754,8 +725,16 @@ impl Central {
         if !lost.is_empty() {
             communication_cause = Some(ReplanCause::RobotsLost(lost));
         }
-        if !self.found.is_empty() {
-            let found = std::mem::take(&mut self.found);
+        let found: Vec<RobotId> = self
+            .robots
+            .iter_mut()
+            .filter(|t| t.link.replan_due())
+            .map(|t| {
+                t.link.replanned();
+                t.id
+            })
+            .collect();
+        if !found.is_empty() {
             self.reassign_rests_in_faults(Some(&found), now_s);
             communication_cause = Some(ReplanCause::RobotsFound(found));
         } else if communication_cause.is_some()
@@ -781,7 +760,7 @@ impl Central {
                 communication_cause = Some(ReplanCause::LockWindow);
             }
         }
-        for track in self.robots.iter_mut().filter(|t| !t.silent) {
+        for track in self.robots.iter_mut().filter(|t| !t.is_silent()) {
             for done in track.advance(&self.map, &self.config, now_s) {
                 self.events.push(CentralEvent::StepDone {
                     t_s: now_s,
@@ -807,7 +786,7 @@ impl Central {
             self.communication_interventions += 1;
             // A failed replan keeps the old plans; robots the planner cannot route hold still.
             let _ = self.replan(cause, now_s);
-        } else if !self.comm.any_lost()
+        } else if !self.robots.iter().any(|t| t.link.is_lost())
             || self.config.supervisor.planning_while_lost == PlanningWhileLost::Connected
         {
             // Thesis 4.2 overrules the Planning Supervision while a robot is silent; by default
@@ -816,7 +795,7 @@ impl Central {
                 let fleet: Vec<RobotProgress> = self
                     .robots
                     .iter()
-                    .filter(|r| !r.silent)
+                    .filter(|r| !r.is_silent())
                     .map(RobotTrack::progress)
                     .collect();
                 planning::check(&self.map, &self.config.supervisor, &fleet)
@@ -886,7 +865,7 @@ impl Central {
         };
         let within_m = self.config.arrived_within_m;
         for (track, avoid) in self.robots.iter_mut().zip(avoid) {
-            if !track.silent {
+            if !track.is_silent() {
                 track.stop_short_of(&avoid, &self.map, within_m);
             }
         }
@@ -900,17 +879,17 @@ impl Central {
         // Per silent robot running its list: each node it holds, with the place in its list
         // where it reaches it (0: where it is, or held from before).
         let mut lists: Vec<std::collections::BTreeMap<NodeIdx, usize>> = Vec::new();
-        for (track, recovery) in self.robots.iter().zip(&self.recovery) {
-            if !track.silent {
+        for track in &self.robots {
+            if !track.is_silent() {
                 continue;
             }
-            if recovery.active {
+            if track.link.recovering() {
                 unforeseen.insert(track.node);
                 unforeseen.extend(track.remaining_nodes());
                 // Lost again before its link was trusted, it may still run the path it was
                 // on: those nodes are held (`RobotTrack::hold`) and no less in its way.
                 unforeseen.extend(track.reserved_nodes());
-            } else if !track.heard {
+            } else if !track.heard() {
                 unforeseen.insert(track.node);
             } else {
                 let mut order = std::collections::BTreeMap::from([(track.node, 0)]);
@@ -956,7 +935,7 @@ impl Central {
     fn watchdog(&mut self, now_s: f64) -> Option<(usize, f64)> {
         let mut due = None;
         for (i, (track, watch)) in self.robots.iter().zip(&mut self.watch).enumerate() {
-            if track.silent || track.done || track.goals.is_empty() || !track.heard {
+            if track.is_silent() || track.done || track.goals.is_empty() || !track.heard() {
                 *watch = Watch {
                     since_s: now_s,
                     ..Watch::default()
@@ -1005,8 +984,8 @@ impl Central {
         for j in 0..self.robots.len() {
             let other = &self.robots[j];
             if j == i
-                || other.silent
-                || !other.heard
+                || other.is_silent()
+                || !other.heard()
                 || other.pose.position().distance_m(body) > ASIDE_WITHIN_M
                 || self.detours.iter().any(|d| d.robot == other.id)
             {
@@ -1056,7 +1035,7 @@ impl Central {
         let body = stuck.pose.position();
         let mut closed: BTreeSet<NodeIdx> = self.locked.iter().copied().collect();
         closed.insert(stuck.node);
-        for track in self.robots.iter().filter(|t| t.silent) {
+        for track in self.robots.iter().filter(|t| t.is_silent()) {
             closed.insert(track.node);
             closed.extend(track.reserved_nodes());
             closed.extend(track.remaining_nodes());
@@ -1101,14 +1080,14 @@ impl Central {
         // While a robot is silent, its loss, its return and its Recovery Mode replan anyway;
         // retries then made robots' own recovery paths differ from the central's prediction
         // (random fault case 91 of `tests/fault_safety.rs`).
-        if now_s < self.stall_retry_at_s || self.robots.iter().any(|t| t.silent) {
+        if now_s < self.stall_retry_at_s || self.robots.iter().any(|t| t.is_silent()) {
             return None;
         }
         self.robots
             .iter()
             .find(|t| {
-                t.heard
-                    && !t.silent
+                t.heard()
+                    && !t.is_silent()
                     && !t.done
                     && !t.goals.is_empty()
                     && t.current >= t.steps.len()
@@ -1131,7 +1110,7 @@ impl Central {
         let track = &self.robots[i];
         // A robot not heard since a restart is probably still listening: it is held as it
         // would have been, from where it was last seen.
-        let ahead = if self.restart_holds.contains_key(&track.id) {
+        let ahead = if track.link.held_since_restart().is_some() {
             track.move_not_begun_if_heard(&self.map, self.config.arrived_within_m)
         } else {
             track.move_not_begun(&self.map, self.config.arrived_within_m)
@@ -1141,7 +1120,7 @@ impl Central {
         // little further at every release (soak case 9335).
         let ahead = ahead.or_else(|| {
             let step = track.steps.get(track.current)?;
-            (!track.silent
+            (!track.is_silent()
                 && self.held_at[i] == Some(track.current)
                 && step.action == crate::plan::Action::Move)
                 .then_some(step.node)
@@ -1153,7 +1132,7 @@ impl Central {
         let here = track.pose.position();
         self.robots.iter().enumerate().any(|(j, other)| {
             j != i
-                && other.heard
+                && other.heard()
                 && (other.pose.position().distance_m(at) < NODE_CLEAR_M
                     || in_the_way_of_move(other.pose, here, at)
                     || self.moving_into(j, ahead, i))
@@ -1170,7 +1149,7 @@ impl Central {
         let Some(step) = other.steps.get(other.current) else {
             return false;
         };
-        if other.silent || other.done || step.action != crate::plan::Action::Move {
+        if other.is_silent() || other.done || step.action != crate::plan::Action::Move {
             return false;
         }
         let not_begun = other
@@ -1190,7 +1169,7 @@ impl Central {
         // One pass: the first connected robot on each node (a fleet of hundreds each cycle).
         let mut first_on: BTreeMap<NodeIdx, usize> = BTreeMap::new();
         for i in 0..self.robots.len() {
-            if self.robots[i].silent {
+            if self.robots[i].is_silent() {
                 continue;
             }
             let node = self.robots[i].node;
@@ -1239,7 +1218,7 @@ impl Central {
             .robots
             .iter()
             .map(|r| {
-                r.silent
+                r.is_silent()
                     || (!matches!(cause, ReplanCause::Initial) && now_s - r.seen_s > STALE_AFTER_S)
             })
             .collect();
@@ -1477,8 +1456,8 @@ impl Central {
     /// New plans were made without the robots not heard since a restart: once heard, they are
     /// replanned too.
     fn planned_around_restart_holds(&mut self) {
-        for hold in self.restart_holds.values_mut() {
-            hold.planned_around = true;
+        for track in &mut self.robots {
+            track.link.planned_around();
         }
     }
 
@@ -1488,7 +1467,7 @@ impl Central {
     /// long (`control::recovery::RobotRecovery::link_back`).
     fn confirm_relinks(&mut self, now_s: f64) {
         for (track, recovery) in self.robots.iter_mut().zip(&mut self.recovery) {
-            if track.silent {
+            if track.is_silent() {
                 recovery.tried_alt_until_s = None;
             } else if recovery
                 .tried_alt_until_s
@@ -1499,8 +1478,10 @@ impl Central {
                 recovery.maybe_untried = None;
             }
             let Some(at) = track
-                .relink_confirm_at_s
-                .filter(|&at| !track.silent && now_s >= at)
+                .link
+                .relink()
+                .map(|r| r.confirm_at_s)
+                .filter(|&at| now_s >= at)
             else {
                 continue;
             };
@@ -1512,17 +1493,15 @@ impl Central {
             if !heard_since || now_s - track.seen_s >= lost_after_s {
                 continue;
             }
-            track.relink_confirm_at_s = None;
             track.trusted_s = now_s;
-            track.relink_reserved.clear();
             // The robot may not have heard the central for long enough to forget them.
             if !recovery.tried.is_empty() {
                 recovery.tried_alt = Some(std::mem::take(&mut recovery.tried));
             }
             recovery.tried_alt_until_s = Some(now_s + ALT_TRIED_FORGET_S);
-            // Its Recovery Mode is over: the robot takes the central's lists again, and the
-            // console no longer shows it recovering.
-            recovery.active = false;
+            // Its held nodes are forgotten, and its Recovery Mode is over: the robot takes the
+            // central's lists again, and the console no longer shows it recovering.
+            track.link.confirm();
         }
     }
 
@@ -1532,15 +1511,15 @@ impl Central {
         let mut lost = Vec::new();
         let mut foreseen = Vec::new();
         for (i, track) in self.robots.iter_mut().enumerate() {
-            if track.silent && now_s - track.seen_s > FALSE_LOSS_WITHIN_S {
+            if track.is_silent() && now_s - track.seen_s > FALSE_LOSS_WITHIN_S {
                 // Silent too long for lost datagrams: its loss stands.
                 self.comm.settle(track.id);
             }
             // A robot held since a restart is silent already; unheard for as long after the
             // restart, it is lost as any other (the central is back, so the silence is a fault).
-            let unheard = match self.restart_holds.get(&track.id) {
-                Some(hold) => now_s - hold.since_s > self.config.lost_after_s,
-                None => !track.silent && now_s - track.seen_s > self.config.lost_after_s,
+            let unheard = match track.link.held_since_restart() {
+                Some((since_s, _)) => now_s - since_s > self.config.lost_after_s,
+                None => !track.is_silent() && now_s - track.seen_s > self.config.lost_after_s,
             };
             if !unheard {
                 continue;
@@ -1548,17 +1527,13 @@ impl Central {
             // A robot held since a restart stopped hearing lists when the central went down,
             // not now: its own Recovery Mode timer has run since then, and so has the one
             // `hold_until_heard` set, which stays if it is the earlier.
-            let held_since_restart_due_s = self
-                .restart_holds
-                .remove(&track.id)
+            let held_since_restart_due_s = track
+                .link
+                .held_since_restart()
                 .and(self.recovery[i].deadline_s);
-            track.silent = true;
             // Lost again before the link was trusted: the old list's nodes are held again (on
             // top of those held since a restart).
-            track.relink_confirm_at_s = None;
-            let relink_reserved = std::mem::take(&mut track.relink_reserved);
-            track.hold(relink_reserved);
-            track.reserve_remaining(now_s);
+            track.lose(now_s);
             let path = track.remaining_nodes();
             let remaining_steps = track.remaining_steps();
             let mut lists_before = track.lists_maybe_held();
@@ -1672,7 +1647,7 @@ impl Central {
     fn foresee_next_retreats(&mut self, now_s: f64) {
         for i in 0..self.robots.len() {
             let due = self.recovery[i].foresee_next_s.is_some_and(|d| now_s >= d);
-            if !due || !self.robots[i].silent {
+            if !due || !self.robots[i].is_silent() {
                 continue;
             }
             self.recovery[i].foresee_next_s = None;
@@ -1690,7 +1665,7 @@ impl Central {
 
     /// Whether silent robot `i`'s Recovery Mode timer has run out by `now_s`.
     fn recovery_due(&self, i: usize, now_s: f64) -> bool {
-        self.robots[i].silent && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
+        self.robots[i].is_silent() && self.recovery[i].deadline_s.is_some_and(|d| now_s >= d)
     }
 
     /// Recovery Mode for silent robot `i`, whose timer ran out: its station and path, held for
@@ -1701,7 +1676,7 @@ impl Central {
         // one), so the next starts where that path ends, as the robot's own does; also for a
         // robot never heard, which `final_pose_of_plan` places at its start.
         let (from, heading) = match self.robots[i].steps.last() {
-            Some(step) if self.recovery[i].active => (step.node, step.heading),
+            Some(step) if self.robots[i].link.recovering() => (step.node, step.heading),
             _ => self.robots[i].final_pose_of_plan(),
         };
         let recovery = &mut self.recovery[i];
@@ -1735,7 +1710,7 @@ impl Central {
                 &mut tried,
             ));
         }
-        let sent_before = std::mem::replace(&mut recovery.active, true);
+        let sent_before = self.robots[i].link.recovering();
         let step_s = self.config.step_time_s;
         recovery.deadline_s = Some(now_s + plan.steps.len() as f64 * step_s);
         // A robot that hears the path as a list (its start step done at once, so the list
@@ -1752,7 +1727,7 @@ impl Central {
         // mission began; the connected one can be told, so it is the one that moves.
         self.move_rests_off(station, robot, now_s);
         let track = &mut self.robots[i];
-        let goals = if track.heard {
+        let goals = if track.heard() {
             // Its timer ran out: it has run its whole list, so its sub-missions count as done
             // and the shift of rest station is its new one (thesis 5.1).
             track.goals_reached += track.goals.len() as u32;
@@ -1770,7 +1745,7 @@ impl Central {
         };
         track.reopen(goals);
         track.install(&plan, now_s);
-        track.reserve_remaining(now_s);
+        track.recovering_along_plan(now_s);
         let path = track.remaining_nodes();
         self.planned_around_restart_holds();
         self.events.push(CentralEvent::RecoveryActivated {
@@ -1801,7 +1776,7 @@ impl Central {
             let track = &self.robots[i];
             let heading_there = track.goals.last() == Some(&station);
             let resting_there = track.done && track.node == station;
-            if track.id == keep || track.silent || !(heading_there || resting_there) {
+            if track.id == keep || track.is_silent() || !(heading_there || resting_there) {
                 continue;
             }
             let Some(to) = self.free_station_near(station, i, &[station]) else {
@@ -1883,7 +1858,7 @@ impl Central {
             let claimed = just_found
                 && (self.claimed_by_silent_robot(rest, i) || self.still_needed_by_other(rest, i));
             let concerned = every_robot || just_found;
-            if self.robots[i].silent || !((faulted.contains(&rest) && concerned) || claimed) {
+            if self.robots[i].is_silent() || !((faulted.contains(&rest) && concerned) || claimed) {
                 continue;
             }
             let lost_at = self.comm.fault_probability();
@@ -1930,7 +1905,7 @@ impl Central {
         self.robots
             .iter()
             .enumerate()
-            .any(|(j, r)| j != i && r.silent && r.goals.last() == Some(&station))
+            .any(|(j, r)| j != i && r.is_silent() && r.goals.last() == Some(&station))
     }
 
     /// The entry/exit nodes the window lock holds now: those within one link of where a
@@ -1938,12 +1913,12 @@ impl Central {
     fn window_entries(&self, now_s: f64) -> Vec<NodeIdx> {
         // Checked every cycle in window mode: nothing to hold, nothing to allocate, while
         // every robot is heard.
-        if !self.comm.any_lost() {
+        if !self.robots.iter().any(|t| t.link.is_lost()) {
             return Vec::new();
         }
         let entries = self.comm.locked_entries();
         let mut held = BTreeSet::new();
-        for track in self.robots.iter().filter(|t| t.silent) {
+        for track in self.robots.iter().filter(|t| t.is_silent()) {
             let predicted = track.predicted_node(now_s, self.config.step_time_s);
             for &e in &entries {
                 let near = e == predicted || self.map.neighbours(predicted).any(|(n, _)| n == e);
@@ -2075,7 +2050,7 @@ mod tests {
             .choose_station(&central.map, node, &[])
             .expect("a station");
         central.recovery[i].tried = vec![nearest];
-        central.robots[i].silent = true;
+        central.robots[i].link.lose(1.5, []);
         let pose = central.robots[i].pose;
         central.localise(id, pose, 2.0);
         central.localise(id, pose, 2.0 + LOST_AFTER_S);
@@ -2110,7 +2085,7 @@ mod tests {
         assert!(!stations[1].0 && stations[1].1 != nearest, "{stations:?}");
         let (_, next) = stations[1];
         assert!(
-            central.robots[i].reserved.contains(&next),
+            central.robots[i].reserved_nodes().any(|n| n == next),
             "foreseen nodes held"
         );
 
@@ -2134,8 +2109,8 @@ mod tests {
         let (i, id) = (0, central.robots[0].id);
         let (a, b) = (NodeIdx(1), NodeIdx(2));
         central.recovery[i].tried = vec![a, b];
-        central.recovery[i].active = true;
-        central.robots[i].silent = true;
+        central.robots[i].link.lose(1.5, []);
+        central.robots[i].link.start_recovery(1.5, []);
         let pose = central.robots[i].pose;
         central.localise(id, pose, 2.0);
         let recovery = &central.recovery[i];
@@ -2160,18 +2135,18 @@ mod tests {
         heard_where_they_are(&mut central, 1.0);
         let id = central.robots[0].id;
         let pose = central.robots[0].pose;
-        central.robots[0].silent = true;
+        central.robots[0].link.lose(1.5, []);
         central.localise(id, pose, 2.0);
         let due = 2.0 + LOST_AFTER_S;
         central.confirm_relinks(due + 0.01);
         assert!(
-            central.robots[0].relink_confirm_at_s.is_some(),
+            central.robots[0].link.relink().is_some(),
             "one frame heard: not confirmed"
         );
         assert_eq!(central.robots[0].trusted_s, 1.0);
         central.localise(id, pose, due - 0.1);
         central.confirm_relinks(due + 0.01);
-        assert!(central.robots[0].relink_confirm_at_s.is_none());
+        assert_eq!(central.robots[0].link, Link::Connected);
         assert_eq!(central.robots[0].trusted_s, due + 0.01);
     }
 
@@ -2274,9 +2249,9 @@ mod tests {
         central.cycle(0.1);
         assert_eq!(central.map.id(central.robots()[0].node), NodeId(22));
         central.cycle(1.0);
-        assert!(central.robots()[0].silent, "no pose for 1 s: lost");
+        assert!(central.robots()[0].is_silent(), "no pose for 1 s: lost");
         central.localise(robot, Pose::new(0.86, 0.77, 0.0), 1.1);
-        assert!(!central.robots()[0].silent);
+        assert!(!central.robots()[0].is_silent());
         assert_eq!(
             central.map.id(central.robots()[0].node),
             NodeId(16),
@@ -2364,15 +2339,15 @@ mod tests {
         central.localise(robot, Pose::new(0.58, 1.0, 0.0), 0.0);
         central.cycle(0.08);
         central.cycle(1.0);
-        assert!(central.robots()[0].silent);
+        assert!(central.robots()[0].is_silent());
         let held: Vec<NodeIdx> = central.robots()[0].reserved_nodes().collect();
         assert!(held.len() > 1, "its list's nodes are held: {held:?}");
         // Heard for one frame, then silent again.
         central.localise(robot, Pose::new(0.58, 1.0, 0.0), 1.1);
         central.cycle(1.12);
-        assert!(!central.robots()[0].silent);
+        assert!(!central.robots()[0].is_silent());
         central.cycle(1.7);
-        assert!(central.robots()[0].silent, "lost again");
+        assert!(central.robots()[0].is_silent(), "lost again");
         let held_again: Vec<NodeIdx> = central.robots()[0].reserved_nodes().collect();
         for n in &held {
             assert!(
@@ -2387,8 +2362,7 @@ mod tests {
             central.cycle(t);
         }
         let track = &central.robots()[0];
-        assert!(!track.silent && track.relink_confirm_at_s.is_none());
-        assert!(track.relink_reserved.is_empty());
+        assert_eq!(track.link, Link::Connected, "the relink is confirmed");
     }
 
     /// Three camera frames lost in a row (random loss, not a fault): the loss is taken back,
@@ -2421,8 +2395,8 @@ mod tests {
         assert_eq!(central.ways_of_silent_robots(), None, "nobody silent");
         let held = central.map.index_of(NodeId(16)).unwrap();
         let recovering = 1;
-        central.robots[recovering].silent = true;
-        central.recovery[recovering].active = true;
+        central.robots[recovering].link.lose(0.0, []);
+        central.robots[recovering].link.start_recovery(0.0, []);
         central.robots[recovering].hold([held]);
         let ways = central.ways_of_silent_robots().unwrap();
         for (i, avoid) in ways.iter().enumerate() {
@@ -2456,14 +2430,14 @@ mod tests {
             central.cycle(t);
             t += 0.08;
         }
-        assert!(central.robots()[0].silent, "lost after 3 frames");
+        assert!(central.robots()[0].is_silent(), "lost after 3 frames");
         assert!(
             !central.communication().faults().is_empty(),
             "its loss mapped a fault"
         );
         central.localise(robot, start, t);
         central.cycle(t);
-        assert!(!central.robots()[0].silent);
+        assert!(!central.robots()[0].is_silent());
         assert_eq!(central.false_losses(), 1);
         assert!(
             central.communication().faults().is_empty(),

@@ -46,7 +46,7 @@ impl Central {
         let recovery = &self.recovery[i];
         Some(RecoveryTimer {
             deadline_s: recovery.deadline_s,
-            active: recovery.active,
+            active: self.robots[i].link.recovering(),
         })
     }
 
@@ -72,7 +72,7 @@ impl Central {
             .position(|r| r.id == robot)
             .ok_or(OperatorError::UnknownRobot(robot))?;
         let track = &mut self.robots[i];
-        if track.silent {
+        if track.is_silent() {
             return Err(OperatorError::RobotSilent(robot));
         }
         let before = (track.goals.clone(), track.done, track.done_at_s);

@@ -1,6 +1,7 @@
 //! One robot as the Central Control Module sees it: its last pose and node, its remaining
 //! goals, its plan and the step it is executing.
 
+use super::link::Link;
 use super::{command_list, CentralConfig};
 use crate::control::CommandList;
 use crate::geometry::{wrap_angle_rad, Heading, Pose};
@@ -45,23 +46,13 @@ pub struct RobotTrack {
     /// When it last completed a step it was seen to make (`advance`, `catch_up`; not the start
     /// step a new plan completes at once).
     pub last_step_s: f64,
-    /// Not localised for a while: inside a communication fault (thesis 4.2).
-    pub silent: bool,
-    /// Localised at least once (a robot silent from the start never got a command list).
-    pub heard: bool,
+    /// Its link with the central: the one source of whether it is heard, silent, relinking,
+    /// held since a restart or in Recovery Mode, and of the nodes held for it meanwhile.
+    pub(super) link: Link,
     /// Seen to complete a move or a rotation of a list it was sent: proof that a list reached
     /// it. A pose heard proves the uplink only; a robot lost before this may never have had a
     /// list, and its own Recovery Mode then plans from where it stands (`lists_maybe_held`).
     pub driven: bool,
-    /// Since when the silent robot's schedule runs: its loss, or its recovery path.
-    pub schedule_start_s: f64,
-    /// Nodes held for a silent robot until a fresh pose shows it has left them: every node of
-    /// its last command list and the node it was last seen on.
-    pub reserved: Vec<NodeIdx>,
-    /// Heard again after a silence, but not yet for long enough to trust that the link is
-    /// back: until then the nodes it held while silent are kept here (see `Central::localise`).
-    pub relink_confirm_at_s: Option<f64>,
-    pub relink_reserved: Vec<NodeIdx>,
     /// The plans replaced since the robot was last heard on a trusted link (`trusted_s`), each
     /// with when it was replaced and its current step: the robot may still hold any of them
     /// (`lists_maybe_held`).
@@ -96,13 +87,8 @@ impl RobotTrack {
             done_at_s: done.then_some(0.0),
             goals_reached: 0,
             last_step_s: 0.0,
-            silent: false,
-            heard: false,
+            link: Link::NeverHeard,
             driven: false,
-            schedule_start_s: 0.0,
-            reserved: Vec::new(),
-            relink_confirm_at_s: None,
-            relink_reserved: Vec::new(),
             replaced: Vec::new(),
             start: StartRule::AtGoalOnArrival,
         }
@@ -115,7 +101,7 @@ impl RobotTrack {
     /// else none at all, for a robot never seen to drive a list (`driven`): its lists may all
     /// have been lost (held-out soak case 14472: heard at once, in a zone 0.2 s into the run).
     pub fn lists_maybe_held(&self) -> Vec<(Vec<PlanStep>, usize)> {
-        if !self.heard {
+        if !self.link.heard() {
             return Vec::new();
         }
         let lists: Vec<_> = self
@@ -311,7 +297,7 @@ impl RobotTrack {
 
     /// How many steps are left (the Recovery Mode timer counts them, thesis 5.1).
     pub fn remaining_steps(&self) -> usize {
-        if self.done || !self.heard {
+        if self.done || !self.link.heard() {
             0
         } else {
             self.remaining().len()
@@ -329,33 +315,64 @@ impl RobotTrack {
         nodes
     }
 
-    /// Holds the node the robot was last seen on and every node of its remaining steps, on top
-    /// of what is held already (nothing is freed without a fresh pose).
-    pub fn reserve_remaining(&mut self, now_s: f64) {
-        self.schedule_start_s = now_s;
-        let mut add = vec![self.node];
-        add.extend(self.remaining().iter().map(|s| s.node));
-        self.hold(add);
+    /// Its link with the central.
+    pub fn link(&self) -> &Link {
+        &self.link
+    }
+
+    /// Silent in a fault or since a restart (`Link::is_silent`).
+    pub fn is_silent(&self) -> bool {
+        self.link.is_silent()
+    }
+
+    /// Localised at least once (`Link::heard`).
+    pub fn heard(&self) -> bool {
+        self.link.heard()
+    }
+
+    /// The node the robot was last seen on and every node of its remaining steps: what is
+    /// held for it when it falls silent (nothing is freed without a fresh pose).
+    fn last_seen_and_remaining(&self) -> Vec<NodeIdx> {
+        let mut nodes = vec![self.node];
+        nodes.extend(self.remaining().iter().map(|s| s.node));
+        nodes
+    }
+
+    /// Unheard for `lost_after_s`: silent from `now_s`, holding the node it was last seen on
+    /// and every node of its remaining steps on top of what it held already.
+    pub(super) fn lose(&mut self, now_s: f64) {
+        let nodes = self.last_seen_and_remaining();
+        self.link.lose(now_s, nodes);
+    }
+
+    /// Held since the central resumed at `since_s` from a journal taken at `taken_s`: its
+    /// lists stopped coming then, and its remaining nodes are held from there.
+    pub(super) fn hold_since_restart(&mut self, since_s: f64, taken_s: f64) {
+        let nodes = self.last_seen_and_remaining();
+        self.link.hold_since_restart(since_s, taken_s, nodes);
+    }
+
+    /// Recovery Mode sent the silent robot along the plan it was just given (thesis 5.1): its
+    /// schedule runs from `now_s`, and the path's nodes are held.
+    pub(super) fn recovering_along_plan(&mut self, now_s: f64) {
+        let nodes = self.last_seen_and_remaining();
+        self.link.start_recovery(now_s, nodes);
     }
 
     /// Adds `nodes` to those held for the silent robot, each once.
     pub fn hold(&mut self, nodes: impl IntoIterator<Item = NodeIdx>) {
-        for n in nodes {
-            if !self.reserved.contains(&n) {
-                self.reserved.push(n);
-            }
-        }
+        self.link.hold(nodes);
     }
 
     pub fn reserved_nodes(&self) -> impl Iterator<Item = NodeIdx> + '_ {
-        self.reserved.iter().copied()
+        self.link.reserved().iter().copied()
     }
 
     /// Where the plan ends (node and heading): a silent robot's predicted resting place.
     /// A robot never heard is where it started, with no list to run.
     pub fn final_pose_of_plan(&self) -> (NodeIdx, Heading) {
         match self.steps.last() {
-            Some(step) if self.heard => (step.node, step.heading),
+            Some(step) if self.link.heard() => (step.node, step.heading),
             _ => (self.node, Heading::nearest(self.pose.theta_rad)),
         }
     }
@@ -368,7 +385,8 @@ impl RobotTrack {
             return self.node;
         }
         let elapsed = if step_time_s > 0.0 {
-            ((now_s - self.schedule_start_s) / step_time_s).max(0.0) as usize
+            let start_s = self.link.schedule_start_s().unwrap_or(now_s);
+            ((now_s - start_s) / step_time_s).max(0.0) as usize
         } else {
             0
         };
@@ -416,7 +434,7 @@ impl RobotTrack {
     /// given goals: Recovery Mode's new rest station is one more, and a robot sent off its
     /// rest station (a lock) reaches it again on its way back.
     pub fn tasks_done(&self, tasks: u32) -> u32 {
-        if self.done && !self.silent {
+        if self.done && !self.link.is_silent() {
             tasks
         } else {
             self.goals_reached.min(tasks.saturating_sub(1))
@@ -435,7 +453,7 @@ impl RobotTrack {
     /// move and it still stands at the node of the step before.
     pub fn move_not_begun(&self, map: &Map, within_m: f64) -> Option<NodeIdx> {
         self.move_not_begun_if_heard(map, within_m)
-            .filter(|_| !self.silent)
+            .filter(|_| !self.link.is_silent())
     }
 
     /// As `move_not_begun`, from the last pose even while the robot is silent.
@@ -571,7 +589,7 @@ mod tests {
             Vec::new(),
             "never heard: it has no list to hold"
         );
-        t.heard = true;
+        t.link.first_heard();
         t.seen_s = 0.1;
         t.advance(&map, &config(), 6.0);
         assert_eq!(t.current, 2, "the wait is done");
@@ -607,7 +625,8 @@ mod tests {
         };
         let mut t = track(&map, &[3], &[(1, 2, Action::Start), (2, 2, Action::Move)]);
         let first = t.steps.clone();
-        (t.heard, t.driven, t.seen_s, t.trusted_s) = (true, true, 1.0, 1.0);
+        t.link.first_heard();
+        (t.driven, t.seen_s, t.trusted_s) = (true, 1.0, 1.0);
         assert_eq!(t.lists_maybe_held(), Vec::new());
         t.install(&path(&[1, 2, 3]), 2.0);
         let second = t.steps.clone();
@@ -640,7 +659,8 @@ mod tests {
                 (3, 2, Action::Move),
             ],
         );
-        (t.heard, t.driven, t.seen_s, t.trusted_s) = (true, true, 1.0, 1.0);
+        t.link.first_heard();
+        (t.driven, t.seen_s, t.trusted_s) = (true, 1.0, 1.0);
         t.current = 2;
         let held_on = t.steps[1];
         assert_eq!(t.hold_step(), Some(held_on));
@@ -879,7 +899,7 @@ mod tests {
         t.goals.clear();
         t.done = true;
         assert_eq!(t.tasks_done(1), 1);
-        t.silent = true;
+        t.lose(4.0);
         assert_eq!(t.tasks_done(1), 0, "silent at rest is not done");
     }
 

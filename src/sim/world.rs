@@ -559,7 +559,9 @@ impl World {
             });
         let step_time_s = self.config.executor.step_time_s;
         let silent_on_schedule = self.central.robots().iter().any(|t| {
-            t.silent && now_s < t.schedule_start_s + t.remaining_steps() as f64 * step_time_s
+            t.link()
+                .schedule_start_s()
+                .is_some_and(|start_s| now_s < start_s + t.remaining_steps() as f64 * step_time_s)
         });
         if moved
             || silent_on_schedule
@@ -772,7 +774,7 @@ impl World {
                 .robots()
                 .iter()
                 .find(|t| t.id == *id)
-                .is_some_and(|t| t.silent)
+                .is_some_and(|t| t.is_silent())
         });
     }
 
@@ -806,17 +808,21 @@ impl World {
         let outcome = Outcome::judge(
             collisions,
             self.central.all_done(),
-            tracks.iter().any(|t| t.silent),
+            tracks.iter().any(|t| t.is_silent()),
             self.deadlocked,
         );
         let stuck: Vec<StuckRobot> = tracks
             .iter()
-            .filter(|t| !t.done || t.silent)
+            .filter(|t| !t.done || t.is_silent())
             .map(|t| StuckRobot {
                 robot: t.id,
                 node: t.node,
-                since_s: if t.silent { t.seen_s } else { t.last_step_s },
-                reason: if t.silent {
+                since_s: if t.is_silent() {
+                    t.seen_s
+                } else {
+                    t.last_step_s
+                },
+                reason: if t.is_silent() {
                     StuckReason::Silent
                 } else if self.deadlocked {
                     StuckReason::NoProgress
@@ -838,7 +844,12 @@ impl World {
             recovery_activations: self.central.recovery_activations(),
             recovered_robots: self.central.recovered_robots() as u32,
             recovery_mismatches: self.recovery_mismatches,
-            silent_at_end: self.central.robots().iter().filter(|r| r.silent).count() as u32,
+            silent_at_end: self
+                .central
+                .robots()
+                .iter()
+                .filter(|r| r.is_silent())
+                .count() as u32,
             robot_recoveries: self.recoveries_checked.iter().sum::<usize>() as u32,
             safety_stops: self.floor.safety_stops(),
             fault_crossings: self.floor.fault_crossings(),

@@ -133,10 +133,10 @@ impl RobotSnapshot {
     pub fn as_the_central_sees_it(central: &crate::central::Central, i: usize) -> Option<Self> {
         let map = central.map();
         let track = central.robots().get(i)?;
-        let timer = central.recovery_timer(track.id);
-        let status = if timer.is_some_and(|t| t.active) {
+        // Derived from the central's one link state per robot (`central::Link`).
+        let status = if track.link().recovering() {
             RobotStatus::Recovering
-        } else if track.silent {
+        } else if track.is_silent() {
             RobotStatus::Lost
         } else {
             RobotStatus::Online
@@ -174,7 +174,7 @@ impl RobotSnapshot {
             packet: packet.to_string(),
             association,
             seen_s: track.seen_s,
-            recovery_deadline_s: timer.and_then(|t| t.deadline_s),
+            recovery_deadline_s: central.recovery_timer(track.id).and_then(|t| t.deadline_s),
             offline_since_s: None,
         })
     }

@@ -7,7 +7,8 @@ use super::{
     MissionIdentity, NodeCounts, PoseRecord, RecoveryState, RestartHold, RobotRecord, StayRecord,
     StepRecord, JOURNAL_VERSION,
 };
-use crate::central::{Central, CentralConfig, Hold, RobotTrack};
+use crate::central::link::{Link, Relink, Silence};
+use crate::central::{Central, CentralConfig, RobotTrack};
 use crate::control::recovery::RECOVERY_MARGIN_S;
 use crate::geometry::Pose;
 use crate::map::{Map, NodeId, NodeIdx};
@@ -51,19 +52,23 @@ impl Central {
                     .collect(),
                 current: t.current as u32,
                 step_started_s: t.step_started_s - now_s,
-                silent: t.silent,
-                heard: t.heard,
-                schedule_start_s: t.schedule_start_s - now_s,
-                reserved: ids(&mut t.reserved.iter().copied()),
-                relink_confirm_at_s: t.relink_confirm_at_s.map(|c| c - now_s),
-                relink_reserved: ids(&mut t.relink_reserved.iter().copied()),
+                silent: t.is_silent(),
+                heard: t.heard(),
+                schedule_start_s: t.link.schedule_start_s().unwrap_or(now_s) - now_s,
+                reserved: ids(&mut t.reserved_nodes()),
+                relink_confirm_at_s: t.link.relink().map(|r| r.confirm_at_s - now_s),
+                relink_reserved: ids(&mut t
+                    .link
+                    .relink()
+                    .into_iter()
+                    .flat_map(|r| r.held.iter().copied())),
                 recovery: RecoveryState {
                     tried: ids(&mut r.tried.iter().copied()),
                     tried_alt: r
                         .tried_alt
                         .as_ref()
                         .map(|alt| ids(&mut alt.iter().copied())),
-                    active: r.active,
+                    active: t.link.recovering(),
                     deadline_s: r.deadline_s.map(|d| d - now_s),
                 },
             })
@@ -125,16 +130,24 @@ impl Central {
                 recovered_robots: self.recovered_robots.iter().map(|r| r.0).collect(),
             },
             communication,
-            found: self.found.iter().map(|r| r.0).collect(),
+            found: self
+                .robots
+                .iter()
+                .filter(|t| t.link.replan_due())
+                .map(|t| t.id.0)
+                .collect(),
             window_locks: ids(&mut self.window_locks.iter().copied()),
             locked: ids(&mut self.locked.iter().copied()),
             restart_holds: self
-                .restart_holds
+                .robots
                 .iter()
-                .map(|(r, hold)| RestartHold {
-                    robot: r.0,
-                    since_s: hold.since_s - now_s,
-                    planned_around: hold.planned_around,
+                .filter_map(|t| {
+                    let (since_s, planned_around) = t.link.held_since_restart()?;
+                    Some(RestartHold {
+                        robot: t.id.0,
+                        since_s: since_s - now_s,
+                        planned_around,
+                    })
                 })
                 .collect(),
         }
@@ -215,13 +228,7 @@ impl Central {
         for hold in &journal.restart_holds {
             let robot = decode.robot_id("restart_holds", hold.robot)?;
             let since_s = decode.time("restart_holds.since_s", hold.since_s)?;
-            restart_holds.insert(
-                robot,
-                Hold {
-                    since_s,
-                    planned_around: hold.planned_around,
-                },
-            );
+            restart_holds.insert(robot, (since_s, hold.planned_around));
         }
         let window_locks = decode.nodes("window_locks", &journal.window_locks)?;
         let locked = decode.nodes("locked", &journal.locked)?;
@@ -233,25 +240,41 @@ impl Central {
             watch.since_s = now_s;
             track.last_step_s = now_s;
         }
-        for (recovery, (tried, tried_alt, active, deadline_s)) in
+        for (recovery, (tried, tried_alt, deadline_s)) in
             central.recovery.iter_mut().zip(recoveries)
         {
             recovery.tried = tried;
             recovery.tried_alt = tried_alt;
-            recovery.active = active;
             recovery.deadline_s = deadline_s;
+        }
+        for track in &mut central.robots {
+            // A robot held since an earlier restart: the journal has it silent. A robot named
+            // in `found` that is not relinking has no replan due.
+            let link = std::mem::replace(&mut track.link, Link::NeverHeard);
+            track.link = match (link, restart_holds.get(&track.id)) {
+                (Link::Silent(silence), Some(&(since_s, planned_around))) => {
+                    Link::HeldSinceRestart {
+                        since_s,
+                        planned_around,
+                        silence,
+                    }
+                }
+                (Link::Relinking(relink), _) => Link::Relinking(Relink {
+                    replan_due: found.contains(&track.id),
+                    ..relink
+                }),
+                (link, _) => link,
+            };
         }
         central.comm = comm;
         central.planning_interventions = journal.counters.planning_interventions;
         central.communication_interventions = journal.counters.communication_interventions;
         central.recovery_activations = journal.counters.recovery_activations;
         central.recovered_robots = recovered.into_iter().collect::<BTreeSet<_>>();
-        central.found = found;
         central.window_locks = window_locks;
         central.locked = locked;
-        central.restart_holds = restart_holds;
         for i in 0..central.robots.len() {
-            if !central.robots[i].silent {
+            if !central.robots[i].is_silent() {
                 central.hold_until_heard(i, taken_s, now_s);
             }
         }
@@ -266,27 +289,15 @@ impl Central {
     fn hold_until_heard(&mut self, i: usize, taken_s: f64, now_s: f64) {
         let step_time_s = self.config.step_time_s;
         let track = &mut self.robots[i];
-        track.silent = true;
-        for n in track.relink_reserved.clone() {
-            if !track.reserved.contains(&n) {
-                track.reserved.push(n);
-            }
-        }
-        // Its lists stopped coming when the central went down, no earlier than the journal.
-        track.reserve_remaining(taken_s);
+        // Its lists stopped coming when the central went down, no earlier than the journal;
+        // the nodes a relink held stay held.
+        track.hold_since_restart(now_s, taken_s);
         // The journal is up to `JOURNAL_EVERY_S` older than the outage, and the robot may have
         // finished its current step in between, so that its last list (and its own timer) was
         // one step shorter than the journal's: the central's timer counts one step less, to
         // come no later than the robot's (held-out soak case 14120: 3 s late).
         let remaining = track.remaining_steps().saturating_sub(1) as f64;
         self.recovery[i].deadline_s = Some(taken_s + remaining * step_time_s + RECOVERY_MARGIN_S);
-        self.restart_holds.insert(
-            track.id,
-            Hold {
-                since_s: now_s,
-                planned_around: false,
-            },
-        );
     }
 }
 
@@ -297,8 +308,8 @@ struct Decoder<'a> {
     base_s: f64,
 }
 
-/// Recovery Mode's state: stations tried, those it may count instead, active, deadline.
-type RecoveryParts = (Vec<NodeIdx>, Option<Vec<NodeIdx>>, bool, Option<f64>);
+/// Recovery Mode's state: stations tried, those it may count instead, deadline.
+type RecoveryParts = (Vec<NodeIdx>, Option<Vec<NodeIdx>>, Option<f64>);
 
 impl Decoder<'_> {
     fn node(&self, field: &'static str, id: u32) -> Result<NodeIdx, JournalError> {
@@ -387,15 +398,30 @@ impl Decoder<'_> {
         track.done = r.done;
         track.done_at_s = self.time_opt("robots.done_at_s", r.done_at_s)?;
         track.goals_reached = r.goals_reached;
-        track.silent = r.silent;
-        track.heard = r.heard;
         // Not journaled: a robot the central had heard is taken to have had its lists.
         track.driven = r.heard;
-        track.schedule_start_s = self.time("robots.schedule_start_s", r.schedule_start_s)?;
-        track.reserved = self.nodes("robots.reserved", &r.reserved)?;
-        track.relink_confirm_at_s =
+        let schedule_start_s = self.time("robots.schedule_start_s", r.schedule_start_s)?;
+        let reserved = self.nodes("robots.reserved", &r.reserved)?;
+        let relink_confirm_at_s =
             self.time_opt("robots.relink_confirm_at_s", r.relink_confirm_at_s)?;
-        track.relink_reserved = self.nodes("robots.relink_reserved", &r.relink_reserved)?;
+        let relink_held = self.nodes("robots.relink_reserved", &r.relink_reserved)?;
+        // The journal's flat fields, back to the one link state they were taken from.
+        track.link = match (r.silent, relink_confirm_at_s) {
+            (true, _) => Link::Silent(Silence {
+                schedule_start_s,
+                reserved,
+                heard_before: r.heard,
+                recovering: r.recovery.active,
+            }),
+            (false, Some(confirm_at_s)) => Link::Relinking(Relink {
+                confirm_at_s,
+                held: relink_held,
+                recovering: r.recovery.active,
+                replan_due: false,
+            }),
+            (false, None) if r.heard => Link::Connected,
+            (false, None) => Link::NeverHeard,
+        };
         let recovery = (
             self.nodes("robots.recovery.tried", &r.recovery.tried)?,
             r.recovery
@@ -403,7 +429,6 @@ impl Decoder<'_> {
                 .as_ref()
                 .map(|alt| self.nodes("robots.recovery.tried_alt", alt))
                 .transpose()?,
-            r.recovery.active,
             self.time_opt("robots.recovery.deadline_s", r.recovery.deadline_s)?,
         );
         Ok((track, recovery))

@@ -29,7 +29,7 @@ fn faulted_central() -> (Central, Mission, Map) {
         }
         central.cycle(t);
     }
-    assert!(central.robots()[0].silent, "robot 1 is lost");
+    assert!(central.robots()[0].is_silent(), "robot 1 is lost");
     (central, mission, map)
 }
 
@@ -187,9 +187,10 @@ fn a_resume_after_downtime_keeps_the_timers_and_waits_for_a_pose() {
     assert!(plain.recovery[connected].deadline_s.unwrap() > deadline);
     resumed.cycle(now_s + 0.08);
     assert!(
-        resumed
-            .restart_holds
-            .contains_key(&resumed.robots()[connected].id),
+        resumed.robots()[connected]
+            .link()
+            .held_since_restart()
+            .is_some(),
         "still waiting for a fresh pose, not lost"
     );
 }
