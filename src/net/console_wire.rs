@@ -442,6 +442,8 @@ impl WireRobot {
             "online" => RobotStatus::Online,
             "offline" => RobotStatus::Offline,
             "lost" => RobotStatus::Lost,
+            "relinking" => RobotStatus::Relinking,
+            "held" => RobotStatus::Held,
             "recovering" => RobotStatus::Recovering,
             other => return Err(format!("no robot status {other:?}")),
         };

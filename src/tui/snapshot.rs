@@ -2,6 +2,7 @@
 //! the replan history at one simulated instant. The UI never touches the `World`; it reads the
 //! latest `Snapshot` the engine published, so drawing can never hold up the control loop.
 
+use crate::central::Link;
 use crate::control::velocity::MotionState;
 use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
@@ -73,6 +74,11 @@ pub enum RobotStatus {
     Offline,
     /// The central has not localised it for 3 camera frames (thesis 4.2).
     Lost,
+    /// Heard again after a loss, not yet for as long as a loss takes: the nodes it held while
+    /// silent stay held in case it falls silent again.
+    Relinking,
+    /// Not heard since the central resumed from its journal: held as silent, no fault mapped.
+    Held,
     /// On a Recovery Mode path or resting at its end (thesis 5.1).
     Recovering,
 }
@@ -83,6 +89,8 @@ impl RobotStatus {
             RobotStatus::Online => "online",
             RobotStatus::Offline => "offline",
             RobotStatus::Lost => "lost",
+            RobotStatus::Relinking => "relinking",
+            RobotStatus::Held => "held",
             RobotStatus::Recovering => "recovering",
         }
     }
@@ -134,12 +142,12 @@ impl RobotSnapshot {
         let map = central.map();
         let track = central.robots().get(i)?;
         // Derived from the central's one link state per robot (`central::Link`).
-        let status = if track.link().recovering() {
-            RobotStatus::Recovering
-        } else if track.is_silent() {
-            RobotStatus::Lost
-        } else {
-            RobotStatus::Online
+        let status = match track.link() {
+            link if link.recovering() => RobotStatus::Recovering,
+            Link::Silent(_) => RobotStatus::Lost,
+            Link::HeldSinceRestart { .. } => RobotStatus::Held,
+            Link::Relinking(_) => RobotStatus::Relinking,
+            Link::NeverHeard | Link::Connected => RobotStatus::Online,
         };
         let association = central
             .communication()
@@ -333,6 +341,33 @@ impl Snapshot {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The console's status is the central's link state: lost, relinking once heard again,
+    /// online once the relink is confirmed.
+    #[test]
+    fn a_robot_status_follows_the_central_link_state() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/test-e.toml");
+        let (mission, map) = crate::mission::load_mission(&path, None).expect("mission loads");
+        let mut central = crate::central::Central::new(map, &mission, 0.0).unwrap();
+        let status = |c: &crate::central::Central| {
+            RobotSnapshot::as_the_central_sees_it(c, 0).unwrap().status
+        };
+        let (robot, pose) = (RobotId(1), Pose::new(0.58, 1.0, 0.0));
+        central.localise(robot, pose, 0.0);
+        central.cycle(0.1);
+        assert_eq!(status(&central), RobotStatus::Online);
+        central.cycle(1.0);
+        assert_eq!(status(&central), RobotStatus::Lost, "no pose for 1 s");
+        central.localise(robot, pose, 1.1);
+        assert_eq!(status(&central), RobotStatus::Relinking);
+        central.localise(robot, pose, 1.5);
+        central.cycle(1.7);
+        assert_eq!(
+            status(&central),
+            RobotStatus::Online,
+            "heard through the relink"
+        );
+    }
 
     #[test]
     fn speed_steps_along_the_ladder_and_stops_at_its_ends() {

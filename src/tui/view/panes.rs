@@ -142,6 +142,8 @@ fn status_style(status: RobotStatus) -> Style {
         RobotStatus::Online => Style::new().fg(Color::Green),
         RobotStatus::Offline => Style::new().fg(Color::Yellow),
         RobotStatus::Lost => Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
+        RobotStatus::Relinking => Style::new().fg(Color::Cyan),
+        RobotStatus::Held => Style::new().fg(Color::Red),
         RobotStatus::Recovering => Style::new().fg(Color::Magenta).add_modifier(Modifier::BOLD),
     }
 }
