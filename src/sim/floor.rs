@@ -238,6 +238,11 @@ impl Floor {
         self.contacts.total()
     }
 
+    /// Whether the robots carry safety scanners (`FloorConfig::scanner`).
+    pub fn has_scanner(&self) -> bool {
+        self.scanner.is_some()
+    }
+
     /// Times a robot's safety scanner cut its drives.
     pub fn safety_stops(&self) -> u32 {
         self.safety_stops
@@ -666,6 +671,40 @@ mod tests {
             floor.set_wheels(RobotId(9), arc),
             Err(UnknownRobot(RobotId(9)))
         );
+    }
+
+    /// Two robots driving blind at right angles into one junction (two silent robots on
+    /// recovery paths planned apart, thesis 5.1: nothing but the scanners keeps them apart)
+    /// never touch, whichever arrives first: each enters the other's lane from the side, so
+    /// each field must reach past the body's sides by more than a braking body coasts (soak
+    /// case 1904 under a planner variant not kept: corner to corner with a 5 mm margin, and
+    /// here with R2 3 mm ahead of R1).
+    #[test]
+    fn robots_crossing_at_right_angles_stop_apart_whichever_comes_first() {
+        for offset_mm in -60..=60 {
+            let offset_m = f64::from(offset_mm) / 1000.0;
+            let mut map = MapBuilder::new("cross", 2.0, 2.0);
+            map.node(NodeId(1), Point::new(0.8, 0.5)).unwrap();
+            map.node(NodeId(2), Point::new(0.5, 0.5)).unwrap();
+            map.node(NodeId(3), Point::new(0.5, 0.8 + offset_m))
+                .unwrap();
+            map.link(NodeId(1), NodeId(2)).unwrap();
+            map.link(NodeId(2), NodeId(3)).unwrap();
+            let map = map.build().unwrap();
+            // R1 faces -X toward the junction, R2 faces -Y toward it.
+            let mut floor = Floor::new(
+                &map,
+                &mission(&[(0, 6), (2, 4)]),
+                &config(NoiseParams::none()),
+            );
+            floor.set_wheels(RobotId(1), STRAIGHT).unwrap();
+            floor.set_wheels(RobotId(2), STRAIGHT).unwrap();
+            for _ in 0..1500 {
+                floor.tick();
+            }
+            assert_eq!(floor.collisions(), 0, "R2 {offset_mm} mm farther");
+            assert!(floor.safety_stops() >= 1, "they met at {offset_mm} mm");
+        }
     }
 
     #[test]

@@ -21,7 +21,10 @@ pub struct ScannerParams {
     pub turn_margin_m: f64,
     /// How far beyond each side of the body the field of a driving robot reaches, metres. A
     /// held body brakes at the wheels' acceleration limit, up to 8 mm from full speed, so a
-    /// corner braking into the lane from the side must be seen before it is in it.
+    /// corner braking into the lane from the side must be seen before it is in it: more than
+    /// 8 mm. Two robots crossing at right angles each enter the other's lane from the side;
+    /// at 5 mm they touched corner to corner when one came 3 mm ahead of the other
+    /// (`sim::floor` test of robots crossing at right angles).
     pub side_margin_m: f64,
 }
 
@@ -32,7 +35,7 @@ impl Default for ScannerParams {
         Self {
             field_m: 0.02,
             turn_margin_m: 0.005,
-            side_margin_m: 0.005,
+            side_margin_m: 0.01,
         }
     }
 }
