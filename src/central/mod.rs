@@ -1214,6 +1214,7 @@ impl Central {
     /// planned around their reserved nodes and the locked faults. So does a robot the planner
     /// cannot route now.
     fn replan(&mut self, cause: ReplanCause, now_s: f64) -> Result<(), PlanError> {
+        self.separate_shared_rests(now_s);
         let stale: Vec<bool> = self
             .robots
             .iter()
@@ -1899,6 +1900,42 @@ impl Central {
         })
     }
 
+    /// No two robots end on one node: a connected robot still bound for a rest station that
+    /// another robot rests on, or that a silent robot (which cannot be told) or one earlier in
+    /// the mission is bound for, gets the nearest free station instead, or, with none free,
+    /// rests where it stands if no other robot needs that node. Soak case 1895: Recovery Mode
+    /// sent a silent robot to a connected robot's rest station while no station was free
+    /// (`move_rests_off` found none), and every replan after it failed, "two robots end on one
+    /// node", for the rest of the run.
+    fn separate_shared_rests(&mut self, now_s: f64) {
+        for i in 0..self.robots.len() {
+            let track = &self.robots[i];
+            let Some(&rest) = track.goals.last() else {
+                continue;
+            };
+            if track.is_silent() || track.done {
+                continue;
+            }
+            let claimed = self.robots.iter().enumerate().any(|(j, other)| {
+                j != i
+                    && ((other.done && other.node == rest)
+                        || (other.goals.last() == Some(&rest) && (other.is_silent() || j < i)))
+            });
+            if !claimed {
+                continue;
+            }
+            let here = track.node;
+            let to = self.free_station_near(rest, i, &[rest]).or_else(|| {
+                let parkable = !self.comm.faulted_nodes().contains(&here)
+                    && !self.still_needed_by_other(here, i);
+                parkable.then_some(here)
+            });
+            if let Some(to) = to {
+                self.move_rest(i, rest, to, now_s);
+            }
+        }
+    }
+
     /// Whether a silent robot other than `i` is bound for `station`: it is the last goal of its
     /// mission or of its recovery path.
     fn claimed_by_silent_robot(&self, station: NodeIdx, i: usize) -> bool {
@@ -2156,6 +2193,37 @@ mod tests {
         for (robot, pose) in poses {
             central.localise(robot, pose, t_s);
         }
+    }
+
+    /// No two robots end on one node (soak case 1895): before a replan, a connected robot
+    /// bound for the node another robot rests on is given another station; one whose rest
+    /// nobody else claims keeps it.
+    #[test]
+    fn a_robot_bound_for_the_node_another_rests_on_is_given_another_station() {
+        let mut central = central("missions/test-a.toml");
+        heard_where_they_are(&mut central, 1.0);
+        let taken = central.robots[0].node;
+        central.robots[0].goals.clear();
+        central.robots[0].done = true;
+        let own_rest = *central.robots[1].goals.last().unwrap();
+        central.separate_shared_rests(2.0);
+        assert_eq!(
+            central.robots[1].goals.last(),
+            Some(&own_rest),
+            "nobody rests there"
+        );
+        *central.robots[1].goals.last_mut().unwrap() = taken;
+        central.drain_events();
+        central.separate_shared_rests(3.0);
+        let moved_to = *central.robots[1].goals.last().unwrap();
+        assert_ne!(moved_to, taken);
+        assert!(central.drain_events().iter().any(|e| matches!(
+            e,
+            CentralEvent::RestReassigned { robot, from, to, .. }
+                if *robot == central.robots[1].id && *from == taken && *to == moved_to
+        )));
+        // The robot resting there keeps its place.
+        assert!(central.robots[0].done && central.robots[0].node == taken);
     }
 
     /// The watchdog's escalation: a robot standing beside one that is stuck is sent to a node
