@@ -94,13 +94,15 @@ fn odometry() -> impl Strategy<Value = Odometry> {
         rounded(1, 1_000_000_000_000),
         rounded(1, 1_000_000_000_000),
         any::<u64>(),
+        proptest::option::of(any::<bool>()),
     )
         .prop_map(
-            |(robot, left_travel_mm, right_travel_mm, clock_ms)| Odometry {
+            |(robot, left_travel_mm, right_travel_mm, clock_ms, scanner_held)| Odometry {
                 robot,
                 left_travel_mm,
                 right_travel_mm,
                 clock_ms,
+                scanner_held,
             },
         )
 }

@@ -49,6 +49,9 @@ struct RobotSide {
     odometry_seq: SeqFilter,
     /// The newest cumulative wheel travel, metres.
     last_travel: Option<(f64, f64)>,
+    /// The safety scanner's newest output (it held the drives on the last tick), if the robot
+    /// reports one; passed to the Velocity Control every cycle, as in the embedded simulator.
+    scanner_held: Option<bool>,
 }
 
 pub struct RobotControlNode {
@@ -88,6 +91,7 @@ impl RobotControlNode {
                     commands: SeqFilter::new(),
                     odometry_seq: SeqFilter::new(),
                     last_travel: None,
+                    scanner_held: None,
                 }
             })
             .collect();
@@ -153,6 +157,7 @@ impl RobotControlNode {
                 seq,
                 left_m,
                 right_m,
+                scanner_held,
             } => {
                 let wheel_base_m = self.wheel_base_m;
                 let Some(side) = self.robots.iter_mut().find(|r| r.id == robot) else {
@@ -170,6 +175,7 @@ impl RobotControlNode {
                         integrate_arc(side.estimate, (dl + dr) / 2.0, (dr - dl) / wheel_base_m);
                 }
                 side.last_travel = Some((left_m, right_m));
+                side.scanner_held = scanner_held.or(side.scanner_held);
                 self.stats.odometry += 1;
             }
             Inbound::Wheels { .. } => self.stats.malformed += 1,
@@ -180,6 +186,9 @@ impl RobotControlNode {
     pub fn cycle(&mut self, now_s: f64) -> Vec<(SocketAddr, Vec<u8>)> {
         let mut out = Vec::new();
         for robot in &mut self.robots {
+            if let Some(held) = robot.scanner_held {
+                robot.controller.scanner_held(held);
+            }
             let command =
                 robot
                     .controller
@@ -205,6 +214,85 @@ impl RobotControlNode {
                 .map(|r| r.log.len() as u64)
                 .sum(),
             ..self.stats.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{CommandList, TargetStep};
+    use crate::net::config::parse_fleet_config;
+    use std::path::Path;
+
+    /// Robot 1 of Test A told to reach a target 10 cm behind it: it turns on the spot. The
+    /// scanner's `S1` in the odometry holds the turn, and the Velocity Control settles onto
+    /// the target along its axis instead, as in the embedded simulator; without `S1` it goes
+    /// on turning.
+    fn wheels_after_a_report(scanner_held: Option<bool>) -> (f64, f64) {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let (mission, map) =
+            crate::mission::load_mission(&root.join("missions/test-a.toml"), None).unwrap();
+        let mut text = String::from("[central]\nbind = \"127.0.0.1:47100\"\n\n");
+        for task in &mission.robots {
+            let id = task.id.0;
+            text += &format!(
+                "[[robots]]\nid = {id}\naruco = {}\naddress = \"127.0.0.1:{}\"\n\n",
+                13 + 10 * id,
+                47120 + id
+            );
+        }
+        let config = parse_fleet_config(&text, Path::new("fleet.toml")).unwrap();
+        let mut node = RobotControlNode::new(config, &map, &mission, 1);
+        let start = node.robots[0].estimate;
+        let (sin, cos) = start.theta_rad.sin_cos();
+        // Forward is (cos, -sin) on the map (its Y axis points down).
+        let behind = TargetStep {
+            index: 1,
+            x_m: start.x_m - 0.1 * cos,
+            y_m: start.y_m + 0.1 * sin,
+            heading: mission.robots[0].heading,
+        };
+        let list = CommandList {
+            steps: vec![behind],
+            at_destination: false,
+        };
+        let mut central_seq = SeqCounter::new(1);
+        let mut board_seq = SeqCounter::new(1);
+        node.receive(
+            &wire::encode_command(1, central_seq.next_seq(), &list, None),
+            0.0,
+        );
+        let (left, right) = robot_1_wheels(&node.cycle(0.08));
+        assert!(left * right < 0.0, "turning on the spot first");
+        let odometry = wire::encode_odometry(1, board_seq.next_seq(), (0.0, 0.0), 80, scanner_held);
+        node.receive(&odometry, 0.09);
+        robot_1_wheels(&node.cycle(0.16))
+    }
+
+    /// Robot 1's wheel speeds (left, right) in a cycle's datagrams.
+    fn robot_1_wheels(out: &[(SocketAddr, Vec<u8>)]) -> (f64, f64) {
+        match wire::decode(&out[0].1, None) {
+            Ok(Inbound::Wheels {
+                robot: 1,
+                left_mps,
+                right_mps,
+                ..
+            }) => (left_mps, right_mps),
+            other => panic!("robot 1's wheel command, not {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_scanner_output_in_the_odometry_reaches_the_velocity_control() {
+        let (left, right) = wheels_after_a_report(Some(true));
+        assert!(
+            (left - right).abs() < 1e-9 && left < 0.0,
+            "backs onto it: {left} {right}"
+        );
+        for report in [Some(false), None] {
+            let (left, right) = wheels_after_a_report(report);
+            assert!(left * right < 0.0, "{report:?}: still turning");
         }
     }
 }

@@ -244,9 +244,18 @@ impl SimFleetNode {
                     continue;
                 };
                 let seq = self.odometry_seq.next_seq();
+                // The scanner's output travels with the encoders on the robot's bus, as an
+                // industrial AGV's safety controller reports to its control module.
+                let held = self.floor.has_scanner().then_some(odometry.held);
                 bus.push((
                     self.config.robot_control.bind,
-                    wire::encode_odometry(id.0, seq, odometry.left_m, odometry.right_m, clock_ms),
+                    wire::encode_odometry(
+                        id.0,
+                        seq,
+                        (odometry.left_m, odometry.right_m),
+                        clock_ms,
+                        held,
+                    ),
                 ));
             }
         }

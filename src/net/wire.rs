@@ -23,12 +23,14 @@ pub enum Inbound {
         left_mps: f64,
         right_mps: f64,
     },
-    /// Cumulative commanded wheel travel of one robot since it started, metres.
+    /// Cumulative commanded wheel travel of one robot since it started, metres, and its
+    /// safety scanner's output on the last tick if it has one.
     Odometry {
         robot: u32,
         seq: Option<Seq>,
         left_m: f64,
         right_m: f64,
+        scanner_held: Option<bool>,
     },
 }
 
@@ -108,6 +110,7 @@ pub fn decode(bytes: &[u8], key: Option<&AuthKey>) -> Result<Inbound, Rejected> 
                 seq: opened.seq,
                 left_m: packet.left_travel_mm / 1000.0,
                 right_m: packet.right_travel_mm / 1000.0,
+                scanner_held: packet.scanner_held,
             })
         }
         Some(_) => Err(Rejected(format!(
@@ -161,12 +164,19 @@ pub fn encode_wheels(robot: u32, seq: Seq, left_mps: f64, right_mps: f64) -> Vec
     seal(seq, &packet.to_string(), None).into_bytes()
 }
 
-pub fn encode_odometry(robot: u32, seq: Seq, left_m: f64, right_m: f64, clock_ms: u64) -> Vec<u8> {
+pub fn encode_odometry(
+    robot: u32,
+    seq: Seq,
+    (left_m, right_m): (f64, f64),
+    clock_ms: u64,
+    scanner_held: Option<bool>,
+) -> Vec<u8> {
     let packet = Odometry {
         robot,
         left_travel_mm: left_m * 1000.0,
         right_travel_mm: right_m * 1000.0,
         clock_ms,
+        scanner_held,
     };
     seal(seq, &packet.to_string(), None).into_bytes()
 }

@@ -1,7 +1,8 @@
 //! The odometry report a robot's motor board sends to its Robot Control Module:
-//! `O1L1234.5R1230.1T52340F` (robot 1; the left wheel has travelled 1234.5 mm and the right
+//! `O1L1234.5R1230.1T52340S1F` (robot 1; the left wheel has travelled 1234.5 mm and the right
 //! 1230.1 mm since the board started, backwards counted negative; the board's clock reads
-//! 52,340 ms since it started).
+//! 52,340 ms since it started; its safety scanner cut the drives on the last tick). `S0` says
+//! the scanner's field is clear; a board without a scanner leaves the field out.
 //!
 //! The thesis gives no layout (its robots were localised by the camera alone, thesis 3.3); this
 //! one is ours, in the spirit of Fig. 3.10. Travel is cumulative, not per interval, so a lost
@@ -30,6 +31,10 @@ pub struct Odometry {
     pub right_travel_mm: f64,
     /// The board's clock, ms since it started.
     pub clock_ms: u64,
+    /// The safety scanner's "protective field interrupted" output on the last tick (it cut the
+    /// drives), if the robot has a scanner. The Velocity Control settles a held turn on it
+    /// (`control::velocity::VelocityControl::scanner_held`).
+    pub scanner_held: Option<bool>,
 }
 
 impl Odometry {
@@ -55,6 +60,16 @@ impl Odometry {
         let right_travel_mm = cursor.field_decimal(b'R', "'R'", "a distance after 'R'")?;
         cursor.expect(b'T', "'T'")?;
         let clock_ms = cursor.unsigned("a clock reading in ms after 'T'")?;
+        let scanner_held = if cursor.eat(b'S') {
+            let offset = cursor.offset();
+            match cursor.unsigned("the scanner's 0 or 1 after 'S'")? {
+                0 => Some(false),
+                1 => Some(true),
+                _ => return Err(cursor.error_at(offset, "the scanner's 0 or 1 after 'S'")),
+            }
+        } else {
+            None
+        };
         cursor.expect(b'F', "the terminator 'F'")?;
         cursor.finish()?;
         Ok(Self {
@@ -62,6 +77,7 @@ impl Odometry {
             left_travel_mm,
             right_travel_mm,
             clock_ms,
+            scanner_held,
         })
     }
 
@@ -75,12 +91,16 @@ impl fmt::Display for Odometry {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "O{}L{}R{}T{}F",
+            "O{}L{}R{}T{}",
             self.robot,
             format_decimal(self.left_travel_mm, TRAVEL_DECIMALS),
             format_decimal(self.right_travel_mm, TRAVEL_DECIMALS),
             self.clock_ms
-        )
+        )?;
+        if let Some(held) = self.scanner_held {
+            write!(f, "S{}", u8::from(held))?;
+        }
+        f.write_str("F")
     }
 }
 
@@ -95,6 +115,7 @@ mod tests {
             left_travel_mm: 1234.5,
             right_travel_mm: -1230.1,
             clock_ms: 52_340,
+            scanner_held: None,
         };
         assert_eq!(reading.to_string(), "O1L1234.5R-1230.1T52340F");
         assert_eq!(Odometry::parse(&reading.to_string()), Ok(reading));
@@ -102,6 +123,18 @@ mod tests {
             Odometry::parse_bytes(b"O1L1234.5R-1230.1T52340F"),
             Ok(reading)
         );
+    }
+
+    #[test]
+    fn the_scanner_field_is_optional() {
+        let held = Odometry::parse("O2L1R2T30S1F").unwrap();
+        assert_eq!(held.scanner_held, Some(true));
+        assert_eq!(held.to_string(), "O2L1R2T30S1F");
+        assert_eq!(
+            Odometry::parse("O2L1R2T30S0F").unwrap().scanner_held,
+            Some(false)
+        );
+        assert_eq!(Odometry::parse("O2L1R2T30F").unwrap().scanner_held, None);
     }
 
     #[test]
@@ -126,6 +159,9 @@ mod tests {
             ("O1L1R1T5", 8, "the terminator 'F'"),
             ("O1L1R1T5Fx", 9, "end of packet"),
             ("W1L1R1F", 0, "'O'"),
+            ("O1L1R1T5S2F", 9, "the scanner's 0 or 1 after 'S'"),
+            ("O1L1R1T5SF", 9, "the scanner's 0 or 1 after 'S'"),
+            ("O1L1R1T5S1", 10, "the terminator 'F'"),
         ] {
             let err = Odometry::parse(text).unwrap_err();
             assert_eq!(
