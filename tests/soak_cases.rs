@@ -430,11 +430,12 @@ fn test_g_seed_1787_completes() {
 }
 
 /// The campaign as CI runs it: cases 1 to `AGV_SOAK_CASES` (300 unless set), on two threads,
-/// as `agv soak` draws them (a fifth with central restarts, a quarter on generated floors). Safety is the gate: no two bodies
-/// touch in any case, and every restarted central resumed from its journal. Liveness failures (deadlocks, timeouts,
-/// robots stranded silent, recovery paths that differ) are counted and printed, not failed on:
-/// a few percent remain open (README, Known limits), and the cases above stand for the ones
-/// fixed.
+/// as `agv soak` draws them (a fifth with central restarts, a quarter on generated floors).
+/// Safety is the gate in any campaign: no two bodies touch in any case, and every restarted
+/// central resumed from its journal. Liveness (no deadlock, timeout, robot stranded silent or
+/// recovery path that differs) is a gate for the default 300 cases, which all pass since
+/// 2026-12-18; a larger campaign still has open liveness failures (README, Known limits), so
+/// there they are counted and printed only.
 #[test]
 fn the_campaign_never_collides() {
     let cases: u64 = std::env::var("AGV_SOAK_CASES")
@@ -501,4 +502,10 @@ fn the_campaign_never_collides() {
         collided.is_empty(),
         "soak cases {collided:?} collided (replay: agv soak --seed N --missions 1)"
     );
+    if cases <= 300 {
+        assert!(
+            failed.is_empty(),
+            "soak cases {failed:?} did not finish or recover as predicted (replay: agv soak --seed N --missions 1)"
+        );
+    }
 }

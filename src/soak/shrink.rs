@@ -275,7 +275,7 @@ mod tests {
         let same = shrink(&passing, &verdict, &map, 10);
         assert_eq!((same.case, same.runs), (passing, 0));
 
-        let (case, verdict) = [12426, 12938, 12777, 12649]
+        let (case, verdict) = [2291, 5400, 7093, 9448]
             .into_iter()
             .filter_map(drawn)
             .find(|(_, verdict)| !verdict.passed())
