@@ -105,7 +105,7 @@ fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
 
     let hello = client.line();
     assert_eq!(hello["type"], "hello", "{hello}");
-    assert_eq!(hello["version"], 1);
+    assert_eq!(hello["version"], 2);
     assert_eq!(hello["time_scale"], 4.0);
     assert!(hello["map_xml"].as_str().unwrap().contains("<node "));
     assert!(!hello["mission"].as_str().unwrap().is_empty());

@@ -437,7 +437,7 @@ fn test_g_seed_1787_completes() {
 /// 2026-12-18; a larger campaign still has open liveness failures (README, Known limits), so
 /// there they are counted and printed only.
 #[test]
-fn the_campaign_never_collides() {
+fn the_campaign_is_safe_and_its_first_300_cases_finish() {
     let cases: u64 = std::env::var("AGV_SOAK_CASES")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -1,6 +1,7 @@
 //! A robot's link with the central, as one state machine (thesis 4.2 and 5.1). The central owns
-//! one per robot (`RobotTrack::link`); the console, the record, the run report and the journal
-//! read their views of a robot's link from it, and only the transitions below change it.
+//! one per robot (`RobotTrack::link`); the console, the run report, the recovery timer and the
+//! journal read their views of a robot's link from it. In a running central only the
+//! transitions below change it; a resume builds it once from the journal's fields.
 //!
 //! ```text
 //!  NeverHeard ──pose──▶ Connected ◀──confirmed──── Relinking
@@ -149,18 +150,6 @@ impl Link {
         self.relink().is_some_and(|r| r.replan_due)
     }
 
-    /// A word for the console and the record.
-    pub fn label(&self) -> &'static str {
-        match self {
-            _ if self.recovering() => "recovering",
-            Link::NeverHeard => "never heard",
-            Link::Connected => "connected",
-            Link::Silent(_) => "silent",
-            Link::Relinking(_) => "relinking",
-            Link::HeldSinceRestart { .. } => "held since restart",
-        }
-    }
-
     // Transitions. Each names the event that causes it; one that does not apply to the state
     // leaves it as it is.
 
@@ -193,17 +182,24 @@ impl Link {
     }
 
     /// A pose of a silent robot. Silent in a fault, or held since a restart with the others
-    /// planned around it, it is relinking until `confirm_at_s` and is replanned; held since a
-    /// restart with the others still on the plan made with it, it goes on with that plan, and
-    /// nothing is held for it any more. Returns whether a replan is due.
+    /// planned around it, it is relinking until `confirm_at_s` and is replanned. Held since a
+    /// restart with the others still on the plan made with it, it goes on with that plan: it
+    /// is connected at once, unless it was in Recovery Mode, which lasts until a relink is
+    /// confirmed (its nodes stay held meanwhile, with no replan). Returns whether a replan is
+    /// due.
     pub(super) fn heard_again(&mut self, confirm_at_s: f64) -> bool {
-        let silence = match std::mem::replace(self, Link::NeverHeard) {
+        let (silence, replan_due) = match std::mem::replace(self, Link::NeverHeard) {
             Link::Silent(s)
             | Link::HeldSinceRestart {
                 planned_around: true,
                 silence: s,
                 ..
-            } => s,
+            } => (s, true),
+            Link::HeldSinceRestart {
+                planned_around: false,
+                silence,
+                ..
+            } if silence.recovering => (silence, false),
             Link::HeldSinceRestart {
                 planned_around: false,
                 ..
@@ -220,9 +216,9 @@ impl Link {
             confirm_at_s,
             held: silence.reserved,
             recovering: silence.recovering,
-            replan_due: true,
+            replan_due,
         });
-        true
+        replan_due
     }
 
     /// The robot stayed heard through its relink: the link is back, its held nodes and its
@@ -241,7 +237,9 @@ impl Link {
     }
 
     /// The central resumed from its journal at `since_s` (taken at `taken_s`), and has not
-    /// heard the robot since: it is held as silent, its relink's nodes and `hold` reserved.
+    /// heard the robot since: it is held as silent, its relink's nodes and `hold` reserved. A
+    /// relink whose replan was still due counts as planned around: heard again, the robot is
+    /// replanned.
     pub(super) fn hold_since_restart(
         &mut self,
         since_s: f64,
@@ -252,14 +250,15 @@ impl Link {
             return;
         }
         let heard_before = self.heard();
-        let (mut reserved, recovering) = match std::mem::replace(self, Link::NeverHeard) {
-            Link::Relinking(r) => (r.held, r.recovering),
-            _ => (Vec::new(), false),
-        };
+        let (mut reserved, recovering, planned_around) =
+            match std::mem::replace(self, Link::NeverHeard) {
+                Link::Relinking(r) => (r.held, r.recovering, r.replan_due),
+                _ => (Vec::new(), false, false),
+            };
         add_once(&mut reserved, hold);
         *self = Link::HeldSinceRestart {
             since_s,
-            planned_around: false,
+            planned_around,
             silence: Silence {
                 schedule_start_s: taken_s,
                 reserved,
@@ -358,7 +357,7 @@ mod tests {
         let mut link = Link::Connected;
         link.lose(1.0, [n(1)]);
         assert!(!link.start_recovery(5.0, [n(4)]));
-        assert!(link.recovering() && link.label() == "recovering");
+        assert!(link.recovering());
         assert_eq!(link.schedule_start_s(), Some(5.0));
         assert!(link.start_recovery(9.0, []), "sent off before");
         link.heard_again(10.0);
@@ -367,8 +366,7 @@ mod tests {
         assert!(link.recovering(), "lost again on its recovery path");
         link.heard_again(11.0);
         link.confirm();
-        assert!(!link.recovering());
-        assert_eq!(link.label(), "connected");
+        assert_eq!(link, Link::Connected);
     }
 
     #[test]
@@ -393,6 +391,35 @@ mod tests {
         link.planned_around();
         assert!(link.heard_again(101.0));
         assert_eq!(link.relink().map(|r| r.held.clone()), Some(vec![n(5)]));
+    }
+
+    #[test]
+    fn held_since_a_restart_in_recovery_mode_it_relinks_before_its_recovery_is_over() {
+        let mut link = Link::Connected;
+        link.lose(1.0, [n(1)]);
+        link.start_recovery(2.0, [n(2)]);
+        link.heard_again(3.0);
+        link.replanned();
+        link.hold_since_restart(4.0, 3.5, []);
+        assert!(!link.heard_again(5.0), "the others still follow its plan");
+        assert!(link.recovering() && !link.trusted());
+        assert_eq!(
+            link.relink().map(|r| r.held.clone()),
+            Some(vec![n(1), n(2)])
+        );
+        link.confirm();
+        assert_eq!(link, Link::Connected);
+    }
+
+    #[test]
+    fn a_replan_due_when_the_journal_was_taken_is_made_once_the_robot_is_heard() {
+        let mut link = Link::Connected;
+        link.lose(1.0, [n(1)]);
+        link.heard_again(3.0);
+        assert!(link.replan_due());
+        link.hold_since_restart(4.0, 3.5, []);
+        assert_eq!(link.held_since_restart(), Some((4.0, true)));
+        assert!(link.heard_again(5.0), "replanned once heard");
     }
 
     #[test]

@@ -721,10 +721,9 @@ impl Central {
         self.separate_shared_nodes();
         let mut communication_cause = None;
         let lost = self.detect_losses(now_s);
-        self.confirm_relinks(now_s);
-        if !lost.is_empty() {
-            communication_cause = Some(ReplanCause::RobotsLost(lost));
-        }
+        // Taken before the relinks are confirmed: a cycle that comes late (a busy process
+        // over UDP) may confirm a relink in the cycle that first sees it, and the robot heard
+        // again is still replanned.
         let found: Vec<RobotId> = self
             .robots
             .iter_mut()
@@ -734,6 +733,10 @@ impl Central {
                 t.id
             })
             .collect();
+        self.confirm_relinks(now_s);
+        if !lost.is_empty() {
+            communication_cause = Some(ReplanCause::RobotsLost(lost));
+        }
         if !found.is_empty() {
             self.reassign_rests_in_faults(Some(&found), now_s);
             communication_cause = Some(ReplanCause::RobotsFound(found));
@@ -2222,8 +2225,33 @@ mod tests {
             CentralEvent::RestReassigned { robot, from, to, .. }
                 if *robot == central.robots[1].id && *from == taken && *to == moved_to
         )));
-        // The robot resting there keeps its place.
-        assert!(central.robots[0].done && central.robots[0].node == taken);
+        // Bound for the rest station of a silent robot, which cannot be told, it gives way
+        // too; of two connected robots bound for one station, the later in the mission does.
+        let station = moved_to;
+        central.robots[0].reopen(vec![station]);
+        central.robots[0].link.lose(4.0, []);
+        central.separate_shared_rests(4.0);
+        assert_ne!(
+            central.robots[1].goals.last(),
+            Some(&station),
+            "the silent one's"
+        );
+        assert_eq!(central.robots[0].goals.last(), Some(&station));
+        let (first, second) = (0, 1);
+        central.robots[first] = {
+            let mut heard = central.robots[first].clone();
+            heard.link = Link::Connected;
+            heard
+        };
+        let shared = *central.robots[second].goals.last().unwrap();
+        *central.robots[first].goals.last_mut().unwrap() = shared;
+        central.separate_shared_rests(5.0);
+        assert_eq!(
+            central.robots[first].goals.last(),
+            Some(&shared),
+            "the first keeps it"
+        );
+        assert_ne!(central.robots[second].goals.last(), Some(&shared));
     }
 
     /// The watchdog's escalation: a robot standing beside one that is stuck is sent to a node

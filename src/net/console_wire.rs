@@ -23,8 +23,9 @@ use crate::tui::snapshot::{
 };
 use serde::{Deserialize, Serialize};
 
-/// The format's version, in `hello`: a console refuses a central that speaks another.
-pub const CONSOLE_WIRE_VERSION: u32 = 1;
+/// The format's version, in `hello`: a console refuses a central that speaks another. 2: robot
+/// statuses `relinking` and `held`.
+pub const CONSOLE_WIRE_VERSION: u32 = 2;
 /// A command line longer than this is dropped (the longest real one is under 60 bytes).
 pub const MAX_COMMAND_LINE: usize = 4096;
 /// A state line longer than this ends the connection (500 replans of a large floor fit).

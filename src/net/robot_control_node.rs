@@ -175,7 +175,7 @@ impl RobotControlNode {
                         integrate_arc(side.estimate, (dl + dr) / 2.0, (dr - dl) / wheel_base_m);
                 }
                 side.last_travel = Some((left_m, right_m));
-                side.scanner_held = scanner_held.or(side.scanner_held);
+                side.scanner_held = scanner_held;
                 self.stats.odometry += 1;
             }
             Inbound::Wheels { .. } => self.stats.malformed += 1,

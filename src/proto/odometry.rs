@@ -61,12 +61,13 @@ impl Odometry {
         cursor.expect(b'T', "'T'")?;
         let clock_ms = cursor.unsigned("a clock reading in ms after 'T'")?;
         let scanner_held = if cursor.eat(b'S') {
-            let offset = cursor.offset();
-            match cursor.unsigned("the scanner's 0 or 1 after 'S'")? {
-                0 => Some(false),
-                1 => Some(true),
-                _ => return Err(cursor.error_at(offset, "the scanner's 0 or 1 after 'S'")),
-            }
+            let held = match cursor.peek() {
+                Some(b'0') => false,
+                Some(b'1') => true,
+                _ => return Err(cursor.error("the scanner's 0 or 1 after 'S'")),
+            };
+            cursor.advance(1);
+            Some(held)
         } else {
             None
         };
@@ -162,6 +163,7 @@ mod tests {
             ("O1L1R1T5S2F", 9, "the scanner's 0 or 1 after 'S'"),
             ("O1L1R1T5SF", 9, "the scanner's 0 or 1 after 'S'"),
             ("O1L1R1T5S1", 10, "the terminator 'F'"),
+            ("O1L1R1T5S01F", 10, "the terminator 'F'"),
         ] {
             let err = Odometry::parse(text).unwrap_err();
             assert_eq!(
