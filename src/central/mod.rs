@@ -1874,13 +1874,9 @@ impl Central {
                     // is better parked there, if nobody needs that node, than sent back into
                     // silence (seeded fault-safety case 91 sent one between two such stations
                     // for an hour).
-                    let here = self.robots[i].node;
-                    let parkable =
-                        claimed && !faulted.contains(&here) && !self.still_needed_by_other(here, i);
-                    if parkable {
-                        Some(here)
-                    } else {
-                        best
+                    match self.rest_where_it_stands(i) {
+                        Some(here) if claimed => Some(here),
+                        _ => best,
                     }
                 }
             };
@@ -1919,24 +1915,31 @@ impl Central {
             if track.is_silent() || track.done {
                 continue;
             }
-            let claimed = self.robots.iter().enumerate().any(|(j, other)| {
-                j != i
-                    && ((other.done && other.node == rest)
-                        || (other.goals.last() == Some(&rest) && (other.is_silent() || j < i)))
-            });
+            let claimed = self.claimed_by_silent_robot(rest, i)
+                || self.robots.iter().enumerate().any(|(j, other)| {
+                    j != i
+                        && ((other.done && other.node == rest)
+                            || (j < i && other.goals.last() == Some(&rest)))
+                });
             if !claimed {
                 continue;
             }
-            let here = track.node;
-            let to = self.free_station_near(rest, i, &[rest]).or_else(|| {
-                let parkable = !self.comm.faulted_nodes().contains(&here)
-                    && !self.still_needed_by_other(here, i);
-                parkable.then_some(here)
-            });
+            let to = self
+                .free_station_near(rest, i, &[rest])
+                .or_else(|| self.rest_where_it_stands(i));
             if let Some(to) = to {
                 self.move_rest(i, rest, to, now_s);
             }
         }
+    }
+
+    /// Robot `i`'s node, if it may rest there: outside every mapped fault and needed by no
+    /// other robot. The last resort when no free station is left.
+    fn rest_where_it_stands(&self, i: usize) -> Option<NodeIdx> {
+        let here = self.robots[i].node;
+        let parkable =
+            !self.comm.faulted_nodes().contains(&here) && !self.still_needed_by_other(here, i);
+        parkable.then_some(here)
     }
 
     /// Whether a silent robot other than `i` is bound for `station`: it is the last goal of its
