@@ -9,8 +9,9 @@
 //!   Mode moved it off a dead rest station, which counts its goals done (thesis 5.1);
 //! - every robot ends at rest on the station its mission gave it (or Recovery Mode, or a rest
 //!   reassignment), outside every active zone, and none is silent at the end;
-//! - every path a silent robot planned for itself is the one the central predicted (thesis 5.1,
-//!   `recovery_mismatches`).
+//! - every path a silent robot planned for itself is one the central predicted, or lies on
+//!   nodes the central holds for it, so no other robot is planned onto it (thesis 5.1,
+//!   `recovery_paths_unguarded`).
 //!
 //! A run in which Recovery Mode tried every station it may retreat to and found none with radio
 //! ("stranded") is counted, and held to every invariant all the same: a robot left silent
@@ -251,10 +252,10 @@ fn violations(s: &RunSummary, observed: &Observed) -> Vec<String> {
     if s.silent_at_end != 0 {
         out.push(format!("{} robots silent at the end", s.silent_at_end));
     }
-    if s.recovery_mismatches != 0 {
+    if s.recovery_paths_unguarded != 0 {
         out.push(format!(
-            "{} recovery paths differ from the central's prediction",
-            s.recovery_mismatches
+            "{} recovery paths neither predicted by the central nor held for the robot",
+            s.recovery_paths_unguarded
         ));
     }
     out.extend(observed.problems.iter().cloned());

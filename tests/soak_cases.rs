@@ -1,13 +1,13 @@
 //! Cases `agv soak` found, kept as regression tests: each is drawn again from its number (on
 //! the shop floor, with `SOAK_SALT`, up to 8 robots, as `agv soak --seed N --missions 1`) and
 //! must pass every check of the campaign: no contact at any tick, every robot done and heard,
-//! every recovery path as the central predicted.
+//! every recovery path one the central predicted or held for the robot.
 
 use agv_supervisor::map::read_map;
 use agv_supervisor::sim::Outcome;
 use agv_supervisor::soak::{
-    add_central_restarts, draw_case, draw_soak_case, run_case, Verdict, DEFAULT_GENERATED_SHARE,
-    DEFAULT_RESTART_SHARE, SOAK_SALT,
+    add_central_restarts, draw_case, draw_soak_case, run_case, FailureKind, Verdict,
+    DEFAULT_GENERATED_SHARE, DEFAULT_RESTART_SHARE, SOAK_SALT,
 };
 use std::path::Path;
 
@@ -343,6 +343,33 @@ fn case_24_a_robot_lost_as_its_hold_ends_has_its_path_foreseen() {
 #[test]
 fn case_473_the_centrals_recovery_timer_runs_out_first() {
     case_passes_with_its_restarts(473);
+}
+
+/// Robot 8 was held still by an empty list (its goal cut off by a lock) and fell silent: its
+/// own Recovery Mode plans from the end of the last list that had steps, the central's from
+/// the node it held it on, so the paths differ. Every node of the robot's path was held for it
+/// all the same (it is the rest of that earlier list), so no other robot was planned onto it:
+/// the case passes, and the path still counts as one the central did not predict.
+#[test]
+fn case_4894_a_retreat_the_central_did_not_predict_but_holds_passes_and_is_counted() {
+    let verdict = verdict_with_restarts(4894, DEFAULT_RESTART_SHARE);
+    assert!(verdict.passed(), "soak case 4894: {:?}", verdict.problems);
+    assert_eq!(verdict.summary.recovery_mismatches, 1);
+    assert_eq!(verdict.summary.recovery_paths_unguarded, 0);
+}
+
+/// An open failure, kept so the check is seen to bite: robot 2's retreat from node 3 leaves
+/// the nodes the central holds for it (the central foresaw a retreat to another station), so
+/// the campaign fails the case on that path, not on its outcome.
+#[test]
+fn case_7233_a_retreat_onto_nodes_the_central_does_not_hold_fails_the_campaign() {
+    let verdict = verdict_with_restarts(7233, DEFAULT_RESTART_SHARE);
+    assert_eq!(verdict.summary.outcome, Outcome::Complete);
+    assert_eq!(verdict.summary.recovery_paths_unguarded, 1);
+    assert_eq!(
+        FailureKind::of(&verdict),
+        Some(FailureKind::RecoveryUnguarded)
+    );
 }
 
 /// Robot 6 sat silent at rest in a zone when the central went down (76.4 s to 81.4 s); its

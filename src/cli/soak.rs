@@ -113,6 +113,9 @@ pub fn soak(args: SoakArgs) -> Result<()> {
     results.sort_by_key(|(i, _)| *i);
     let (mut ran, mut skipped, mut failed) = (0usize, 0usize, Vec::new());
     let mut on_generated = 0usize;
+    // Passing cases whose robots planned recovery paths the central did not predict, all on
+    // nodes it held for them: safe, and shown so the figure is not lost.
+    let (mut differing_cases, mut differing_paths) = (0usize, 0u32);
     for (_, result) in &results {
         match result {
             CaseResult::Skipped => skipped += 1,
@@ -123,6 +126,10 @@ pub fn soak(args: SoakArgs) -> Result<()> {
             CaseResult::Judged(case, verdict, floor) => {
                 ran += 1;
                 on_generated += usize::from(floor.is_some());
+                if verdict.passed() && verdict.summary.recovery_mismatches > 0 {
+                    differing_cases += 1;
+                    differing_paths += verdict.summary.recovery_mismatches;
+                }
                 if !verdict.passed() {
                     let replay = write_case(&out_dir, case)?;
                     let on = floor.as_ref().map_or(String::new(), |(kind, _)| {
@@ -187,6 +194,11 @@ pub fn soak(args: SoakArgs) -> Result<()> {
         started.elapsed().as_secs_f64(),
         args.jobs.max(1)
     );
+    if differing_cases > 0 {
+        println!(
+            "{differing_cases} passing cases had {differing_paths} recovery paths that differ from the central's prediction, every node of them held for the robot"
+        );
+    }
     if failed.is_empty() {
         Ok(())
     } else {

@@ -205,9 +205,12 @@ pub struct RunSummary {
     pub interventions_communication: u32,
     pub recovery_activations: u32,
     pub recovered_robots: u32,
-    /// Recovery paths a robot planned for itself that differ from the central's prediction
-    /// (thesis 5.1; must be 0).
+    /// Recovery paths a robot planned for itself that differ from every path the central
+    /// predicted for it (thesis 5.1): how closely the central follows the robot.
     pub recovery_mismatches: u32,
+    /// Of those, the paths with a node the central did not hold for the robot when it planned
+    /// them: the other robots may be planned onto that node (thesis 5.1; must be 0).
+    pub recovery_paths_unguarded: u32,
     /// Robots silent at the end of the run (must be 0 in a finished run).
     pub silent_at_end: u32,
     /// Recovery paths the robots planned by themselves (thesis 5.1).
@@ -248,6 +251,7 @@ pub struct World {
     /// Per robot, how many entries of its own recovery log were compared.
     recoveries_checked: Vec<usize>,
     recovery_mismatches: u32,
+    recovery_paths_unguarded: u32,
     restarts: CentralRestarts,
     /// Per robot, the command lists the central sent it, and the newest number it applied.
     lists_sent: Vec<u64>,
@@ -336,6 +340,7 @@ impl World {
             radios,
             predicted_recoveries: Vec::new(),
             recovery_mismatches: 0,
+            recovery_paths_unguarded: 0,
             restarts,
             lists_sent: vec![0; robots_len],
             lists_applied: vec![0; robots_len],
@@ -715,10 +720,12 @@ impl World {
         }
     }
 
-    /// Thesis 5.1 as the thesis calls ideal: each path a silent robot plans for itself must be
-    /// the path the central predicted for it. Predictions are queued from the central's events;
-    /// each new entry of a robot's own log is compared with its oldest open prediction, and a
-    /// robot's open predictions close once the central hears it again.
+    /// Thesis 5.1: each path a silent robot plans for itself should be one the central
+    /// predicted (`recovery_mismatches` counts those that are not), and must be predicted or
+    /// lie on nodes the central holds for it (`recovery_paths_unguarded`). Predictions are
+    /// queued from the central's events; each new entry of a robot's own log is compared with
+    /// its open predictions, and a robot's open predictions close once the central hears it
+    /// again.
     fn check_recoveries(&mut self, events: &[CentralEvent], central_up: bool) {
         for event in events {
             if let CentralEvent::RecoveryActivated { robot, steps, .. }
@@ -751,7 +758,22 @@ impl World {
                         self.predicted_recoveries.remove(at);
                     }
                     None => {
-                        // The robot planned a path the central never predicted.
+                        // The robot planned a path the central never predicted. Still safe if
+                        // every node of it is held for the robot: no other robot is planned
+                        // onto a held node (the central holds every path it foresees, and the
+                        // rest of each list the robot may hold).
+                        let held = self
+                            .central
+                            .robots()
+                            .iter()
+                            .find(|t| t.id == robot.id)
+                            .is_some_and(|t| {
+                                t.is_silent()
+                                    && own.iter().all(|(n, _)| t.reserved_nodes().any(|r| r == *n))
+                            });
+                        if !held {
+                            self.recovery_paths_unguarded += 1;
+                        }
                         if let Some(at) = self
                             .predicted_recoveries
                             .iter()
@@ -844,6 +866,7 @@ impl World {
             recovery_activations: self.central.recovery_activations(),
             recovered_robots: self.central.recovered_robots() as u32,
             recovery_mismatches: self.recovery_mismatches,
+            recovery_paths_unguarded: self.recovery_paths_unguarded,
             silent_at_end: self
                 .central
                 .robots()

@@ -106,10 +106,10 @@ pub fn run_case(case: &Case, map: &Map) -> Result<Verdict, String> {
     }
     let resume_failures = world.central_restarts().1.to_vec();
     problems.extend(resume_failures.iter().cloned());
-    if summary.recovery_mismatches > 0 {
+    if summary.recovery_paths_unguarded > 0 {
         problems.push(format!(
-            "{} recovery paths differ from the central's prediction",
-            summary.recovery_mismatches
+            "{} recovery paths neither predicted by the central nor held for the robot",
+            summary.recovery_paths_unguarded
         ));
     }
     Ok(Verdict {

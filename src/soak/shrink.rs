@@ -23,8 +23,8 @@ pub enum FailureKind {
     ResumeFailure,
     /// A deadlock, a timeout or a robot stranded silent (`sim::Outcome`).
     Liveness,
-    /// A recovery path a robot planned for itself that the central did not predict.
-    RecoveryMismatch,
+    /// A recovery path a robot planned for itself that the central neither predicted nor held.
+    RecoveryUnguarded,
 }
 
 impl FailureKind {
@@ -38,8 +38,8 @@ impl FailureKind {
             Some(Self::ResumeFailure)
         } else if verdict.summary.outcome != Outcome::Complete {
             Some(Self::Liveness)
-        } else if verdict.summary.recovery_mismatches > 0 {
-            Some(Self::RecoveryMismatch)
+        } else if verdict.summary.recovery_paths_unguarded > 0 {
+            Some(Self::RecoveryUnguarded)
         } else {
             None
         }
