@@ -521,6 +521,16 @@ mod tests {
         right_mps: SPEED_MPS,
     };
 
+    /// A noiseless floor on `map` with robots at `starts` (as `mission`), every one of them
+    /// driving straight ahead at `SPEED_MPS`.
+    fn all_driving_straight(map: &Map, starts: &[(u32, u8)]) -> Floor {
+        let mut floor = Floor::new(map, &mission(starts), &config(NoiseParams::none()));
+        for id in 1..=starts.len() as u32 {
+            floor.set_wheels(RobotId(id), STRAIGHT).unwrap();
+        }
+        floor
+    }
+
     /// The distance a body covers from rest in `t_s` at `SPEED_MPS`, ramping at the default
     /// acceleration limit first.
     fn ramped_distance_m(t_s: f64) -> f64 {
@@ -530,8 +540,7 @@ mod tests {
 
     #[test]
     fn equal_wheel_speeds_drive_straight_at_that_speed() {
-        let mut floor = Floor::new(&line(), &mission(&[(0, 2)]), &config(NoiseParams::none()));
-        floor.set_wheels(RobotId(1), STRAIGHT).unwrap();
+        let mut floor = all_driving_straight(&line(), &[(0, 2)]);
         for _ in 0..500 {
             floor.tick();
         }
@@ -690,15 +699,8 @@ mod tests {
                 .unwrap();
             map.link(NodeId(1), NodeId(2)).unwrap();
             map.link(NodeId(2), NodeId(3)).unwrap();
-            let map = map.build().unwrap();
             // R1 faces -X toward the junction, R2 faces -Y toward it.
-            let mut floor = Floor::new(
-                &map,
-                &mission(&[(0, 6), (2, 4)]),
-                &config(NoiseParams::none()),
-            );
-            floor.set_wheels(RobotId(1), STRAIGHT).unwrap();
-            floor.set_wheels(RobotId(2), STRAIGHT).unwrap();
+            let mut floor = all_driving_straight(&map.build().unwrap(), &[(0, 6), (2, 4)]);
             for _ in 0..1500 {
                 floor.tick();
             }
@@ -714,14 +716,7 @@ mod tests {
         map.node(NodeId(1), Point::new(0.4, 0.5)).unwrap();
         map.node(NodeId(2), Point::new(0.6, 0.5)).unwrap();
         map.link(NodeId(1), NodeId(2)).unwrap();
-        let map = map.build().unwrap();
-        let mut floor = Floor::new(
-            &map,
-            &mission(&[(0, 2), (1, 6)]),
-            &config(NoiseParams::none()),
-        );
-        floor.set_wheels(RobotId(1), STRAIGHT).unwrap();
-        floor.set_wheels(RobotId(2), STRAIGHT).unwrap();
+        let mut floor = all_driving_straight(&map.build().unwrap(), &[(0, 2), (1, 6)]);
         for _ in 0..1000 {
             assert!(floor.tick().new_contacts.is_empty());
         }
