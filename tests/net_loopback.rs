@@ -175,10 +175,11 @@ fn test_a_survives_a_bad_radio_and_garbage() {
         standing <= u(&sim, "radio_long_gaps"),
         "{standing} losses stood, more than long radio gaps: {central} {sim}"
     );
-    assert!(
-        u(&central, "losses") > 0,
-        "the bad radio made losses: {central}"
-    );
+    // Whether the lost frames come close enough together to make a loss at all depends on
+    // how the processes' wake-ups fall (a fresh machine made none in one CI run of many): the
+    // radio's bite is the lost and doubled datagrams above, and the take-back itself is
+    // tested without the wall clock (`central::tests::a_loss_heard_again_within_a_second_is_taken_back`,
+    // `supervise::communication_tests::two_overlapping_losses_are_each_taken_back`).
 }
 
 /// SIGKILL the central in the middle of Test G, start it again: it resumes from its journal
