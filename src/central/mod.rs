@@ -821,7 +821,7 @@ impl Central {
         if let Some((i, since_s)) = stuck {
             self.send_aside(i, since_s, now_s);
         }
-        self.stop_short_of_unplanned_drives();
+        self.stop_short_of_unplanned_drives(now_s);
         // Beyond the thesis: a move starts only once the node ahead is clear of every other
         // robot heard. A plan lets a robot enter a node one step after another left it, and
         // the Planning Supervision lets the other run a step late (condition 2); a move takes
@@ -862,14 +862,14 @@ impl Central {
     ///   robot's way: its kept plan, made with that list, is its way out, so it is stopped
     ///   only short of the nodes the silent robot passes before reaching it, where the two
     ///   would meet head on (soak case 31).
-    fn stop_short_of_unplanned_drives(&mut self) {
+    fn stop_short_of_unplanned_drives(&mut self, now_s: f64) {
         let Some(avoid) = self.ways_of_silent_robots() else {
             return;
         };
         let within_m = self.config.arrived_within_m;
         for (track, avoid) in self.robots.iter_mut().zip(avoid) {
             if !track.is_silent() {
-                track.stop_short_of(&avoid, &self.map, within_m);
+                track.stop_short_of(&avoid, &self.map, within_m, now_s);
             }
         }
     }
@@ -2199,6 +2199,50 @@ mod tests {
         for (robot, pose) in poses {
             central.localise(robot, pose, t_s);
         }
+    }
+
+    /// A robot whose list is cut short of a silent robot's way after it was last heard, and
+    /// which falls silent before it is heard again, may never have heard the cut: it runs the
+    /// whole list and its own Recovery Mode plans from that list's end, so that retreat is
+    /// foreseen (soak case 7397: the robot planned it 4.6 s before the central's prediction).
+    #[test]
+    fn a_robot_lost_after_its_list_was_cut_short_has_the_uncut_lists_retreat_foreseen() {
+        let mut central = central("missions/test-a.toml");
+        heard_where_they_are(&mut central, 1.0);
+        let (a, b) = (0, 1);
+        let id = central.robots[a].id;
+        let start = central.robots[a].node;
+        let uncut_end = central.robots[a].steps.last().expect("a plan").node;
+        let on_the_way = central.robots[a].steps[central.robots[a].current..]
+            .iter()
+            .map(|s| s.node)
+            .find(|&n| n != start && n != uncut_end)
+            .expect("a node between start and end");
+        // Robot 2 falls silent standing on that node: its way is cut out of robot 1's list.
+        central.robots[b].node = on_the_way;
+        central.robots[b].link.lose(1.5, []);
+        central.stop_short_of_unplanned_drives(2.0);
+        let cut_end = central.robots[a].steps.last().expect("a plan").node;
+        assert_ne!(cut_end, uncut_end, "the list was cut");
+        let others: Vec<(RobotId, Pose)> =
+            central.robots[2..].iter().map(|t| (t.id, t.pose)).collect();
+        for (robot, pose) in others {
+            central.localise(robot, pose, 2.5);
+        }
+        central.drain_events();
+        assert_eq!(central.detect_losses(1.0 + LOST_AFTER_S + 0.1), vec![id]);
+        let foreseen_from: Vec<NodeIdx> = central
+            .drain_events()
+            .into_iter()
+            .filter_map(|e| match e {
+                CentralEvent::RecoveryForeseen { robot, from, .. } if robot == id => Some(from),
+                _ => None,
+            })
+            .collect();
+        assert!(
+            foreseen_from.contains(&uncut_end),
+            "foreseen from {foreseen_from:?}, the uncut list ends at {uncut_end:?}"
+        );
     }
 
     /// No two robots end on one node (soak case 1895): before a replan, a connected robot

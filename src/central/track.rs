@@ -154,10 +154,7 @@ impl RobotTrack {
     fn install_from(&mut self, plan: &RobotPlan, start: StartRule, now_s: f64) {
         let before = std::mem::replace(&mut self.steps, plan.steps.clone());
         if before != self.steps {
-            let trusted_s = self.trusted_s;
-            self.replaced
-                .retain(|(installed_s, ..)| *installed_s > trusted_s);
-            self.replaced.push((now_s, before, self.current));
+            self.replaced_by_new_list(before, now_s);
         }
         self.current = 0;
         self.step_started_s = now_s;
@@ -194,15 +191,35 @@ impl RobotTrack {
     /// robot arrived at). Past the middle it is left to finish, as is any other move begun:
     /// stopping between nodes would hold the link. Returns the node it now stops short of, if
     /// the plan was cut.
+    ///
+    /// The list cut is one the robot may still hold until it is heard on a trusted link, as a
+    /// replaced one is (soak case 7397: a robot lost just after its plan was cut short of a
+    /// node a silent robot held ran the whole list and planned its retreat from its end, a
+    /// retreat the central never foresaw).
     pub fn stop_short_of(
         &mut self,
         avoid: &BTreeSet<NodeIdx>,
         map: &Map,
         within_m: f64,
+        now_s: f64,
     ) -> Option<NodeIdx> {
         if self.done {
             return None;
         }
+        let before = self.steps.clone();
+        let cut = self.cut_short_of(avoid, map, within_m);
+        if cut.is_some() && before != self.steps {
+            self.replaced_by_new_list(before, now_s);
+        }
+        cut
+    }
+
+    fn cut_short_of(
+        &mut self,
+        avoid: &BTreeSet<NodeIdx>,
+        map: &Map,
+        within_m: f64,
+    ) -> Option<NodeIdx> {
         let begun = self.current < self.steps.len()
             && self.move_not_begun_if_heard(map, within_m).is_none()
             && self.steps[self.current].action == Action::Move;
@@ -234,6 +251,15 @@ impl RobotTrack {
             StartRule::AtGoalOnArrival => self.goals.first() == Some(&step.node),
             StartRule::AtOnce => false,
         }
+    }
+
+    /// `before` (with the current step) was the robot's list until `now_s`: until the robot is
+    /// heard on a trusted link it may still hold it (`lists_maybe_held`).
+    fn replaced_by_new_list(&mut self, before: Vec<PlanStep>, now_s: f64) {
+        let trusted_s = self.trusted_s;
+        self.replaced
+            .retain(|(installed_s, ..)| *installed_s > trusted_s);
+        self.replaced.push((now_s, before, self.current));
     }
 
     /// Completes every step whose end condition holds now, in order.
@@ -766,7 +792,7 @@ mod tests {
             t.advance(&map, &config(), 0.1);
             at(&mut t, at_x, 0.0);
             t.node = n(node);
-            let cut = t.stop_short_of(&BTreeSet::from([n(avoid)]), &map, 0.04);
+            let cut = t.stop_short_of(&BTreeSet::from([n(avoid)]), &map, 0.04, 0.0);
             let targets: Vec<f64> = t.command_list(&map).steps.iter().map(|s| s.x_m).collect();
             (cut, t.steps.len(), t.remaining_nodes(), targets)
         };
@@ -787,6 +813,43 @@ mod tests {
         assert_eq!(plan(0.08, 1, 3), (Some(n(3)), 2, vec![n(2)]));
         // The node it stands on is never a reason to stop.
         assert_eq!(plan(0.0, 1, 1), (None, 3, vec![n(2), n(3)]));
+    }
+
+    /// A list cut short is a new list the robot may never have heard: until it is heard on a
+    /// trusted link, the uncut one is among the lists it may hold (soak case 7397), and a cut
+    /// that changes nothing records nothing.
+    #[test]
+    fn a_list_cut_short_may_still_be_held_uncut() {
+        let map = row();
+        let n = |id| map.index_of(NodeId(id)).unwrap();
+        let mut t = track(
+            &map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+            ],
+        );
+        t.link.first_heard();
+        at(&mut t, 0.0, 0.0);
+        t.advance(&map, &config(), 0.1);
+        (t.driven, t.seen_s, t.trusted_s) = (true, 1.0, 1.0);
+        let uncut = t.steps.clone();
+        let current = t.current;
+        assert_eq!(
+            t.stop_short_of(&BTreeSet::from([n(1)]), &map, 0.04, 2.0),
+            None
+        );
+        assert_eq!(t.lists_maybe_held(), Vec::new(), "nothing was cut");
+        assert_eq!(
+            t.stop_short_of(&BTreeSet::from([n(3)]), &map, 0.04, 2.0),
+            Some(n(3))
+        );
+        assert_ne!(t.steps, uncut);
+        assert_eq!(t.lists_maybe_held(), vec![(uncut, current)]);
+        t.trusted_s = 2.5;
+        assert_eq!(t.lists_maybe_held(), Vec::new(), "heard since the cut");
     }
 
     /// A robot sent off its next goal (locked) while already driving away is not turned back
