@@ -560,6 +560,20 @@ mod tests {
 
     /// A track on node 1 heading +X with `goals` (node ids) and a plan through `path`
     /// (node id, compass heading, action), k = 0 first.
+    /// Robot 1 on node 1, bound for node 3 along the row: its start, then a move to node 2
+    /// and one to node 3, facing east.
+    fn east_to_node_3(map: &Map) -> RobotTrack {
+        track(
+            map,
+            &[3],
+            &[
+                (1, 2, Action::Start),
+                (2, 2, Action::Move),
+                (3, 2, Action::Move),
+            ],
+        )
+    }
+
     fn track(map: &Map, goals: &[u32], path: &[(u32, u8, Action)]) -> RobotTrack {
         let n = |id| map.index_of(NodeId(id)).unwrap();
         let pose = Pose::new(0.0, 0.0, 0.0);
@@ -676,15 +690,7 @@ mod tests {
     #[test]
     fn a_hold_list_may_be_held_until_the_link_is_trusted_again() {
         let map = row();
-        let mut t = track(
-            &map,
-            &[3],
-            &[
-                (1, 2, Action::Start),
-                (2, 2, Action::Move),
-                (3, 2, Action::Move),
-            ],
-        );
+        let mut t = east_to_node_3(&map);
         t.link.first_heard();
         (t.driven, t.seen_s, t.trusted_s) = (true, 1.0, 1.0);
         t.current = 2;
@@ -822,15 +828,7 @@ mod tests {
     fn a_list_cut_short_may_still_be_held_uncut() {
         let map = row();
         let n = |id| map.index_of(NodeId(id)).unwrap();
-        let mut t = track(
-            &map,
-            &[3],
-            &[
-                (1, 2, Action::Start),
-                (2, 2, Action::Move),
-                (3, 2, Action::Move),
-            ],
-        );
+        let mut t = east_to_node_3(&map);
         t.link.first_heard();
         at(&mut t, 0.0, 0.0);
         t.advance(&map, &config(), 0.1);
@@ -893,15 +891,7 @@ mod tests {
     #[test]
     fn a_move_not_begun_names_the_node_ahead_and_the_hold_list_keeps_the_robot_put() {
         let map = row();
-        let mut t = track(
-            &map,
-            &[3],
-            &[
-                (1, 2, Action::Start),
-                (2, 2, Action::Move),
-                (3, 2, Action::Move),
-            ],
-        );
+        let mut t = east_to_node_3(&map);
         at(&mut t, 0.0, 0.0);
         t.advance(&map, &config(), 0.1);
         assert_eq!(
@@ -969,15 +959,7 @@ mod tests {
     #[test]
     fn a_robot_heard_again_past_the_middle_of_a_link_has_not_arrived() {
         let map = row();
-        let mut t = track(
-            &map,
-            &[3],
-            &[
-                (1, 2, Action::Start),
-                (2, 2, Action::Move),
-                (3, 2, Action::Move),
-            ],
-        );
+        let mut t = east_to_node_3(&map);
         // Silent since node 1, seen again 7 cm short of node 3: it belongs to node 3 already.
         at(&mut t, 0.33, 0.0);
         let done = t.catch_up(map.index_of(NodeId(3)).unwrap(), 10.0);
