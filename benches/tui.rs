@@ -1,9 +1,9 @@
 //! One full console frame at 200x60 into ratatui's `TestBackend`: Test A with an injected zone,
 //! 12 s in (a mapped fault, locked nodes, three robots and their paths, a full event log).
 
+use agv_supervisor::console::snapshot::Speed;
 use agv_supervisor::map::NodeId;
 use agv_supervisor::tui::app::App;
-use agv_supervisor::tui::snapshot::Speed;
 use agv_supervisor::tui::view::{view, Palette};
 use agv_supervisor::tui::{Engine, EngineCommand, Setup};
 use ratatui::backend::TestBackend;

@@ -3,11 +3,15 @@
 //! Industrial Supervisory System". See ARCHITECTURE.md for the map of modules.
 //!
 //! Pure core (no I/O, no clock, no randomness): [`geometry`], [`map`], [`mission`], [`plan`],
-//! [`control`].
-//! Edges: [`proto`] (wire formats), [`cli`] (files, terminal, clock).
+//! [`supervise`], [`control`], [`central`]; [`sim`] draws seeded randomness only.
+//! The console model below both console shells: [`console`].
+//! Edges: [`proto`] (wire formats), [`net`] (processes on UDP), [`tui`] (the terminal UI),
+//! [`vision`] (the camera), [`cli`] (files, terminal, clock). ARCHITECTURE.md states which
+//! module may use which, and `tests/tidy.rs` checks it.
 
 pub mod central;
 pub mod cli;
+pub mod console;
 pub mod control;
 pub mod geometry;
 pub mod map;

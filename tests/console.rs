@@ -2,13 +2,13 @@
 //! engine's commands, and the screens drawn into ratatui's `TestBackend` (insta text snapshots,
 //! plus style checks on node and robot cells, which text snapshots cannot see).
 
+use agv_supervisor::console::snapshot::Speed;
 use agv_supervisor::map::{Map, NodeId, NodeIdx};
 use agv_supervisor::mission::RobotId;
 use agv_supervisor::supervise::communication::NodeState;
 use agv_supervisor::tui::action::Action;
 use agv_supervisor::tui::app::{receive, update, App, Effect, Mode};
 use agv_supervisor::tui::keymap::{action_for, Key, BINDINGS};
-use agv_supervisor::tui::snapshot::Speed;
 use agv_supervisor::tui::view::{
     label_room, map_inner_area, node_glyph, view, Palette, Projection, LOCKED_GLYPH,
 };

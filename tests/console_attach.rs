@@ -195,7 +195,7 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
     let wait_for =
         |remote: &mut RemoteEngine,
          what: &str,
-         ok: &dyn Fn(&agv_supervisor::tui::snapshot::Snapshot) -> bool| {
+         ok: &dyn Fn(&agv_supervisor::console::snapshot::Snapshot) -> bool| {
             let start = Instant::now();
             loop {
                 let snapshot = remote.snapshot();

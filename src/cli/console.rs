@@ -1,9 +1,9 @@
 //! `agv console` (and `agv` alone), `agv console --attach` and `agv replay`: find the files
 //! or the central, build the engine, hand the terminal to the console.
 
+use crate::console::snapshot::Speed;
 use crate::tui::remote::RemoteEngine;
 use crate::tui::replay::Replay;
-use crate::tui::snapshot::Speed;
 use crate::tui::{run_console, Engine, Setup};
 use anyhow::Result;
 use std::path::{Path, PathBuf};

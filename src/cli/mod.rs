@@ -123,7 +123,7 @@ enum Command {
         seed: u64,
         /// Simulated seconds per wall second (0.01 to 1000), or "max".
         #[arg(long, default_value = "1", value_parser = parse_console_speed)]
-        speed: crate::tui::snapshot::Speed,
+        speed: crate::console::snapshot::Speed,
         /// Start paused (space resumes).
         #[arg(long)]
         paused: bool,
@@ -306,7 +306,7 @@ pub fn run() -> ExitCode {
         mission: None,
         faults: None,
         seed: 1,
-        speed: crate::tui::snapshot::Speed::Factor(1.0),
+        speed: crate::console::snapshot::Speed::Factor(1.0),
         paused: false,
         attach: None,
     });
@@ -462,8 +462,8 @@ pub fn run() -> ExitCode {
 }
 
 /// The console's `--speed`: a factor (as `agv run --speed`) or "max".
-fn parse_console_speed(text: &str) -> Result<crate::tui::snapshot::Speed, String> {
-    use crate::tui::snapshot::Speed;
+fn parse_console_speed(text: &str) -> Result<crate::console::snapshot::Speed, String> {
+    use crate::console::snapshot::Speed;
     if text.eq_ignore_ascii_case("max") {
         return Ok(Speed::Max);
     }

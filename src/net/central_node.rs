@@ -7,16 +7,16 @@
 //! time passed in. `run` is the shell.
 
 use super::config::FleetConfig;
-use super::console_feed::ConsoleFeed;
-use super::console_wire::ConsoleCommand;
 use super::wire::{self, Inbound};
 use crate::central::{Central, CentralConfig, CentralEvent};
+use crate::console::feed::ConsoleFeed;
+use crate::console::snapshot::Module;
+use crate::console::wire::ConsoleCommand;
 use crate::map::{Map, StationId};
 use crate::mission::{Mission, RobotId};
 use crate::proto::auth::AuthKey;
 use crate::proto::sequence::SeqCounter;
 use crate::supervise::communication::CommEvent;
-use crate::tui::snapshot::Module;
 use serde::Serialize;
 use std::net::SocketAddr;
 use std::path::PathBuf;

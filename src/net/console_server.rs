@@ -4,7 +4,7 @@
 //! falling behind), and commands come back through a bounded channel it polls. A console that
 //! takes longer than `WRITE_TIMEOUT` to take a line is disconnected.
 
-use super::console_wire::{parse_command, ConsoleCommand, LineSplitter, MAX_COMMAND_LINE};
+use crate::console::wire::{parse_command, ConsoleCommand, LineSplitter, MAX_COMMAND_LINE};
 use std::io;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;

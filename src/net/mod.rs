@@ -8,9 +8,7 @@
 pub mod central_node;
 pub mod clock;
 pub mod config;
-pub mod console_feed;
 pub mod console_server;
-pub mod console_wire;
 pub mod impair;
 pub mod robot_control_node;
 pub mod shell;

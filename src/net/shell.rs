@@ -5,12 +5,12 @@
 use super::central_node::{CentralNode, CentralOptions, CentralStats};
 use super::clock::FleetClock;
 use super::config::FleetConfig;
-use super::console_feed::ConsoleFeed;
 use super::console_server::ConsoleServer;
 use super::robot_control_node::{RobotControlNode, RobotControlStats};
 use crate::central::journal::JOURNAL_EVERY_S;
 use crate::central::Central;
 use crate::central::Journal;
+use crate::console::feed::ConsoleFeed;
 use crate::mission::load_mission;
 use anyhow::{Context, Result};
 use std::future::Future;

@@ -5,8 +5,8 @@
 use super::action::{Action, Direction};
 use super::engine::EngineCommand;
 use super::keymap::Context;
-use super::snapshot::{Snapshot, Speed};
 use super::view::Palette;
+use crate::console::snapshot::{Snapshot, Speed};
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use std::collections::BTreeSet;

@@ -4,12 +4,13 @@
 //! wall clock only decides how many ticks to run (see `run_engine` in `tui::shell`), so a run
 //! with the same seed and the same commands at the same simulated times is the same run.
 
-use super::events::{cause_text, describe};
-use super::snapshot::{
-    EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus, Snapshot, Speed,
-    ZoneSnapshot,
+use crate::central::{CentralEvent, ReplanCause};
+use crate::console::events::{cause_text, describe};
+use crate::console::snapshot::{
+    planned_paths, EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
+    Snapshot, Speed, ZoneSnapshot,
 };
-use crate::central::{Central, CentralEvent, ReplanCause};
+use crate::console::{MAX_EVENTS, MAX_HISTORY};
 use crate::control::LinkMode;
 use crate::map::{Map, NodeIdx, StationId};
 use crate::mission::{load_mission, Mission, RobotId};
@@ -21,10 +22,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// The event log keeps this many lines.
-pub const MAX_EVENTS: usize = 500;
-/// The replan history keeps this many replans.
-pub const MAX_HISTORY: usize = 500;
 /// `s` (run to the next plan step) gives up after this much simulated time.
 const STEP_SEARCH_LIMIT_S: f64 = 120.0;
 /// Ticks per control cycle (80 ms / 10 ms).
@@ -255,7 +252,8 @@ impl Engine {
                 }
                 CentralEvent::StepDone { .. } => step_done = true,
                 _ => {
-                    let (module, text) = super::events::event_in_words(self.world.central(), event);
+                    let (module, text) =
+                        crate::console::events::event_in_words(self.world.central(), event);
                     self.log(t_s, module, text);
                 }
             }
@@ -586,31 +584,6 @@ fn new_world(loaded: &Loaded, seed: u64) -> Result<World> {
     };
     World::new((*loaded.map).clone(), &loaded.mission, config)
         .with_context(|| format!("{}: no initial plan", loaded.mission.source.display()))
-}
-
-/// The nodes still ahead of a robot on its plan, from the node it is on.
-pub fn path_of(track: &crate::central::RobotTrack) -> Vec<NodeIdx> {
-    let mut nodes = vec![track.node];
-    if track.done {
-        return nodes;
-    }
-    for step in track.steps.iter().skip(track.current) {
-        if nodes.last() != Some(&step.node) {
-            nodes.push(step.node);
-        }
-    }
-    nodes
-}
-
-pub fn planned_paths(central: &Central) -> Vec<PlannedPath> {
-    central
-        .robots()
-        .iter()
-        .map(|t| PlannedPath {
-            robot: t.id,
-            nodes: path_of(t),
-        })
-        .collect()
 }
 
 /// How the run ended, for the event log: every robot finished, or the failure with each robot

@@ -14,12 +14,10 @@
 pub mod action;
 pub mod app;
 pub mod engine;
-pub mod events;
 pub mod keymap;
 pub mod remote;
 pub mod replay;
 pub mod shell;
-pub mod snapshot;
 pub mod view;
 
 pub use engine::{Engine, EngineCommand, Setup};

@@ -12,12 +12,12 @@
 
 use super::engine::EngineCommand;
 use super::shell::Driven;
-use super::snapshot::{Snapshot, Speed};
-use crate::map::{parse_map, Map};
-use crate::net::console_wire::{
+use crate::console::snapshot::{Snapshot, Speed};
+use crate::console::wire::{
     parse_server_line, ConsoleCommand, Hello, LineSplitter, ServerMessage, CONSOLE_WIRE_VERSION,
     MAX_STATE_LINE,
 };
+use crate::map::{parse_map, Map};
 use anyhow::{bail, Context as _, Result};
 use std::io::{ErrorKind, Read as _, Write as _};
 use std::net::{TcpStream, ToSocketAddrs};

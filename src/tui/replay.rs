@@ -7,10 +7,10 @@
 
 use super::engine::EngineCommand;
 use super::shell::Driven;
-use super::snapshot::{
+use crate::central::LOST_AFTER_S;
+use crate::console::snapshot::{
     EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus, Snapshot, Speed,
 };
-use crate::central::LOST_AFTER_S;
 use crate::control::velocity::MotionState;
 use crate::geometry::{Point, Pose};
 use crate::map::{read_map, Map, NodeId, NodeIdx};
@@ -327,7 +327,7 @@ impl Driven for Replay {
                 states[node.index()] = NodeState::EntryExit;
             }
         }
-        let start = events.len().saturating_sub(super::engine::MAX_EVENTS);
+        let start = events.len().saturating_sub(crate::console::MAX_EVENTS);
         let events = events.split_off(start);
         let robots = self
             .robots

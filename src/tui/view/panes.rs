@@ -3,10 +3,10 @@
 //! the status bar, the mission picker and the help screen (printed from the key table).
 
 use super::{legend, titled, MapView, PathLayer, RobotMark, ZoneLayer};
+use crate::console::events::{node_name, node_set};
+use crate::console::snapshot::{Module, ReplanRecord, RobotSnapshot, RobotStatus};
 use crate::tui::app::{App, Mode, PromptKind};
-use crate::tui::events::{node_name, node_set};
 use crate::tui::keymap::{self, Context, BINDINGS};
-use crate::tui::snapshot::{Module, ReplanRecord, RobotSnapshot, RobotStatus};
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style};
@@ -243,7 +243,7 @@ pub fn robots_pane(app: &App, area: Rect, buf: &mut Buffer, compact: bool) {
 pub fn detail_pane(app: &App, area: Rect, buf: &mut Buffer) {
     let map = &app.snapshot.map;
     let (title, lines): (String, Vec<Line>) = if let Some(record) = history_record(app) {
-        let paths = |side: &[crate::tui::snapshot::PlannedPath]| -> Vec<Line<'static>> {
+        let paths = |side: &[crate::console::snapshot::PlannedPath]| -> Vec<Line<'static>> {
             side.iter()
                 .filter(|p| record.changed.contains(&p.robot))
                 .map(|p| Line::raw(format!("  {}: {}", p.robot, node_set(map, &p.nodes))))
@@ -341,7 +341,7 @@ fn module_style(module: Module) -> Style {
     Style::new().fg(colour)
 }
 
-fn event_line(event: &crate::tui::snapshot::EventLine) -> Line<'static> {
+fn event_line(event: &crate::console::snapshot::EventLine) -> Line<'static> {
     Line::from(vec![
         Span::raw(format!("{:>7.2} ", event.t_s)),
         Span::styled(

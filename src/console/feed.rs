@@ -4,16 +4,17 @@
 //! replans; the fleet's paths before and after each replan). Pure: events and the time in, a
 //! state line out. Each event and replan is serialised once, when it happens.
 
-use super::console_wire::{
+use super::snapshot::planned_paths;
+use super::wire::{
     hello_line, node_states_text, state_line, Hello, StateHead, WireEvent, WireReplan, WireRobot,
     CONSOLE_WIRE_VERSION,
 };
+use super::{MAX_EVENTS, MAX_HISTORY};
 use crate::central::{Central, CentralEvent, ReplanCause};
+use crate::console::events::{cause_text, describe, event_in_words};
+use crate::console::snapshot::{EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot};
 use crate::map::write_map;
 use crate::mission::Mission;
-use crate::tui::engine::{planned_paths, MAX_EVENTS, MAX_HISTORY};
-use crate::tui::events::{cause_text, describe, event_in_words};
-use crate::tui::snapshot::{EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot};
 use std::collections::VecDeque;
 
 pub struct ConsoleFeed {
@@ -142,9 +143,9 @@ fn robots(central: &Central) -> Vec<RobotSnapshot> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::console::wire::{parse_server_line, ServerMessage};
     use crate::map::parse_map;
     use crate::mission::load_mission;
-    use crate::net::console_wire::{parse_server_line, ServerMessage};
     use std::path::Path;
 
     fn central() -> (Central, Mission) {

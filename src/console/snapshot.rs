@@ -178,7 +178,7 @@ impl RobotSnapshot {
             wheel_left_mps: 0.0,
             wheel_right_mps: 0.0,
             pose: track.pose,
-            path: super::engine::path_of(track),
+            path: path_of(track),
             packet: packet.to_string(),
             association,
             seen_s: track.seen_s,
@@ -336,6 +336,32 @@ impl Snapshot {
     pub fn robot(&self, id: RobotId) -> Option<&RobotSnapshot> {
         self.robots.iter().find(|r| r.id == id)
     }
+}
+
+/// The nodes still ahead of a robot on its plan, from the node it is on.
+pub fn path_of(track: &crate::central::RobotTrack) -> Vec<NodeIdx> {
+    let mut nodes = vec![track.node];
+    if track.done {
+        return nodes;
+    }
+    for step in track.steps.iter().skip(track.current) {
+        if nodes.last() != Some(&step.node) {
+            nodes.push(step.node);
+        }
+    }
+    nodes
+}
+
+/// Every robot's path still ahead, as the replan history records it.
+pub fn planned_paths(central: &crate::central::Central) -> Vec<PlannedPath> {
+    central
+        .robots()
+        .iter()
+        .map(|t| PlannedPath {
+            robot: t.id,
+            nodes: path_of(t),
+        })
+        .collect()
 }
 
 #[cfg(test)]

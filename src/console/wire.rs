@@ -14,13 +14,13 @@
 //! `{"command":"send","robot":1,"station":3}`. A line that does not parse is counted and
 //! ignored.
 
+use crate::console::snapshot::{
+    EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
+};
 use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::supervise::communication::NodeState;
-use crate::tui::snapshot::{
-    EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
-};
 use serde::{Deserialize, Serialize};
 
 /// The format's version, in `hello`: a console refuses a central that speaks another. 2: robot
