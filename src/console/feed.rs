@@ -1,5 +1,5 @@
 //! What `agv central` tells the consoles attached to it: the central's own view of the floor
-//! (tracks, plans, node states, locks), its events in the console's sentences (`tui::events`)
+//! (tracks, plans, node states, locks), its events in the console's sentences (`console::events`)
 //! and the replan history, kept as the embedded console's engine keeps them (500 events, 500
 //! replans; the fleet's paths before and after each replan). Pure: events and the time in, a
 //! state line out. Each event and replan is serialised once, when it happens.

@@ -1,6 +1,6 @@
 //! The console link's format (`agv central` <-> `agv console --attach`): JSON lines over TCP,
 //! because a state message (events, replan history) is far larger than a UDP datagram. This
-//! module owns the format; the feed (`console_feed`) and the console (`tui::remote`) only call
+//! module owns the format; the feed (`console::feed`) and the console (`tui::remote`) only call
 //! it. Domain values are mapped here, never serialised directly.
 //!
 //! Central to console, one object per line, tagged by `"type"`:
