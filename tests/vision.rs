@@ -7,7 +7,7 @@
 use agv_supervisor::geometry::{wrap_angle_rad, Point, Pose};
 use agv_supervisor::net::central_node::CentralNode;
 use agv_supervisor::net::config::load_fleet_config;
-use agv_supervisor::net::wire::{self, Inbound};
+use agv_supervisor::proto::wire::{self, Inbound};
 use agv_supervisor::vision::calibration;
 use agv_supervisor::vision::detector::{MarkerDetector, Tuning};
 use agv_supervisor::vision::localiser::Localiser;

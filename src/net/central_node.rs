@@ -7,7 +7,6 @@
 //! time passed in. `run` is the shell.
 
 use super::config::FleetConfig;
-use super::wire::{self, Inbound};
 use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::console::feed::ConsoleFeed;
 use crate::console::snapshot::Module;
@@ -16,6 +15,7 @@ use crate::map::{Map, StationId};
 use crate::mission::{Mission, RobotId};
 use crate::proto::auth::AuthKey;
 use crate::proto::sequence::SeqCounter;
+use crate::proto::wire::{self, Inbound};
 use crate::supervise::communication::CommEvent;
 use serde::Serialize;
 use std::net::SocketAddr;

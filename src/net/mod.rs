@@ -2,8 +2,8 @@
 //! Control Module and a simulated fleet with its camera as separate processes on UDP.
 //!
 //! Each process is a node (pure: datagrams and `now_s` in, datagrams out) inside a shell
-//! (`shell`: tokio sockets, timers, signals, the journal file). `wire` is the one place where
-//! datagrams become domain values; `proto` owns the formats.
+//! (`shell`: tokio sockets, timers, signals, the journal file). `proto::wire` is the one place
+//! where datagrams become domain values; `proto` owns the formats.
 
 pub mod central_node;
 pub mod clock;
@@ -13,4 +13,3 @@ pub mod impair;
 pub mod robot_control_node;
 pub mod shell;
 pub mod sim_fleet_node;
-pub mod wire;

@@ -10,7 +10,6 @@
 //! `RobotControlNode` is the process without sockets and timers; `run` is the shell.
 
 use super::config::FleetConfig;
-use super::wire::{self, Inbound};
 use crate::control::recovery::RobotRecovery;
 use crate::control::wheels::wheel_speeds;
 use crate::control::{ExecutorParams, RobotController, VelocityParams};
@@ -19,6 +18,7 @@ use crate::map::Map;
 use crate::mission::Mission;
 use crate::proto::auth::AuthKey;
 use crate::proto::sequence::{SeqCounter, SeqFilter};
+use crate::proto::wire::{self, Inbound};
 use crate::sim::kinematics::{integrate_arc, BodyParams};
 use crate::supervise::recovery::RecoveryRules;
 use serde::Serialize;

@@ -15,11 +15,11 @@
 
 use super::config::FleetConfig;
 use super::impair::{ImpairedLink, Impairment};
-use super::wire::{self, Inbound};
 use crate::geometry::Pose;
 use crate::map::Map;
 use crate::mission::{Mission, RobotId};
 use crate::proto::sequence::{SeqCounter, SeqFilter};
+use crate::proto::wire::{self, Inbound};
 use crate::sim::floor::{Floor, FloorConfig};
 use crate::sim::kinematics::WheelCommand;
 use serde::Serialize;
@@ -137,7 +137,7 @@ impl SimFleetNode {
         }
     }
 
-    /// An operator's fault zone (`net::wire::OperatorZone`) from the control port.
+    /// An operator's fault zone (`proto::wire::OperatorZone`) from the control port.
     pub fn receive_control(&mut self, bytes: &[u8]) {
         use crate::sim::faults::{Activity, FaultZone, ZoneArea, ZoneKind};
         match wire::OperatorZone::from_datagram(bytes) {

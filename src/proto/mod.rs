@@ -20,5 +20,6 @@ pub mod localisation;
 pub mod odometry;
 pub mod sequence;
 pub mod wheels;
+pub mod wire;
 
 pub use lex::ParseError;

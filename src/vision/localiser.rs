@@ -5,7 +5,7 @@ use super::camera::CameraModel;
 use super::detector::MarkerDetector;
 use super::floor::FloorRegistration;
 use super::marker::{locate, LocatedMarker, MarkerCorners, MarkerGeometry, Refused};
-use crate::net::wire;
+use crate::proto::wire;
 use opencv::core::Mat;
 
 /// What one frame gave.

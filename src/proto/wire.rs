@@ -1,6 +1,6 @@
-//! The processes' view of the wire: domain values in and out of datagrams. `proto` owns every
-//! format; this is the one place that maps them to poses, command lists and wheel speeds, so a
-//! process never touches a packet's text.
+//! The processes' view of the wire: domain values in and out of datagrams. The other modules of
+//! `proto` own each format; this is the one place that maps them to poses, command lists and
+//! wheel speeds, so a process never touches a packet's text.
 
 use crate::control::CommandList;
 use crate::geometry::Pose;
