@@ -165,7 +165,6 @@ fn crate_paths_in(code: &str) -> Vec<String> {
     let mut rest = code;
     while let Some(at) = rest.find("crate::") {
         let after = &rest[at + "crate::".len()..];
-        // `agv_supervisor::crate::` does not occur; `$crate::` in a macro would be ours too.
         if let Some(group) = after.strip_prefix('{') {
             let mut depth = 1;
             let mut item = String::new();

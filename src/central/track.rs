@@ -206,26 +206,15 @@ impl RobotTrack {
         if self.done {
             return None;
         }
-        let before = self.steps.clone();
-        let cut = self.cut_short_of(avoid, map, within_m);
-        if cut.is_some() && before != self.steps {
-            self.replaced_by_new_list(before, now_s);
-        }
-        cut
-    }
-
-    fn cut_short_of(
-        &mut self,
-        avoid: &BTreeSet<NodeIdx>,
-        map: &Map,
-        within_m: f64,
-    ) -> Option<NodeIdx> {
         let begun = self.current < self.steps.len()
             && self.move_not_begun_if_heard(map, within_m).is_none()
             && self.steps[self.current].action == Action::Move;
         if begun && self.current > 0 {
             let (step, before) = (self.steps[self.current], self.steps[self.current - 1]);
             if avoid.contains(&step.node) && before.node == self.node && step.node != self.node {
+                // Copied only when cut: this runs every cycle for every connected robot while
+                // any robot is silent.
+                self.replaced_by_new_list(self.steps.clone(), now_s);
                 self.steps.truncate(self.current);
                 self.steps.push(PlanStep {
                     node: before.node,
@@ -239,6 +228,7 @@ impl RobotTrack {
         let cut = (from..self.steps.len())
             .find(|&i| self.steps[i].node != self.node && avoid.contains(&self.steps[i].node))?;
         let node = self.steps[cut].node;
+        self.replaced_by_new_list(self.steps.clone(), now_s);
         self.steps.truncate(cut);
         Some(node)
     }
