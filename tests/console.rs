@@ -204,7 +204,11 @@ fn the_picker_switches_mission_and_a_bad_file_keeps_the_run() {
         app.picker_index, 1,
         "the picker opens on the current mission"
     );
-    let effects = press(&mut app, &[Key::Char('j'), Key::Enter]);
+    assert!(
+        press(&mut app, &[Key::Char('j'), Key::Enter]).is_empty(),
+        "asks first"
+    );
+    let effects = press(&mut app, &[Key::Char('y')]);
     assert_eq!(
         effects,
         vec![Effect::Engine(EngineCommand::LoadMission(mission(
@@ -272,7 +276,7 @@ fn a_robot_is_sent_to_a_station_and_a_station_that_does_not_exist_is_refused() {
         station: 99,
     });
     let snapshot = engine.snapshot();
-    assert!(snapshot.message.unwrap().contains("no station 99"));
+    assert!(snapshot.message.unwrap().contains("no station S99"));
     assert_eq!(snapshot.replans, replans);
 
     engine.apply(EngineCommand::SendToStation {
@@ -350,7 +354,7 @@ fn an_injected_zone_silences_a_robot_that_enters_it_and_clearing_it_lets_it_back
     assert!(snapshot
         .events
         .iter()
-        .any(|e| e.text.contains("R1 lost at node") && e.text.contains("fault F1")));
+        .any(|e| e.text.contains("R1 lost at n34") && e.text.contains("fault F1")));
     assert_eq!(snapshot.zones.len(), 1);
     assert!(snapshot.zones[0].injected && snapshot.zones[0].active);
 
@@ -434,15 +438,29 @@ fn help_screen() {
     let mut engine = new_engine("test-a.toml");
     let mut app = app(&mut engine, Palette::Ansi16);
     press(&mut app, &chars("?"));
-    let buffer = render(&app, 160, 48);
-    let screen = text(&buffer);
-    for binding in BINDINGS
-        .iter()
-        .filter(|b| b.context != agv_supervisor::tui::keymap::Context::Replay)
-    {
-        assert!(screen.contains(binding.help), "{} missing", binding.help);
+    let screen = text(&render(&app, 160, 48));
+    insta::assert_snapshot!("help_160x48", screen.clone());
+    // Scrolled page by page, help shows every binding, at 160x48 and at 80x24.
+    for (width, height) in [(160, 48), (80, 24)] {
+        let mut app = App::new(app.snapshot.clone(), Palette::Ansi16);
+        press(&mut app, &chars("?"));
+        let mut seen = String::new();
+        for _ in 0..40 {
+            seen.push_str(&text(&render(&app, width, height)).replace(['│', '\n'], " "));
+            press(&mut app, &[Key::Char('j'), Key::Char('j'), Key::Char('j')]);
+        }
+        let seen: String = seen.split_whitespace().collect::<Vec<_>>().join(" ");
+        for binding in BINDINGS
+            .iter()
+            .filter(|b| b.context != agv_supervisor::tui::keymap::Context::Replay)
+        {
+            assert!(
+                seen.contains(binding.help),
+                "{width}x{height}: {} missing",
+                binding.help
+            );
+        }
     }
-    insta::assert_snapshot!("help_160x48", screen);
 }
 
 #[test]
@@ -467,9 +485,26 @@ fn node_and_robot_cells_carry_their_colours() {
         let buffer = render(&app, 160, 48);
         let snapshot = app.snapshot.clone();
         let map = &snapshot.map;
+        // A lost robot is drawn where the central last saw it.
         let robot_cells: Vec<Position> = snapshot
             .robots
             .iter()
+            .map(|r| {
+                let inner = map_inner_area(&app, Rect::new(0, 0, 160, 48));
+                let pose = if r.status.name() == "lost" {
+                    r.last_seen_pose
+                } else {
+                    r.pose
+                };
+                let (x, y) = Projection::new(map, inner, label_room(true)).cell(pose.position());
+                Position::new(x, y)
+            })
+            .collect();
+        // And its true pose as a ghost.
+        let ghost_cells: Vec<Position> = snapshot
+            .robots
+            .iter()
+            .filter(|r| r.status.name() == "lost")
             .map(|r| {
                 let inner = map_inner_area(&app, Rect::new(0, 0, 160, 48));
                 let (x, y) = Projection::new(map, inner, label_room(true)).cell(r.pose.position());
@@ -484,6 +519,7 @@ fn node_and_robot_cells_carry_their_colours() {
             if robot_cells
                 .iter()
                 .any(|r| r.y == at.y && (r.x == at.x || r.x + 1 == at.x))
+                || ghost_cells.contains(&at)
             {
                 continue;
             }
@@ -571,4 +607,272 @@ fn a_recording_replays_and_scrubs() {
     replay.apply(EngineCommand::ForceReplan);
     assert!(replay.snapshot().message.is_some(), "refused, not ignored");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---- a shift's console: the log, alarms, per-robot control, sizes, large maps ----
+
+fn receive_from(app: &mut App, engine: &mut Engine) {
+    receive(app, Arc::new(engine.snapshot()));
+}
+
+fn apply_effects(engine: &mut Engine, effects: Vec<Effect>) {
+    for effect in effects {
+        if let Effect::Engine(command) = effect {
+            engine.apply(command);
+        }
+    }
+}
+
+/// The log scrolled back stays on its event while the run goes on, and a filter narrows it
+/// to one robot's events; Enter shows the selected event whole.
+#[test]
+fn event_log_scrolled_back_and_filtered() {
+    for (width, height) in [(80, 24), (120, 40)] {
+        let mut engine = faulted_test_a(26.0);
+        let mut app = app(&mut engine, Palette::Ansi16);
+        press(&mut app, &[Key::Tab]);
+        assert_eq!(app.context(), agv_supervisor::tui::keymap::Context::Log);
+        press(&mut app, &chars("kkkk"));
+        let held = app.log.selected(&app.snapshot.events).unwrap().clone();
+        engine.run_until(40.0);
+        receive_from(&mut app, &mut engine);
+        assert_eq!(
+            app.log.selected(&app.snapshot.events),
+            Some(&held),
+            "new events do not move the view"
+        );
+        insta::assert_snapshot!(
+            format!("log_scrolled_{width}x{height}"),
+            text(&render(&app, width, height))
+        );
+        press(&mut app, &chars("/r1 comm"));
+        press(&mut app, &[Key::Enter]);
+        assert!(!app.log.is_empty());
+        insta::assert_snapshot!(
+            format!("log_filtered_{width}x{height}"),
+            text(&render(&app, width, height))
+        );
+        for k in 0..app.log.len() {
+            let e = app.log.back_from_newest(&app.snapshot.events, k).unwrap();
+            assert!(e.text.to_lowercase().contains("r1"), "{}", e.text);
+        }
+        // The loss, found with the filter and opened in full.
+        while !app
+            .log
+            .selected(&app.snapshot.events)
+            .is_some_and(|e| e.text.starts_with("R1 lost at"))
+        {
+            let before = app.log.back;
+            press(&mut app, &[Key::Char('k')]);
+            assert_ne!(before, app.log.back, "the loss is in the filtered log");
+        }
+        press(&mut app, &[Key::Enter]);
+        assert!(app.log.open);
+        let screen = text(&render(&app, width, height));
+        assert!(
+            screen.contains("Event (enter or esc closes)") && screen.contains("{n23, n34}"),
+            "the loss in full:\n{screen}"
+        );
+        insta::assert_snapshot!(format!("log_event_open_{width}x{height}"), screen);
+    }
+}
+
+/// A loss raises an alarm that shows in the status bar until acknowledged; the alarm list
+/// keeps it, acknowledged.
+#[test]
+fn an_alarm_is_raised_and_acknowledged() {
+    for (width, height) in [(80, 24), (120, 40)] {
+        let mut engine = faulted_test_a(12.0);
+        let mut app = app(&mut engine, Palette::Ansi16);
+        assert_eq!(app.snapshot.alarms.len(), 1);
+        let alarm = &app.snapshot.alarms[0];
+        assert_eq!(alarm.kind.name(), "lost");
+        assert_eq!(alarm.robot, Some(RobotId(1)));
+        let raised = text(&render(&app, width, height));
+        assert!(raised.contains(" ALARM 1 "), "{raised}");
+        insta::assert_snapshot!(format!("alarm_raised_{width}x{height}"), raised);
+        let effects = press(&mut app, &chars("a"));
+        apply_effects(&mut engine, effects);
+        receive_from(&mut app, &mut engine);
+        assert!(app.snapshot.alarms[0].acknowledged_s.is_some());
+        press(&mut app, &chars("A"));
+        let listed = text(&render(&app, width, height));
+        assert!(!listed.contains(" ALARM 1 "), "{listed}");
+        assert!(listed.contains("ack 12 s"), "{listed}");
+        insta::assert_snapshot!(format!("alarm_acknowledged_{width}x{height}"), listed);
+    }
+}
+
+/// The replan history at the SSH default size: the cause, the robots whose plans changed
+/// and each one's nodes before and after; old plans dotted on the map.
+#[test]
+fn replan_history_shows_changed_robots_before_and_after() {
+    for (width, height) in [(80, 24), (120, 40)] {
+        let mut engine = faulted_test_a(12.0);
+        let mut app = app(&mut engine, Palette::Ansi16);
+        press(&mut app, &chars("["));
+        let screen = text(&render(&app, width, height));
+        assert!(
+            screen.contains("cause: R1 lost (Communication)"),
+            "{screen}"
+        );
+        assert!(screen.contains("changed: R2, R3"), "{screen}");
+        assert!(
+            screen.contains("R2 before") && screen.contains("R2 after"),
+            "{screen}"
+        );
+        insta::assert_snapshot!(format!("history_{width}x{height}"), screen);
+    }
+}
+
+/// Below 80x24 the console says it is too small instead of drawing labels on the wrong rows.
+#[test]
+fn a_terminal_too_small_says_so() {
+    let mut engine = faulted_test_a(1.0);
+    let app = app(&mut engine, Palette::Ansi16);
+    for (width, height) in [(79, 24), (80, 23), (60, 20)] {
+        let screen = text(&render(&app, width, height));
+        assert!(screen.contains("terminal too small"), "{width}x{height}");
+        assert!(
+            screen.contains(&format!("{width}x{height} here")),
+            "{screen}"
+        );
+    }
+    insta::assert_snapshot!("too_small_60x20", text(&render(&app, 60, 20)));
+    assert!(!text(&render(&app, 80, 24)).contains("too small"));
+}
+
+/// The warehouse (687 nodes) zoomed in twice and following R3: R3 stays in the middle of
+/// the map pane as it drives; node ids drop out where they would collide.
+#[test]
+fn the_warehouse_map_zoomed_in_and_following_a_robot() {
+    let mut engine = new_engine("scale/warehouse-shift.toml");
+    engine.run_until(60.0);
+    for (width, height) in [(80, 24), (120, 40)] {
+        let mut app = app(&mut engine, Palette::Ansi16);
+        press(&mut app, &chars("3zzF"));
+        assert_eq!(app.map_view.follow, Some(RobotId(3)));
+        assert_eq!(app.map_view.zoom, 2);
+        let screen = text(&render(&app, width, height));
+        assert!(screen.contains("zoom 4x following R3"), "{screen}");
+        // R3 is drawn near the middle of the map pane.
+        let inner = map_inner_area(&app, Rect::new(0, 0, width, height));
+        let buffer = render(&app, width, height);
+        let r3 = (inner.top()..inner.bottom())
+            .flat_map(|y| (inner.left()..inner.right()).map(move |x| (x, y)))
+            .find(|&(x, y)| buffer[(x, y)].symbol() == "3" && buffer[(x, y)].bg != Color::Reset)
+            .unwrap_or_else(|| panic!("R3 drawn:\n{screen}"));
+        let centre = (
+            inner.left() + inner.width / 2,
+            inner.top() + inner.height / 2,
+        );
+        assert!(
+            r3.0.abs_diff(centre.0) <= 4 && r3.1.abs_diff(centre.1) <= 2,
+            "{r3:?} near {centre:?}"
+        );
+        insta::assert_snapshot!(format!("warehouse_follow_{width}x{height}"), screen);
+    }
+}
+
+/// A held robot stays on its node while the others are planned around it and go on; each
+/// of the operator's actions is an event with the operator as its cause.
+#[test]
+fn a_held_robot_stays_and_the_others_are_planned_around_it() {
+    let mut engine = new_engine("test-a.toml");
+    engine.run_until(3.0);
+    let r2 = engine.snapshot().robot(RobotId(2)).unwrap().node;
+    let mut app = app(&mut engine, Palette::Ansi16);
+    let effects = press(&mut app, &chars("2p"));
+    assert_eq!(
+        effects,
+        vec![Effect::Engine(EngineCommand::HoldRobot(RobotId(2)))]
+    );
+    apply_effects(&mut engine, effects);
+    let snapshot = engine.snapshot();
+    assert!(snapshot.robot(RobotId(2)).unwrap().held);
+    let held = snapshot
+        .events
+        .iter()
+        .find(|e| e.text.starts_with("operator: R2 held at"))
+        .expect("the hold is an event");
+    assert_eq!(held.module.name(), "Operator");
+    assert!(snapshot.history.last().unwrap().cause == "asked by the operator");
+    engine.run_until(120.0);
+    let snapshot = engine.snapshot();
+    assert_eq!(snapshot.robot(RobotId(2)).unwrap().node, r2, "R2 stays");
+    for other in [RobotId(1), RobotId(3)] {
+        assert!(
+            snapshot.robot(other).unwrap().done,
+            "{other} finished around the held R2"
+        );
+    }
+    assert_eq!(snapshot.collisions, 0);
+    receive_from(&mut app, &mut engine);
+    let effects = press(&mut app, &chars("p"));
+    assert_eq!(
+        effects,
+        vec![Effect::Engine(EngineCommand::ReleaseRobot(RobotId(2)))]
+    );
+    apply_effects(&mut engine, effects);
+    engine.run_until(400.0);
+    let snapshot = engine.snapshot();
+    assert!(
+        snapshot.robot(RobotId(2)).unwrap().done,
+        "released, R2 finishes"
+    );
+    assert!(snapshot
+        .events
+        .iter()
+        .any(|e| e.text == "operator: R2 released"));
+}
+
+/// `R`, `q` with the embedded fleet running and loading a mission ask first; `n` keeps the
+/// run. Prompts say what they refused.
+#[test]
+fn destructive_keys_ask_first_and_prompts_explain_refusals() {
+    let mut engine = new_engine("test-a.toml");
+    let mut app = app(&mut engine, Palette::Ansi16);
+    assert!(press(&mut app, &chars("R")).is_empty());
+    assert!(matches!(app.mode, Mode::Confirm { .. }));
+    assert!(text(&render(&app, 80, 24)).contains("restart Test A?"));
+    assert!(press(&mut app, &chars("n")).is_empty());
+    assert_eq!(app.mode, Mode::Live);
+    assert_eq!(
+        press(&mut app, &chars("Ry")),
+        vec![Effect::Engine(EngineCommand::Restart)]
+    );
+    press(&mut app, &chars("q"));
+    assert!(!app.quit, "asked first");
+    press(&mut app, &[Key::Esc]);
+    press(&mut app, &[Key::Ctrl('c'), Key::Ctrl('c')]);
+    assert!(app.quit, "ctrl-c twice quits");
+
+    let mut app = App::new(Arc::new(engine.snapshot()), Palette::Ansi16);
+    press(&mut app, &chars("2t1.5"));
+    press(&mut app, &[Key::Enter]);
+    let message = app.message.clone().unwrap_or_default();
+    assert!(message.contains("not a station number"), "{message}");
+    press(&mut app, &[Key::Esc, Key::Esc]);
+    press(&mut app, &chars("f p0"));
+    press(&mut app, &[Key::Enter]);
+    let message = app.message.clone().unwrap_or_default();
+    assert!(message.contains("a period above 0 s"), "{message}");
+}
+
+/// The stuck-robot alarm: a robot broken down on the floor completes no step, and the
+/// watchdog's alarm reaches the console's alarms.
+#[test]
+fn a_robot_that_stops_making_steps_raises_the_stuck_alarm() {
+    let mut engine = new_engine("test-a.toml");
+    engine.run_until(20.0);
+    engine.break_down(RobotId(2)).expect("R2 breaks down");
+    engine.run_until(200.0);
+    let snapshot = engine.snapshot();
+    let stuck = snapshot
+        .alarms
+        .iter()
+        .find(|a| a.kind.name() == "stuck")
+        .expect("a stuck alarm");
+    assert_eq!(stuck.robot, Some(RobotId(2)));
+    assert!(stuck.text.contains("no step for"), "{}", stuck.text);
 }

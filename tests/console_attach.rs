@@ -154,7 +154,7 @@ fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
             .as_array()
             .unwrap()
             .iter()
-            .any(|e| e["text"].as_str().unwrap().contains("no station 999"))
+            .any(|e| e["text"].as_str().unwrap().contains("no station S999"))
     });
 
     // A second console attaches while the first one stops reading: neither blocks the central.
@@ -338,9 +338,9 @@ fn a_zone_injected_from_an_attached_console_silences_a_robot() {
             .any(|e| e["text"].as_str().unwrap().contains(what))
     };
     client.state_until(Duration::from_secs(10), |s| {
-        said(s, "no node 999")
+        said(s, "no node n999")
             && said(s, "select nodes first")
-            && said(s, "injected zone Z1 = {35, 36}")
+            && said(s, "injected zone Z1 = {n35, n36}")
     });
     // Lost in the zone. A stall of a loaded machine can also silence a robot for a moment, even
     // at the zone's door; such a loss is taken back once the robot is heard within a second of
@@ -357,7 +357,7 @@ fn a_zone_injected_from_an_attached_console_silences_a_robot() {
         let lost = count(s, &|t| {
             ["34", "35", "36"]
                 .iter()
-                .any(|n| t.contains(&format!("R1 lost at node {n}")))
+                .any(|n| t.contains(&format!("R1 lost at n{n}")))
         });
         let taken_back = count(s, &|t| t.contains("R1 heard again after"));
         lost > taken_back

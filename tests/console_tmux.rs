@@ -19,14 +19,14 @@ fn an_injected_fault_silences_a_robot_and_the_history_shows_the_replan() {
 
     console.keys(&["f"]);
     let screen = console.capture();
-    assert!(screen.contains("fault mode: cursor on node 35"), "{screen}");
+    assert!(screen.contains("fault mode: cursor on n35"), "{screen}");
     console.keys(&["Space", "j", "Space"]);
     let screen = console.capture();
-    assert!(screen.contains("selected {35, 36}"), "{screen}");
+    assert!(screen.contains("selected {n35, n36}"), "{screen}");
     console.keys(&["Enter"]);
     let screen = console.capture();
     assert!(
-        screen.contains("injected zone Z1 = {35, 36} (persistent)"),
+        screen.contains("injected zone Z1 = {n35, n36} (persistent)"),
         "{screen}"
     );
     assert!(screen.contains('░'), "the zone is outlined:\n{screen}");
@@ -36,7 +36,7 @@ fn an_injected_fault_silences_a_robot_and_the_history_shows_the_replan() {
     let screen = console.capture_until("lost robot", |s| {
         s.contains("R1 lost ") && s.contains("fault F1 =")
     });
-    assert!(screen.contains("R1 lost at node"), "{screen}");
+    assert!(screen.contains("R1 lost at n"), "{screen}");
     assert!(
         screen.contains('■') || screen.contains('✕'),
         "faulted nodes drawn:\n{screen}"
@@ -49,7 +49,7 @@ fn an_injected_fault_silences_a_robot_and_the_history_shows_the_replan() {
 
     console.keys(&["Space", "["]);
     let screen = console.capture();
-    assert!(screen.contains("old plans dim, new bright"), "{screen}");
+    assert!(screen.contains("old plans ┄┄, new ━━"), "{screen}");
     console.keys(&["["; 80]);
     let screen = console.capture();
     assert!(screen.contains("replan #1 (1/"), "{screen}");
@@ -58,7 +58,11 @@ fn an_injected_fault_silences_a_robot_and_the_history_shows_the_replan() {
         "{screen}"
     );
 
-    console.keys(&["q"]);
+    console.keys(&["Escape", "q"]);
+    console.capture_until("the quit question", |s| {
+        s.contains("quit? the embedded fleet")
+    });
+    console.keys(&["y"]);
     let screen = console.capture_until("exit", |s| s.contains("console-exited-"));
     assert!(screen.contains("console-exited-0"), "{screen}");
     assert!(
@@ -91,6 +95,90 @@ fn the_default_console_runs_test_a_at_80x24_and_quits_cleanly() {
     });
     assert!(later.contains("mm/s"), "{later}");
     console.keys(&["q"]);
+    console.capture_until("the quit question", |s| {
+        s.contains("quit? the embedded fleet")
+    });
+    console.keys(&["y"]);
+    let screen = console.capture_until("exit", |s| s.contains("console-exited-"));
+    assert!(screen.contains("console-exited-0"), "{screen}");
+}
+
+/// A shift at the SSH default size: a zone injected, the lost robot's alarm, the log scrolled
+/// back to the loss and read whole, one robot held and the others planned around it, and `R`
+/// asking before it restarts.
+#[test]
+fn an_operator_shift_at_80x24() {
+    if !tmux_present() {
+        return;
+    }
+    let console = Session::start("shift", 80, 24, "console --paused --speed 8");
+    console.capture_until("console", |s| s.contains("robot status"));
+    console.keys(&["f", "Space", "j", "Space", "Enter"]);
+    console.capture_until("the zone", |s| s.contains("injected zone Z1 = {n35, n36}"));
+    console.keys(&["Space"]);
+    let screen = console.capture_until("the loss alarm", |s| {
+        s.contains("ALARM #1") && s.contains("R1 lost at n")
+    });
+    assert!(
+        screen.contains(" ALARM 1 "),
+        "the status bar counts it:\n{screen}"
+    );
+    console.keys(&["Space"]);
+    console.capture_until("paused", |s| s.contains(" paused "));
+
+    // The log, scrolled back event by event to the loss (the selected row starts with `>`).
+    console.keys(&["Tab"]);
+    let selected = |s: &str| {
+        s.lines()
+            .find(|l| l.starts_with("│>"))
+            .unwrap_or_default()
+            .to_string()
+    };
+    let mut found = false;
+    for _ in 0..40 {
+        let screen = console.capture_until("the log", |s| s.contains("Events "));
+        if selected(&screen).contains("Communication R1 lost at n") {
+            found = true;
+            break;
+        }
+        console.keys(&["k"]);
+    }
+    assert!(found, "the loss event reached by scrolling back");
+    console.keys(&["Enter"]);
+    let full = console.capture_until("the event in full", |s| {
+        s.contains("Event (enter or esc closes)")
+    });
+    assert!(full.contains("fault F1 = {n35"), "{full}");
+    assert!(full.contains("entry {n"), "the whole text:\n{full}");
+    console.keys(&["Escape", "Escape", "a"]);
+    console.capture_until("acknowledged", |s| !s.contains(" ALARM 1 "));
+
+    // R2 held: the operator's event, a replan the operator caused, R2 marked held.
+    console.keys(&["2", "p"]);
+    let held = console.capture_until("R2 held", |s| s.contains("online held"));
+    assert!(held.contains("R2 online held"), "{held}");
+    console.keys(&["Escape", "["]);
+    let replan = console.capture_until("the operator's replan", |s| {
+        s.contains("cause: asked by the operator")
+    });
+    assert!(replan.contains("changed:"), "{replan}");
+    console.keys(&["Escape", "Tab", "End"]);
+    let log = console.capture_until("the hold in the log", |s| {
+        s.contains("operator: R2 held at")
+    });
+    assert!(log.contains("(asked by the operator)"), "{log}");
+
+    // R asks first; n keeps the run.
+    console.keys(&["Tab", "R"]);
+    console.capture_until("the restart question", |s| s.contains("restart Test A?"));
+    console.keys(&["n"]);
+    let kept = console.capture_until("the run kept", |s| !s.contains("restart Test A?"));
+    assert!(kept.contains("R2 online held"), "the run goes on:\n{kept}");
+    console.keys(&["q"]);
+    console.capture_until("the quit question", |s| {
+        s.contains("quit? the embedded fleet")
+    });
+    console.keys(&["y"]);
     let screen = console.capture_until("exit", |s| s.contains("console-exited-"));
     assert!(screen.contains("console-exited-0"), "{screen}");
 }

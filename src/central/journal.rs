@@ -146,6 +146,9 @@ pub struct RobotRecord {
     pub relink_confirm_at_s: Option<f64>,
     pub relink_reserved: Vec<u32>,
     pub recovery: RecoveryState,
+    /// Held at its node by the operator (`Central::hold`); absent in older journals.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub held_by_operator: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -30,6 +30,7 @@ mod track;
 
 pub use journal::{Journal, JournalError};
 pub use link::Link;
+pub use operator::{OperatorError, RecoveryTimer};
 pub use track::{RobotTrack, StepDone};
 
 use crate::control::{CommandList, TargetStep};
@@ -82,7 +83,10 @@ impl CentralConfig {
             fault_cost: mission.planner.fault_cost,
             step_time_s,
             stall_retry_s: step_time_s,
-            watchdog_s: WATCHDOG_STEPS * step_time_s,
+            watchdog_s: mission
+                .supervisor
+                .stuck_alarm_s
+                .unwrap_or(WATCHDOG_STEPS * step_time_s),
             arrived_within_m: 0.04,
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
@@ -938,7 +942,12 @@ impl Central {
     fn watchdog(&mut self, now_s: f64) -> Option<(usize, f64)> {
         let mut due = None;
         for (i, (track, watch)) in self.robots.iter().zip(&mut self.watch).enumerate() {
-            if track.is_silent() || track.done || track.goals.is_empty() || !track.heard() {
+            if track.is_silent()
+                || track.done
+                || track.held_by_operator
+                || track.goals.is_empty()
+                || !track.heard()
+            {
                 *watch = Watch {
                     since_s: now_s,
                     ..Watch::default()
@@ -988,6 +997,7 @@ impl Central {
             let other = &self.robots[j];
             if j == i
                 || other.is_silent()
+                || other.held_by_operator
                 || !other.heard()
                 || other.pose.position().distance_m(body) > ASIDE_WITHIN_M
                 || self.detours.iter().any(|d| d.robot == other.id)
@@ -1092,6 +1102,7 @@ impl Central {
                 t.heard()
                     && !t.is_silent()
                     && !t.done
+                    && !t.held_by_operator
                     && !t.goals.is_empty()
                     && t.current >= t.steps.len()
                     && now_s - t.step_started_s >= self.config.stall_retry_s
@@ -1269,7 +1280,7 @@ impl Central {
                     heading: Heading::nearest(r.pose.theta_rad),
                     goals: match self.detours.iter().find(|d| d.robot == r.id) {
                         Some(detour) => vec![detour.exit],
-                        None if r.done => Vec::new(),
+                        None if r.done || r.held_by_operator => Vec::new(),
                         None => r.goals.clone(),
                     },
                     priority: i as u32 + 1,

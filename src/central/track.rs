@@ -59,6 +59,10 @@ pub struct RobotTrack {
     replaced: Vec<(f64, Vec<PlanStep>, usize)>,
     /// When the start step of the plan installed last is done (`install`, `install_way_out`).
     start: StartRule,
+    /// Held at its node by the operator (`Central::hold`): planned as a robot with no goals,
+    /// so the others are planned around it, and left alone by the watchdog and the stall
+    /// retry until released. Its goals stay.
+    pub held_by_operator: bool,
 }
 
 /// When a plan's start step (k = 0, the node the robot belongs to) counts as done.
@@ -91,6 +95,7 @@ impl RobotTrack {
             driven: false,
             replaced: Vec::new(),
             start: StartRule::AtGoalOnArrival,
+            held_by_operator: false,
         }
     }
 

@@ -2,6 +2,7 @@
 //! sub-module that produced it (thesis 4.1 Planning Supervision, 4.2 Communication Supervision,
 //! 5.1 Recovery Mode, the TEA* planner) and node and station numbers as the map names them.
 
+use super::log::Severity;
 use super::snapshot::Module;
 use crate::central::{Central, CentralEvent, ReplanCause};
 use crate::map::{Map, NodeIdx};
@@ -9,9 +10,9 @@ use crate::mission::RobotId;
 use crate::supervise::communication::CommEvent;
 use crate::supervise::planning::Trigger;
 
-/// Node indices as the map's ids: `{14, 15, 42}`.
+/// Node indices as the map's ids in the console's words: `{n14, n15, n42}`.
 pub fn node_set(map: &Map, nodes: &[NodeIdx]) -> String {
-    let ids: Vec<String> = nodes.iter().map(|n| map.id(*n).to_string()).collect();
+    let ids: Vec<String> = nodes.iter().map(|n| format!("n{}", map.id(*n))).collect();
     format!("{{{}}}", ids.join(", "))
 }
 
@@ -20,11 +21,12 @@ fn robots(ids: &[RobotId]) -> String {
     names.join(", ")
 }
 
-/// A node as the operator reads it: its id, and its station number if it has one.
+/// A node as the operator reads it, the same everywhere: `n34` (its id on the map), with
+/// its station as `S8` if it has one: `n34 (S8)`.
 pub fn node_name(map: &Map, node: NodeIdx) -> String {
     match map.station_at(node) {
-        Some(station) => format!("node {} (station {station})", map.id(node)),
-        None => format!("node {}", map.id(node)),
+        Some(station) => format!("n{} (S{station})", map.id(node)),
+        None => format!("n{}", map.id(node)),
     }
 }
 
@@ -45,7 +47,7 @@ fn trigger_text(map: &Map, trigger: &Trigger) -> String {
             difference,
         } => format!("condition 2: {ahead} {difference} steps ahead of {behind}"),
         Trigger::NodeOccupied { robot, other, node } => format!(
-            "condition 3: {robot}'s next node {} is taken by {other}",
+            "condition 3: {robot}'s next node n{} is taken by {other}",
             map.id(node)
         ),
         Trigger::OutOfSync { ahead, behind } => {
@@ -84,7 +86,7 @@ pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
         } => {
             let moves: Vec<String> = aside
                 .iter()
-                .map(|(r, n)| format!("{r} to node {}", map.id(*n)))
+                .map(|(r, n)| format!("{r} to n{}", map.id(*n)))
                 .collect();
             (
                 Module::Planning,
@@ -123,6 +125,30 @@ pub fn describe(map: &Map, event: &CentralEvent) -> String {
             format!("makespan {makespan} steps, {expansions} expansions{raises}{by}")
         }
         other => module_and_text(map, other, &|_| None).1,
+    }
+}
+
+/// How much a central event asks of the operator (`console::log::Severity`); the alarms it
+/// raises are told apart (`console::alarms`).
+pub fn severity(event: &CentralEvent) -> Severity {
+    match event {
+        CentralEvent::Alarm { .. } => Severity::Alarm,
+        CentralEvent::ReplanFailed { .. }
+        | CentralEvent::RecoveryActivated { .. }
+        | CentralEvent::RecoveryImpossible { .. }
+        | CentralEvent::Communication {
+            event:
+                CommEvent::Detected { .. } | CommEvent::Extended { .. } | CommEvent::Merged { .. },
+            ..
+        } => Severity::Warning,
+        CentralEvent::Replanned {
+            cause: ReplanCause::Initial,
+            ..
+        }
+        | CentralEvent::StepDone { .. }
+        | CentralEvent::GoalReached { .. }
+        | CentralEvent::MissionDone { .. } => Severity::Info,
+        _ => Severity::Notice,
     }
 }
 
@@ -195,7 +221,7 @@ pub fn module_and_text(
             (
                 Module::Recovery,
                 format!(
-                    "{robot}{says} from node {} to {}, {} steps{held}",
+                    "{robot}{says} from n{} to {}, {} steps{held}",
                     map.id(*from),
                     node_name(map, *station),
                     steps.len()
@@ -222,7 +248,7 @@ pub fn module_and_text(
         } => (
             Module::Planning,
             format!(
-                "ALARM {robot} on node {} has completed no step for {:.0} s (since {since_s:.1} s)",
+                "ALARM {robot} on n{} has completed no step for {:.0} s (since {since_s:.1} s)",
                 map.id(*node),
                 t_s - since_s
             ),
@@ -259,8 +285,7 @@ pub fn comm_text(
             nodes,
             entry_exit,
         } => {
-            let at =
-                last_seen(*robot).map_or_else(String::new, |n| format!(" at node {}", map.id(n)));
+            let at = last_seen(*robot).map_or_else(String::new, |n| format!(" at n{}", map.id(n)));
             format!(
                 "{robot} lost{at}: fault F{fault} = {}, entry {}",
                 node_set(map, nodes),
@@ -293,16 +318,16 @@ pub fn comm_text(
             exit,
             removed,
         } => format!(
-            "{robot} heard again at node {}: F{fault} corrected, {} back to not mapped",
+            "{robot} heard again at n{}: F{fault} corrected, {} back to not mapped",
             map.id(*exit),
             node_set(map, removed)
         ),
         CommEvent::Removed { fault, by, node } => format!(
-            "{by} heard on node {} of F{fault}: fault removed",
+            "{by} heard on n{} of F{fault}: fault removed",
             map.id(*node)
         ),
         CommEvent::Cleared { fault, by, node } => {
-            format!("{by} heard on node {}: it leaves F{fault}", map.id(*node))
+            format!("{by} heard on n{}: it leaves F{fault}", map.id(*node))
         }
         CommEvent::RecoveryPathAdded {
             robot,
@@ -336,7 +361,7 @@ mod tests {
         };
         assert_eq!(
             describe(&map, &event),
-            "ALARM R2 on node 2 has completed no step for 30 s (since 101.4 s)"
+            "ALARM R2 on n2 has completed no step for 30 s (since 101.4 s)"
         );
     }
 
@@ -371,14 +396,12 @@ mod tests {
         };
         let (a, f) = (describe(&map, &activated), describe(&map, &foreseen));
         assert!(
-            a.starts_with("R4's timer ran out: Recovery Mode from node 12 to "),
+            a.starts_with("R4's timer ran out: Recovery Mode from n12 to "),
             "{a}"
         );
         assert!(a.ends_with(", 1 steps"), "{a}");
         assert!(
-            f.starts_with(
-                "R4 may hold its list before the last: its Recovery Mode from node 12 to "
-            ),
+            f.starts_with("R4 may hold its list before the last: its Recovery Mode from n12 to "),
             "{f}"
         );
         assert!(f.ends_with(", 1 steps, is held too"), "{f}");

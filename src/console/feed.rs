@@ -9,9 +9,9 @@ use super::wire::{
     hello_line, node_states_text, state_line, Hello, StateHead, WireEvent, WireReplan, WireRobot,
     CONSOLE_WIRE_VERSION,
 };
-use super::{MAX_EVENTS, MAX_HISTORY};
+use super::{MAX_HISTORY, WIRE_EVENTS};
 use crate::central::{Central, CentralEvent, ReplanCause};
-use crate::console::events::{cause_text, describe, event_in_words};
+use crate::console::events::{cause_text, describe, event_in_words, severity};
 use crate::console::snapshot::{EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot};
 use crate::map::write_map;
 use crate::mission::Mission;
@@ -52,10 +52,13 @@ impl ConsoleFeed {
     }
 
     pub fn log(&mut self, t_s: f64, module: Module, text: String) {
-        if self.events.len() >= MAX_EVENTS {
+        self.log_line(EventLine::new(t_s, module, text));
+    }
+
+    fn log_line(&mut self, event: EventLine) {
+        if self.events.len() >= WIRE_EVENTS {
             self.events.pop_front();
         }
-        let event = EventLine { t_s, module, text };
         self.events.push_back(WireEvent::of(&event).to_json());
     }
 
@@ -90,7 +93,7 @@ impl ConsoleFeed {
                 CentralEvent::StepDone { .. } => {}
                 _ => {
                     let (module, text) = event_in_words(central, event);
-                    self.log(t_s, module, text);
+                    self.log_line(EventLine::new(t_s, module, text).with_severity(severity(event)));
                 }
             }
         }
@@ -226,10 +229,10 @@ mod tests {
     fn the_feed_keeps_at_most_500_events() {
         let (central, _) = central();
         let mut feed = ConsoleFeed::new(&central);
-        for i in 0..(MAX_EVENTS + 20) {
+        for i in 0..(WIRE_EVENTS + 20) {
             feed.log(i as f64, Module::Operator, format!("event {i}"));
         }
-        assert_eq!(feed.events.len(), MAX_EVENTS);
+        assert_eq!(feed.events.len(), WIRE_EVENTS);
         assert!(feed.events[0].contains("event 20"));
     }
 }

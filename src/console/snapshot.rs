@@ -2,6 +2,8 @@
 //! the replan history at one simulated instant. The UI never touches the `World`; it reads the
 //! latest `Snapshot` the engine published, so drawing can never hold up the control loop.
 
+use super::alarms::Alarm;
+use super::log::{EventLog, Severity};
 use crate::central::Link;
 use crate::control::velocity::MotionState;
 use crate::geometry::Pose;
@@ -121,8 +123,13 @@ pub struct RobotSnapshot {
     pub motion: MotionState,
     pub wheel_left_mps: f64,
     pub wheel_right_mps: f64,
-    /// The true body pose.
+    /// Where it is drawn: the true body pose in the simulator, the central's last
+    /// localisation over the wire.
     pub pose: Pose,
+    /// The central's last localisation of it (where a lost robot was last seen).
+    pub last_seen_pose: Pose,
+    /// Held at its node by the operator (`Central::hold`).
+    pub held: bool,
     /// The nodes still ahead on its plan, from the node it is on.
     pub path: Vec<NodeIdx>,
     /// The central's command list for it, as the thesis Fig. 3.10 packet.
@@ -178,6 +185,8 @@ impl RobotSnapshot {
             wheel_left_mps: 0.0,
             wheel_right_mps: 0.0,
             pose: track.pose,
+            last_seen_pose: track.pose,
+            held: track.held_by_operator,
             path: path_of(track),
             packet: packet.to_string(),
             association,
@@ -236,6 +245,24 @@ pub struct EventLine {
     pub t_s: f64,
     pub module: Module,
     pub text: String,
+    pub severity: Severity,
+}
+
+impl EventLine {
+    /// An event with its module's usual severity (`Severity::of_module`).
+    pub fn new(t_s: f64, module: Module, text: String) -> Self {
+        Self {
+            t_s,
+            module,
+            text,
+            severity: Severity::of_module(module),
+        }
+    }
+
+    pub fn with_severity(mut self, severity: Severity) -> Self {
+        self.severity = severity;
+        self
+    }
 }
 
 /// One robot's plan as a node sequence, from where it stood.
@@ -319,8 +346,10 @@ pub struct Snapshot {
     pub node_states: Vec<NodeState>,
     pub locked: Vec<NodeIdx>,
     pub zones: Vec<ZoneSnapshot>,
-    /// The newest last.
-    pub events: Arc<Vec<EventLine>>,
+    /// The whole run's events, the newest last.
+    pub events: EventLog,
+    /// Every alarm of the run, acknowledged or not, oldest first.
+    pub alarms: Arc<Vec<Alarm>>,
     /// The last replans of the run, oldest first (bounded).
     pub history: Arc<Vec<Arc<ReplanRecord>>>,
     /// Replans so far (the history may hold fewer).
@@ -330,6 +359,8 @@ pub struct Snapshot {
     pub message: Option<String>,
     /// A recording being replayed rather than a live run (`agv replay`).
     pub replay: bool,
+    /// A central in another process (`agv console --attach`): quitting leaves it running.
+    pub attached: bool,
 }
 
 impl Snapshot {

@@ -14,6 +14,7 @@
 //! `{"command":"send","robot":1,"station":3}`. A line that does not parse is counted and
 //! ignored.
 
+use crate::console::log::Severity;
 use crate::console::snapshot::{
     EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
 };
@@ -47,6 +48,12 @@ pub enum ConsoleCommand {
     },
     /// Clear the zones injected so far.
     ClearZones,
+    /// Hold a robot at its node, the others planned around it (`Central::hold`).
+    Hold { robot: u32 },
+    /// Let a held robot go on (`Central::release`).
+    Release { robot: u32 },
+    /// Send a robot to its rest station, its remaining work dropped (`Central::withdraw`).
+    Withdraw { robot: u32 },
 }
 
 impl ConsoleCommand {
@@ -79,6 +86,9 @@ pub struct WireEvent {
     pub t_s: f64,
     pub module: String,
     pub text: String,
+    /// `console::log::Severity::name`; absent from older centrals: the module's usual one.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub severity: String,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -106,6 +116,9 @@ pub struct WireRobot {
     pub association: Option<WireAssociation>,
     pub seen_s: f64,
     pub recovery_deadline_s: Option<f64>,
+    /// Held at its node by the operator; absent from older centrals.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub held: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -330,14 +343,17 @@ impl WireEvent {
             t_s: event.t_s,
             module: event.module.name().into(),
             text: event.text.clone(),
+            severity: event.severity.name().into(),
         }
     }
 
     pub fn to_event(&self) -> Result<EventLine, String> {
-        Ok(EventLine {
-            t_s: self.t_s,
-            module: module_of(&self.module)?,
-            text: self.text.clone(),
+        let event = EventLine::new(self.t_s, module_of(&self.module)?, self.text.clone());
+        Ok(match self.severity.as_str() {
+            "" => event,
+            name => event.with_severity(
+                Severity::from_name(name).ok_or_else(|| format!("unknown severity {name:?}"))?,
+            ),
         })
     }
 
@@ -433,6 +449,7 @@ impl WireRobot {
             }),
             seen_s: robot.seen_s,
             recovery_deadline_s: robot.recovery_deadline_s,
+            held: robot.held,
         }
     }
 
@@ -462,6 +479,8 @@ impl WireRobot {
             wheel_left_mps: 0.0,
             wheel_right_mps: 0.0,
             pose: pose_of(self.pose)?,
+            last_seen_pose: pose_of(self.pose)?,
+            held: self.held,
             path: nodes(map, &self.path)?,
             packet: self.packet.clone(),
             association: match &self.association {

@@ -92,6 +92,20 @@ impl MotionState {
     }
 }
 
+impl MotionState {
+    /// The state in an operator's words (the console's robot list).
+    pub fn words(self) -> &'static str {
+        match self {
+            MotionState::Rotate => "turning",
+            MotionState::GoForward => "driving",
+            MotionState::Decelerate => "slowing",
+            MotionState::FinalRot => "final turn",
+            MotionState::Settle => "settling",
+            MotionState::Stop => "stopped",
+        }
+    }
+}
+
 impl fmt::Display for MotionState {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

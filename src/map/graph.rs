@@ -297,6 +297,18 @@ impl Map {
             .find_map(|(&s, &n)| (n == idx).then_some(s))
     }
 
+    /// The smallest box holding every node: its lowest and highest corners.
+    pub fn bounds(&self) -> (Point, Point) {
+        let mut min = Point::new(f64::INFINITY, f64::INFINITY);
+        let mut max = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for node in self.nodes() {
+            let p = node.position;
+            min = Point::new(min.x_m.min(p.x_m), min.y_m.min(p.y_m));
+            max = Point::new(max.x_m.max(p.x_m), max.y_m.max(p.y_m));
+        }
+        (min, max)
+    }
+
     /// The node whose position is nearest to `p` (ties: lowest index).
     pub fn nearest_node(&self, p: Point) -> NodeIdx {
         let mut best = (f64::INFINITY, NodeIdx(0));

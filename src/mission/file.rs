@@ -59,6 +59,7 @@ struct RawSupervisor {
     lock: Option<RawLock>,
     move_rests: Option<RawMoveRests>,
     planning_while_lost: Option<RawPlanningWhileLost>,
+    stuck_alarm_s: Option<Spanned<f64>>,
 }
 
 /// The file's spelling of `PlanningWhileLost`.
@@ -305,6 +306,10 @@ impl MissionFile {
             planning_while_lost: match raw.supervisor.planning_while_lost {
                 None | Some(RawPlanningWhileLost::Connected) => PlanningWhileLost::Connected,
                 Some(RawPlanningWhileLost::Overruled) => PlanningWhileLost::Overruled,
+            },
+            stuck_alarm_s: match &raw.supervisor.stuck_alarm_s {
+                None => None,
+                some => Some(self.number_in_range(some, "supervisor.stuck_alarm_s", 1.0, false)?),
             },
         };
         let planner = PlannerConfig {
@@ -627,6 +632,15 @@ rest = "nearest"
         assert_eq!(
             thesis.supervisor.planning_while_lost,
             PlanningWhileLost::Overruled
+        );
+        assert_eq!(resolve(GOOD).unwrap().supervisor.stuck_alarm_s, None);
+        let stuck = resolve(&format!("{GOOD}\n[supervisor]\nstuck_alarm_s = 45.0\n")).unwrap();
+        assert_eq!(stuck.supervisor.stuck_alarm_s, Some(45.0));
+        let zero = resolve(&format!("{GOOD}\n[supervisor]\nstuck_alarm_s = 0.0\n"));
+        let error = zero.unwrap_err().to_string();
+        assert!(
+            error.contains("supervisor.stuck_alarm_s") && error.contains("a number > 0"),
+            "{error}"
         );
     }
 

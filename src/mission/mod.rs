@@ -46,6 +46,9 @@ pub struct SupervisorConfig {
     /// What the Planning Supervision does while a robot is silent
     /// (`[supervisor] planning_while_lost`).
     pub planning_while_lost: PlanningWhileLost,
+    /// A connected robot with goals that completes no step for this long raises the stuck
+    /// alarm (`[supervisor] stuck_alarm_s`); none: the watchdog's 6 step times.
+    pub stuck_alarm_s: Option<f64>,
 }
 
 /// What the Planning Supervision does while a robot is silent (`[supervisor]
@@ -96,6 +99,7 @@ impl Default for SupervisorConfig {
             lock_mode: LockMode::Area,
             move_rests: MoveRests::Exiting,
             planning_while_lost: PlanningWhileLost::Connected,
+            stuck_alarm_s: None,
         }
     }
 }

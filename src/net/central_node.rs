@@ -206,14 +206,27 @@ impl CentralNode {
                 );
                 None
             }
+            ConsoleCommand::Hold { robot } => {
+                let outcome = self.central.hold(RobotId(robot), now_s);
+                self.operator(format!("R{robot} held"), outcome, now_s)
+            }
+            ConsoleCommand::Release { robot } => {
+                let outcome = self.central.release(RobotId(robot), now_s);
+                self.operator(format!("R{robot} released"), outcome, now_s)
+            }
+            ConsoleCommand::Withdraw { robot } => {
+                let outcome = self.central.withdraw(RobotId(robot), now_s);
+                let what = format!("R{robot} withdrawn to its rest station");
+                self.operator(what, outcome, now_s)
+            }
             ConsoleCommand::Send { robot, station } => {
                 let map = self.central.map();
                 match map.station_node(StationId(station)) {
                     None => {
                         let known: Vec<String> =
-                            map.stations().keys().map(|s| s.0.to_string()).collect();
+                            map.stations().keys().map(|s| format!("S{}", s.0)).collect();
                         Some(format!(
-                            "no station {station} on this map (stations: {})",
+                            "no station S{station} on this map (stations: {})",
                             known.join(", ")
                         ))
                     }
@@ -222,7 +235,7 @@ impl CentralNode {
                             self.feed.log(
                                 now_s,
                                 Module::Operator,
-                                format!("R{robot} sent to station {station}"),
+                                format!("R{robot} sent to S{station}"),
                             );
                             None
                         }
@@ -237,6 +250,23 @@ impl CentralNode {
         self.take_events(now_s);
     }
 
+    /// An operator's request's outcome: logged as the operator's if done, the refusal if not.
+    fn operator(
+        &mut self,
+        what: String,
+        outcome: Result<(), crate::central::OperatorError>,
+        now_s: f64,
+    ) -> Option<String> {
+        match outcome {
+            Ok(()) => {
+                self.feed
+                    .log(now_s, Module::Operator, format!("operator: {what}"));
+                None
+            }
+            Err(e) => Some(format!("operator: {what} refused: {e}")),
+        }
+    }
+
     /// An operator's fault zone, for the simulated fleet to apply (its control port): the
     /// central learns of it only as the thesis's would, by robots going silent in it.
     fn inject(&mut self, nodes: Vec<u32>, period_s: Option<f64>, now_s: f64) -> Option<String> {
@@ -248,14 +278,14 @@ impl CentralNode {
             .iter()
             .find(|n| map.index_of(crate::map::NodeId(**n)).is_none())
         {
-            return Some(format!("no node {bad} on this map"));
+            return Some(format!("no node n{bad} on this map"));
         }
         if period_s.is_some_and(|p| !(p.is_finite() && p > 0.0)) {
             return Some("a period must be a number of seconds above 0".into());
         }
         self.zones_injected += 1;
         let name = format!("Z{}", self.zones_injected);
-        let ids: Vec<String> = nodes.iter().map(u32::to_string).collect();
+        let ids: Vec<String> = nodes.iter().map(|id| format!("n{id}")).collect();
         let what = match period_s {
             None => "persistent".to_string(),
             Some(p) => format!("sporadic, {p} s on / {p} s off"),

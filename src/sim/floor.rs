@@ -281,6 +281,17 @@ impl Floor {
         removed
     }
 
+    /// Clears injected zone `z` (of [`Floor::fault_set`]): never active again, the others
+    /// keep their indices. False for a fault file's zone or an unknown one.
+    pub fn clear_injected_zone(&mut self, z: usize) -> bool {
+        z >= self.file_zones && self.injector.clear_zone(z)
+    }
+
+    /// Whether zone `z` was cleared by [`Floor::clear_injected_zone`].
+    pub fn zone_cleared(&self, z: usize) -> bool {
+        self.injector.is_cleared(z)
+    }
+
     /// How many zones came from the fault file (the rest of [`Floor::fault_set`] are injected).
     pub fn file_zone_count(&self) -> usize {
         self.file_zones

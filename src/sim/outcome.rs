@@ -96,7 +96,7 @@ pub struct StuckRobot {
 }
 
 impl StuckRobot {
-    /// "R2 on node 2 since 101.3 s (no step completed)", for the console and the table.
+    /// "R2 on n2 since 101.3 s (no step completed)", for the console and the table.
     pub fn describe(&self, node_id: u32) -> String {
         let what = match self.reason {
             StuckReason::Silent => "silent",
@@ -104,7 +104,7 @@ impl StuckRobot {
             StuckReason::Unfinished => "unfinished at the time limit",
         };
         format!(
-            "R{} on node {node_id} since {:.1} s ({what})",
+            "R{} on n{node_id} since {:.1} s ({what})",
             self.robot.0, self.since_s
         )
     }
@@ -135,7 +135,7 @@ mod tests {
         };
         assert_eq!(
             stuck.describe(2),
-            "R2 on node 2 since 101.3 s (no step completed)"
+            "R2 on n2 since 101.3 s (no step completed)"
         );
     }
 }

@@ -380,6 +380,26 @@ impl World {
         self.floor.clear_injected_zones()
     }
 
+    /// Clears the injected zone named `name` (the others stay); false if no injected zone not
+    /// cleared yet has that name.
+    pub fn clear_injected_zone(&mut self, name: &str) -> bool {
+        let file_zones = self.floor.file_zone_count();
+        let found = self.floor.fault_set().and_then(|set| {
+            set.zones
+                .iter()
+                .enumerate()
+                .skip(file_zones)
+                .position(|(z, zone)| zone.name == name && !self.floor.zone_cleared(z))
+                .map(|i| i + file_zones)
+        });
+        found.is_some_and(|z| self.floor.clear_injected_zone(z))
+    }
+
+    /// Whether zone `z` of [`World::fault_set`] was cleared by the operator.
+    pub fn zone_cleared(&self, z: usize) -> bool {
+        self.floor.zone_cleared(z)
+    }
+
     /// How many zones came from the fault file (the rest of [`World::fault_set`] are injected).
     pub fn file_zone_count(&self) -> usize {
         self.floor.file_zone_count()
@@ -718,6 +738,16 @@ impl World {
                 }
             }
         }
+    }
+
+    /// The central's events since the last tick, taken now: after an operator's command, so a
+    /// console logs what it did without waiting for the next tick. They are checked as a
+    /// tick's are (`check_recoveries`).
+    pub fn take_central_events(&mut self) -> Vec<CentralEvent> {
+        let events = self.central.drain_events();
+        let central_up = self.restarts.down_until_s.is_none();
+        self.check_recoveries(&events, central_up);
+        events
     }
 
     /// Thesis 5.1: each path a silent robot plans for itself should be one the central

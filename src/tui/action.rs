@@ -47,6 +47,38 @@ pub enum Action {
     Type(char),
     Erase,
     Submit,
+    /// Tab: the event log takes the keys, or gives them back.
+    ToggleLogFocus,
+    /// Older (> 0) or newer by this many events.
+    LogScroll(isize),
+    /// A page older (`true`) or newer.
+    LogPage(bool),
+    LogOldest,
+    LogNewest,
+    AskLogFilter,
+    /// The next warning or alarm, older (`true`) or newer.
+    LogJump(bool),
+    /// The selected event in full, or closed again.
+    LogOpen,
+    AcknowledgeAlarms,
+    OpenAlarms,
+    /// Hold the selected robot at its node, or release it.
+    ToggleHoldRobot,
+    /// Ask before withdrawing the selected robot to its rest station.
+    AskWithdraw,
+    EnterMapView,
+    Pan(Direction),
+    /// Zoom in (`true`) or out.
+    Zoom(bool),
+    ResetView,
+    ToggleFollow,
+    /// Fault mode: ask for a node id to put the cursor on.
+    AskGotoNode,
+    ClearZoneAtCursor,
+    /// Yes to the question asked.
+    Confirm,
+    /// Help: scroll by this many lines.
+    HelpScroll(i16),
     /// Replays: scrub simulated time back or forward.
     ScrubBack,
     ScrubForward,

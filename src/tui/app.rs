@@ -5,7 +5,9 @@
 use super::action::{Action, Direction};
 use super::engine::EngineCommand;
 use super::keymap::Context;
+use super::log_view::LogView;
 use super::view::Palette;
+use crate::console::events::node_name;
 use crate::console::snapshot::{Snapshot, Speed};
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
@@ -20,7 +22,57 @@ pub enum PromptKind {
     SporadicPeriod,
     /// A station number for this robot to visit.
     Station(RobotId),
+    /// Fault mode: the id of the node to put the cursor on.
+    GotoNode,
 }
+
+/// What the console asks before doing: each cannot be undone.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Question {
+    /// Restart the mission (the injected zones and the run so far are lost).
+    Restart,
+    /// Quit, ending the embedded fleet.
+    Quit,
+    /// Load this mission, ending the run.
+    Load(PathBuf),
+    /// Withdraw this robot to its rest station, dropping its remaining work.
+    Withdraw(RobotId),
+}
+
+impl Question {
+    pub fn text(&self, snapshot: &Snapshot) -> String {
+        match self {
+            Question::Restart => format!(
+                "restart {}? the run so far and the injected zones are lost (y/n)",
+                snapshot.mission_name
+            ),
+            Question::Quit => "quit? the embedded fleet stops with the console (y/n)".into(),
+            Question::Load(path) => format!(
+                "load {}? the current run ends (y/n)",
+                path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into()
+                )
+            ),
+            Question::Withdraw(robot) => {
+                format!("withdraw {robot} to its rest station, dropping its remaining work? (y/n)")
+            }
+        }
+    }
+}
+
+/// The map pane's view: the whole map, or zoomed in on a centre or on a followed robot.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MapViewState {
+    /// 0 shows the whole map; each level halves the span shown.
+    pub zoom: u8,
+    /// The centre shown when zoomed in and not following (map metres).
+    pub centre: Option<crate::geometry::Point>,
+    pub follow: Option<RobotId>,
+}
+
+/// The deepest zoom: 1/64 of the map's span.
+pub const MAX_ZOOM: u8 = 6;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Mode {
@@ -33,6 +85,19 @@ pub enum Mode {
     /// Showing the replan at this index of the snapshot's history.
     History(usize),
     Picker,
+    /// The event log's filter being typed.
+    Filter {
+        input: String,
+    },
+    /// The map pane has the keys (zoom, pan, follow).
+    MapView,
+    /// The alarm list.
+    Alarms,
+    /// Asked before doing; `back` is the mode to return to.
+    Confirm {
+        question: Question,
+        back: Box<Mode>,
+    },
 }
 
 /// Something only the shell can do.
@@ -64,6 +129,11 @@ pub struct App {
     /// A message for the operator: the answer to the last thing that could not be done.
     pub message: Option<String>,
     pub quit: bool,
+    /// The event log pane: scroll, filter, focus.
+    pub log: LogView,
+    pub map_view: MapViewState,
+    /// Lines the help screen is scrolled down.
+    pub help_scroll: u16,
 }
 
 impl App {
@@ -84,7 +154,16 @@ impl App {
             picker_index: 0,
             message: None,
             quit: false,
+            log: LogView::default(),
+            map_view: MapViewState::default(),
+            help_scroll: 0,
         }
+        .with_log()
+    }
+
+    fn with_log(mut self) -> Self {
+        self.log.refresh(&self.snapshot.events);
+        self
     }
 
     /// The key table's context for the current mode.
@@ -93,11 +172,16 @@ impl App {
             return Context::Help;
         }
         match self.mode {
+            Mode::Confirm { .. } => Context::Confirm,
+            Mode::Prompt { .. } => Context::Prompt,
+            Mode::Filter { .. } => Context::Filter,
+            _ if self.log.focused => Context::Log,
             Mode::Live => Context::Live,
             Mode::Fault => Context::Fault,
-            Mode::Prompt { .. } => Context::Prompt,
             Mode::History(_) => Context::History,
             Mode::Picker => Context::Picker,
+            Mode::MapView => Context::MapView,
+            Mode::Alarms => Context::Alarms,
         }
     }
 
@@ -125,6 +209,7 @@ pub fn receive(app: &mut App, snapshot: Arc<Snapshot>) {
     if snapshot.message.is_some() && snapshot.message != app.snapshot.message {
         app.message.clone_from(&snapshot.message);
     }
+    app.log.refresh(&snapshot.events);
     app.snapshot = snapshot;
 }
 
@@ -136,8 +221,112 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
         app.message = None;
     }
     match action {
-        Action::Quit => app.quit = true,
-        Action::ToggleHelp => app.help = !app.help,
+        Action::Quit => {
+            let embedded_running =
+                !app.snapshot.replay && !app.snapshot.attached && !app.snapshot.over;
+            if embedded_running {
+                ask(app, Question::Quit);
+            } else {
+                app.quit = true;
+            }
+        }
+        Action::ToggleHelp => {
+            app.help = !app.help;
+            app.help_scroll = 0;
+        }
+        Action::HelpScroll(by) => {
+            app.help_scroll = app.help_scroll.saturating_add_signed(by);
+        }
+        Action::Confirm => {
+            if let Mode::Confirm { question, back } = std::mem::replace(&mut app.mode, Mode::Live) {
+                app.mode = *back;
+                match question {
+                    Question::Quit => app.quit = true,
+                    Question::Restart => effects.push(Effect::Engine(EngineCommand::Restart)),
+                    Question::Load(path) => {
+                        app.mode = Mode::Live;
+                        effects.push(Effect::Engine(EngineCommand::LoadMission(path)));
+                    }
+                    Question::Withdraw(robot) => {
+                        effects.push(Effect::Engine(EngineCommand::WithdrawRobot(robot)))
+                    }
+                }
+            }
+        }
+        Action::ToggleLogFocus => {
+            app.log.focused = !app.log.focused;
+            app.log.open = false;
+        }
+        Action::LogScroll(by) => app.log.scroll(by),
+        Action::LogPage(older) => app.log.scroll(if older { LOG_PAGE } else { -LOG_PAGE }),
+        Action::LogOldest => app.log.oldest(),
+        Action::LogNewest => app.log.newest(),
+        Action::LogJump(older) => {
+            if !app.log.jump_to_warning(&app.snapshot.events, older) {
+                app.say(if older {
+                    "no older warning or alarm"
+                } else {
+                    "no newer warning or alarm"
+                });
+            }
+        }
+        Action::LogOpen => {
+            app.log.open = !app.log.open && app.log.selected(&app.snapshot.events).is_some();
+        }
+        Action::AskLogFilter => {
+            app.mode = Mode::Filter {
+                input: app.log.filter.clone(),
+            }
+        }
+        Action::AcknowledgeAlarms => return engine(EngineCommand::AcknowledgeAlarms),
+        Action::OpenAlarms => app.mode = Mode::Alarms,
+        Action::ToggleHoldRobot => match app.selected_robot.and_then(|id| app.snapshot.robot(id)) {
+            Some(robot) if robot.held => return engine(EngineCommand::ReleaseRobot(robot.id)),
+            Some(robot) => return engine(EngineCommand::HoldRobot(robot.id)),
+            None => app.say("select a robot first (1-9), then p holds or releases it"),
+        },
+        Action::AskWithdraw => match app.selected_robot {
+            Some(robot) => ask(app, Question::Withdraw(robot)),
+            None => app.say("select a robot first (1-9), then w withdraws it"),
+        },
+        Action::EnterMapView => {
+            app.mode = Mode::MapView;
+            zoom(app, true);
+        }
+        Action::Zoom(inward) => zoom(app, inward),
+        Action::Pan(direction) => pan(app, direction),
+        Action::ResetView => app.map_view = MapViewState::default(),
+        Action::ToggleFollow => match (app.map_view.follow, app.selected_robot) {
+            (Some(_), _) => app.map_view.follow = None,
+            (None, Some(robot)) => {
+                app.map_view.follow = Some(robot);
+                if app.map_view.zoom == 0 {
+                    app.map_view.zoom = 2;
+                }
+            }
+            (None, None) => app.say("select a robot first (1-9), then F follows it"),
+        },
+        Action::AskGotoNode => {
+            app.mode = Mode::Prompt {
+                kind: PromptKind::GotoNode,
+                input: String::new(),
+            }
+        }
+        Action::ClearZoneAtCursor => {
+            let zone = app
+                .snapshot
+                .zones
+                .iter()
+                .rev()
+                .find(|z| z.injected && z.nodes.contains(&app.cursor));
+            match zone {
+                Some(zone) => return engine(EngineCommand::ClearZone(zone.name.clone())),
+                None => app.say(format!(
+                    "no injected zone covers {} (x clears every injected zone)",
+                    node_name(&app.snapshot.map, app.cursor)
+                )),
+            }
+        }
         Action::ToggleNodeIds => app.show_ids = !app.show_ids,
         Action::ToggleEvents => app.show_events = !app.show_events,
         Action::TogglePause => return engine(EngineCommand::TogglePause),
@@ -151,7 +340,7 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             };
             return engine(EngineCommand::SetSpeed(app.speed));
         }
-        Action::Restart => return engine(EngineCommand::Restart),
+        Action::Restart => ask(app, Question::Restart),
         Action::ForceReplan => return engine(EngineCommand::ForceReplan),
         Action::ToggleBreakOnReplan => {
             app.break_on_replan = !app.break_on_replan;
@@ -194,12 +383,22 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             }
         }
         Action::ClearInjectedZones => return engine(EngineCommand::ClearInjectedZones),
-        Action::Back => match app.mode {
-            Mode::Live => app.selected_robot = None,
+        Action::Back => match &app.mode {
+            Mode::Confirm { back, .. } => app.mode = (**back).clone(),
+            Mode::Filter { .. } => app.mode = Mode::Live,
             Mode::Prompt {
-                kind: PromptKind::SporadicPeriod,
+                kind: PromptKind::SporadicPeriod | PromptKind::GotoNode,
                 ..
             } => app.mode = Mode::Fault,
+            _ if app.log.focused => {
+                if app.log.open {
+                    app.log.open = false;
+                } else {
+                    app.log.focused = false;
+                }
+            }
+            Mode::Live => app.selected_robot = None,
+            Mode::MapView => app.mode = Mode::Live,
             _ => {
                 app.mode = Mode::Live;
                 app.selection.clear();
@@ -236,20 +435,52 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             }
             None => app.say("select a robot first (1-9)"),
         },
-        Action::Type(c) => {
-            if let Mode::Prompt { input, .. } = &mut app.mode {
-                // Bounded: no number the console asks for is longer.
-                if input.len() < 8 {
-                    input.push(c);
-                }
+        Action::Type(c) => match &mut app.mode {
+            // Bounded: no number the console asks for is longer.
+            Mode::Prompt { input, .. } if input.len() < 8 => input.push(c),
+            Mode::Filter { input } if input.chars().count() < 60 && !c.is_control() => {
+                input.push(c)
             }
-        }
+            _ => {}
+        },
         Action::Erase => {
-            if let Mode::Prompt { input, .. } = &mut app.mode {
+            if let Mode::Prompt { input, .. } | Mode::Filter { input } = &mut app.mode {
                 input.pop();
             }
         }
         Action::Submit => {
+            if let Mode::Filter { input } = &app.mode {
+                let filter = input.clone();
+                app.log.set_filter(&filter, &app.snapshot.events);
+                app.log.focused = true;
+                app.mode = Mode::Live;
+                if app.log.is_empty() {
+                    app.say(format!("no event matches {filter:?}"));
+                }
+                return effects;
+            }
+            if let Mode::Prompt {
+                kind: PromptKind::GotoNode,
+                input,
+            } = &app.mode
+            {
+                let map = &app.snapshot.map;
+                let found = input
+                    .trim_start_matches(['n', 'N'])
+                    .parse::<u32>()
+                    .ok()
+                    .and_then(|id| map.index_of(crate::map::NodeId(id)));
+                match found {
+                    Some(node) => {
+                        app.cursor = node;
+                        app.mode = Mode::Fault;
+                    }
+                    None => app.say(format!(
+                        "no node {input:?} on this map: a node id, a whole number as the map labels it"
+                    )),
+                }
+                return effects;
+            }
             if let Mode::Prompt { kind, input } = app.mode.clone() {
                 match submit(kind, &input) {
                     Ok(EngineCommand::InjectZone { period_s, .. }) => {
@@ -297,10 +528,7 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
                 .and_then(|list| list.get(app.picker_index))
                 .cloned();
             match chosen {
-                Some(path) => {
-                    app.mode = Mode::Live;
-                    effects.push(Effect::Engine(EngineCommand::LoadMission(path)));
-                }
+                Some(path) => ask(app, Question::Load(path)),
                 None => app.say("no mission to load"),
             }
         }
@@ -319,6 +547,64 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
     effects
 }
 
+/// Events a page of the log moves.
+const LOG_PAGE: isize = 10;
+
+fn ask(app: &mut App, question: Question) {
+    let back = Box::new(std::mem::replace(&mut app.mode, Mode::Live));
+    app.mode = Mode::Confirm { question, back };
+}
+
+/// Zooms the map in or out one level, about the centre shown.
+fn zoom(app: &mut App, inward: bool) {
+    if inward {
+        if app.map_view.zoom >= MAX_ZOOM {
+            app.message = Some("zoomed in as far as it goes".into());
+            return;
+        }
+        if app.map_view.zoom == 0 && app.map_view.centre.is_none() {
+            app.map_view.centre = Some(view_centre(app));
+        }
+        app.map_view.zoom += 1;
+    } else {
+        app.map_view.zoom = app.map_view.zoom.saturating_sub(1);
+    }
+}
+
+/// Where the view is centred: the followed robot, the centre chosen, or the map's middle.
+pub fn view_centre(app: &App) -> crate::geometry::Point {
+    if let Some(robot) = app.map_view.follow.and_then(|id| app.snapshot.robot(id)) {
+        return robot.pose.position();
+    }
+    app.map_view.centre.unwrap_or_else(|| {
+        let (lo, hi) = app.snapshot.map.bounds();
+        crate::geometry::Point::new((lo.x_m + hi.x_m) / 2.0, (lo.y_m + hi.y_m) / 2.0)
+    })
+}
+
+/// Pans a quarter of the span shown; panning stops following.
+fn pan(app: &mut App, direction: Direction) {
+    let centre = view_centre(app);
+    let (lo, hi) = app.snapshot.map.bounds();
+    let scale = f64::from(1u32 << app.map_view.zoom);
+    let (dx, dy) = (
+        (hi.x_m - lo.x_m) / scale / 4.0,
+        (hi.y_m - lo.y_m) / scale / 4.0,
+    );
+    // Map Y grows downwards on the screen (thesis Fig. 3.5).
+    let (x, y) = match direction {
+        Direction::Left => (centre.x_m - dx, centre.y_m),
+        Direction::Right => (centre.x_m + dx, centre.y_m),
+        Direction::Up => (centre.x_m, centre.y_m - dy),
+        Direction::Down => (centre.x_m, centre.y_m + dy),
+    };
+    app.map_view.follow = None;
+    app.map_view.centre = Some(crate::geometry::Point::new(
+        x.clamp(lo.x_m, hi.x_m),
+        y.clamp(lo.y_m, hi.y_m),
+    ));
+}
+
 /// The command a prompt's text asks for, or why it cannot be.
 fn submit(kind: PromptKind, input: &str) -> Result<EngineCommand, String> {
     match kind {
@@ -331,13 +617,16 @@ fn submit(kind: PromptKind, input: &str) -> Result<EngineCommand, String> {
                 })
             }
             _ => Err(format!(
-                "a period is a number of seconds, 0.1 or more, not {input:?}"
+                "{input:?} is not a period: a period above 0 s (0.1 or more), in seconds"
             )),
         },
         PromptKind::Station(robot) => match input.parse::<u32>() {
             Ok(station) => Ok(EngineCommand::SendToStation { robot, station }),
-            Err(_) => Err(format!("a station is a whole number, not {input:?}")),
+            Err(_) => Err(format!(
+                "{input:?} is not a station number: a whole number such as 4 (for S4)"
+            )),
         },
+        PromptKind::GotoNode => Err("a node id".into()),
     }
 }
 

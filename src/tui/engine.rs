@@ -4,13 +4,16 @@
 //! wall clock only decides how many ticks to run (see `run_engine` in `tui::shell`), so a run
 //! with the same seed and the same commands at the same simulated times is the same run.
 
+use crate::central::OperatorError;
 use crate::central::{CentralEvent, ReplanCause};
-use crate::console::events::{cause_text, describe};
+use crate::console::alarms::{self, Alarm, AlarmKind, Alarms};
+use crate::console::events::{cause_text, describe, node_name, severity};
+use crate::console::log::{EventLog, Severity};
 use crate::console::snapshot::{
     planned_paths, EventLine, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
     Snapshot, Speed, ZoneSnapshot,
 };
-use crate::console::{MAX_EVENTS, MAX_HISTORY};
+use crate::console::MAX_HISTORY;
 use crate::control::LinkMode;
 use crate::map::{Map, NodeIdx, StationId};
 use crate::mission::{load_mission, Mission, RobotId};
@@ -62,12 +65,21 @@ pub enum EngineCommand {
         period_s: Option<f64>,
     },
     ClearInjectedZones,
+    /// Clears one injected zone, by name (`Z1`).
+    ClearZone(String),
     ForceReplan,
     SetBreakOnReplan(bool),
     SendToStation {
         robot: RobotId,
         station: u32,
     },
+    /// Hold the robot at its node, the others planned around it (`Central::hold`).
+    HoldRobot(RobotId),
+    ReleaseRobot(RobotId),
+    /// Send the robot to its rest station, its remaining work dropped (`Central::withdraw`).
+    WithdrawRobot(RobotId),
+    /// Acknowledge every alarm raised so far.
+    AcknowledgeAlarms,
     /// Load this mission (with its own fault file) and start it over.
     LoadMission(PathBuf),
     Restart,
@@ -111,7 +123,8 @@ pub struct Engine {
     break_on_replan: bool,
     /// Replans are timed on the wall clock (off in tests, so snapshots are reproducible).
     time_replans: bool,
-    events: VecDeque<EventLine>,
+    events: EventLog,
+    alarms: Alarms,
     history: VecDeque<Arc<ReplanRecord>>,
     replans: u32,
     /// Each robot's path as of the last control cycle (the "before" of the next replan).
@@ -123,7 +136,7 @@ pub struct Engine {
     message: Option<String>,
     /// Bumped on every change, so the shell publishes only new snapshots.
     version: u64,
-    events_cache: Option<Arc<Vec<EventLine>>>,
+    alarms_cache: Option<Arc<Vec<Alarm>>>,
     history_cache: Option<Arc<Vec<Arc<ReplanRecord>>>>,
 }
 
@@ -147,7 +160,8 @@ impl Engine {
             speed: Speed::Factor(1.0),
             break_on_replan: false,
             time_replans: true,
-            events: VecDeque::new(),
+            events: EventLog::new(),
+            alarms: Alarms::new(),
             history: VecDeque::new(),
             replans: 0,
             paths_before,
@@ -156,7 +170,7 @@ impl Engine {
             injected: 0,
             message: None,
             version: 0,
-            events_cache: None,
+            alarms_cache: None,
             history_cache: None,
         })
     }
@@ -169,6 +183,13 @@ impl Engine {
 
     pub fn world(&self) -> &World {
         &self.world
+    }
+
+    /// Stops a robot's drives on the simulated floor for good (a fault drill, and the tests'
+    /// way to make a robot stuck).
+    pub fn break_down(&mut self, robot: RobotId) -> Result<(), crate::sim::UnknownRobot> {
+        self.version += 1;
+        self.world.floor_mut().break_down(robot)
     }
 
     pub fn time_s(&self) -> f64 {
@@ -198,12 +219,8 @@ impl Engine {
         let t_s = outcome.t_s;
         for &(a, b) in &outcome.new_contacts {
             let ids: Vec<RobotId> = self.world.poses().map(|(id, _)| id).collect();
-            let name = |i: usize| ids.get(i).map_or(0, |id| id.0);
-            self.log(
-                t_s,
-                Module::Sim,
-                format!("R{} and R{} touched", name(a), name(b)),
-            );
+            let id = |i: usize| ids.get(i).copied().unwrap_or(RobotId(0));
+            self.raise(t_s, alarms::of_contact(id(a), id(b)));
         }
         for &(robot, zone) in &outcome.zone_entries {
             let name = self.zone_name(zone);
@@ -213,10 +230,45 @@ impl Engine {
             let name = self.zone_name(zone);
             self.log(t_s, Module::Sim, format!("{robot} left zone {name}"));
         }
+        let (replanned, step_done) =
+            self.observe(t_s, &outcome.events, elapsed_us, outcome.central_cycle);
+        if replanned && self.break_on_replan {
+            self.paused = true;
+            self.message = Some(format!(
+                "paused on replan #{} (break on replan; [ to inspect)",
+                self.replans
+            ));
+        }
+        if self.world.is_over() && !self.paused {
+            self.paused = true;
+            let why = run_over_in_words(&self.world);
+            self.log(t_s, Module::Mission, format!("run over: {why}"));
+            let summary = self.world.summary();
+            for raised in alarms::of_outcome(self.world.central().map(), &summary) {
+                self.raise(t_s, raised);
+            }
+        }
+        TickReport {
+            replanned,
+            step_done,
+            central_cycle: outcome.central_cycle,
+        }
+    }
+
+    /// Logs the central's events and records its replans; returns whether the supervision
+    /// replanned and whether a step was done. After a control cycle, the paths now are the
+    /// "before" of the next replan.
+    fn observe(
+        &mut self,
+        t_s: f64,
+        events: &[CentralEvent],
+        elapsed_us: Option<u128>,
+        central_cycle: bool,
+    ) -> (bool, bool) {
         let mut replanned = false;
         let mut step_done = false;
         let mut after = None;
-        for event in &outcome.events {
+        for event in events {
             match event {
                 CentralEvent::Replanned { cause, .. } => {
                     let number = if *cause == ReplanCause::Operator {
@@ -240,44 +292,60 @@ impl Engine {
                         if let (Some(us), false) = (elapsed_us, *cause == ReplanCause::Operator) {
                             text.push_str(&format!(", {us} us"));
                         }
-                        if let Some(record) = self.history.back() {
-                            if record.number == n && !record.changed.is_empty() {
+                        if let Some(record) = self.history.iter().rev().find(|r| r.number == n) {
+                            if !record.changed.is_empty() {
                                 let changed: Vec<String> =
                                     record.changed.iter().map(|r| format!("{r}")).collect();
                                 text.push_str(&format!("; changed {}", changed.join(", ")));
                             }
                         }
                     }
-                    self.log(t_s, module, text);
+                    self.log_line(EventLine::new(t_s, module, text).with_severity(severity(event)));
                 }
                 CentralEvent::StepDone { .. } => step_done = true,
                 _ => {
-                    let (module, text) =
-                        crate::console::events::event_in_words(self.world.central(), event);
-                    self.log(t_s, module, text);
+                    let central = self.world.central();
+                    let last_seen = |robot: RobotId| {
+                        central
+                            .robots()
+                            .iter()
+                            .find(|t| t.id == robot)
+                            .map(|t| t.node)
+                    };
+                    let raised = alarms::of_central_event(central.map(), event, &last_seen);
+                    // The watchdog's alarm is told once, as the alarm.
+                    if !matches!(event, CentralEvent::Alarm { .. }) {
+                        let (module, text) =
+                            crate::console::events::event_in_words(self.world.central(), event);
+                        self.log_line(
+                            EventLine::new(t_s, module, text).with_severity(severity(event)),
+                        );
+                    }
+                    if let Some(raised) = raised {
+                        self.raise(t_s, raised);
+                    }
                 }
             }
         }
-        if outcome.central_cycle {
+        if central_cycle {
             self.paths_before = after.unwrap_or_else(|| planned_paths(self.world.central()));
         }
-        if replanned && self.break_on_replan {
-            self.paused = true;
-            self.message = Some(format!(
-                "paused on replan #{} (break on replan; [ to inspect)",
-                self.replans
-            ));
-        }
-        if self.world.is_over() && !self.paused {
-            self.paused = true;
-            let why = run_over_in_words(&self.world);
-            self.log(t_s, Module::Mission, format!("run over: {why}"));
-        }
-        TickReport {
-            replanned,
-            step_done,
-            central_cycle: outcome.central_cycle,
-        }
+        (replanned, step_done)
+    }
+
+    /// Logs at once what an operator's command made the central do.
+    fn observe_now(&mut self) {
+        let t_s = self.world.time_s();
+        let events = self.world.take_central_events();
+        self.observe(t_s, &events, None, false);
+    }
+
+    fn raise(&mut self, t_s: f64, raised: alarms::Raised) {
+        let module = alarm_module(raised.kind);
+        let alarm = self.alarms.raise(t_s, raised);
+        let text = format!("ALARM #{} {}", alarm.number, alarm.text);
+        self.alarms_cache = None;
+        self.log_line(EventLine::new(t_s, module, text).with_severity(Severity::Alarm));
     }
 
     /// Runs `ticks` ticks, or fewer if the run pauses itself (break on replan, end of run).
@@ -305,11 +373,11 @@ impl Engine {
     }
 
     fn log(&mut self, t_s: f64, module: Module, text: String) {
-        if self.events.len() >= MAX_EVENTS {
-            self.events.pop_front();
-        }
-        self.events.push_back(EventLine { t_s, module, text });
-        self.events_cache = None;
+        self.log_line(EventLine::new(t_s, module, text));
+    }
+
+    fn log_line(&mut self, event: EventLine) {
+        self.events.push(event);
         self.version += 1;
     }
 
@@ -381,14 +449,41 @@ impl Engine {
                 };
                 self.log(t_s, Module::Operator, text);
             }
-            EngineCommand::ForceReplan => {
-                let before = planned_paths(self.world.central());
-                self.paths_before = before;
-                match self.world.central_mut().force_replan(t_s) {
-                    Ok(()) => self.after_operator_replan(t_s),
-                    Err(e) => self.message = Some(format!("replan failed: {e}")),
+            EngineCommand::ClearZone(name) => {
+                if self.world.clear_injected_zone(&name) {
+                    self.log(
+                        t_s,
+                        Module::Operator,
+                        format!("cleared injected zone {name}"),
+                    );
+                } else {
+                    self.message = Some(format!("no injected zone {name} to clear"));
                 }
             }
+            EngineCommand::ForceReplan => self.operator_request("replan now".into(), |central| {
+                central.force_replan(t_s).map_err(OperatorError::from)
+            }),
+            EngineCommand::HoldRobot(robot) => {
+                let at = self.node_of(robot);
+                self.operator_request(format!("{robot} held at {at}"), |central| {
+                    central.hold(robot, t_s)
+                })
+            }
+            EngineCommand::ReleaseRobot(robot) => self
+                .operator_request(format!("{robot} released"), |central| {
+                    central.release(robot, t_s)
+                }),
+            EngineCommand::WithdrawRobot(robot) => self
+                .operator_request(format!("{robot} withdrawn to its rest station"), |c| {
+                    c.withdraw(robot, t_s)
+                }),
+            EngineCommand::AcknowledgeAlarms => match self.alarms.acknowledge_all(t_s) {
+                0 => self.message = Some("no alarm to acknowledge".into()),
+                n => {
+                    self.alarms_cache = None;
+                    self.log(t_s, Module::Operator, format!("acknowledged {n} alarm(s)"));
+                }
+            },
             EngineCommand::SetBreakOnReplan(on) => self.break_on_replan = on,
             EngineCommand::SendToStation { robot, station } => self.send(robot, station),
             EngineCommand::LoadMission(path) => match load(&path, None) {
@@ -407,6 +502,43 @@ impl Engine {
                 Err(e) => self.message = Some(format!("could not restart: {e:#}")),
             },
         }
+    }
+
+    /// An operator's request of the central, told as an event with the operator as its
+    /// cause (`what`), then its replan recorded and logged; a refusal is said and logged too.
+    fn operator_request(
+        &mut self,
+        what: String,
+        request: impl FnOnce(&mut crate::central::Central) -> Result<(), OperatorError>,
+    ) {
+        let t_s = self.world.time_s();
+        self.paths_before = planned_paths(self.world.central());
+        match request(self.world.central_mut()) {
+            Ok(()) => {
+                self.log(t_s, Module::Operator, format!("operator: {what}"));
+                self.after_operator_replan(t_s);
+                self.observe_now();
+            }
+            Err(e) => {
+                let text = format!("operator: {what} refused: {e}");
+                self.message = Some(text.clone());
+                self.log_line(
+                    EventLine::new(t_s, Module::Operator, text).with_severity(Severity::Warning),
+                );
+                // A failed replan's event says why too.
+                self.observe_now();
+            }
+        }
+    }
+
+    /// Where the central places `robot`, as the operator reads it.
+    fn node_of(&self, robot: RobotId) -> String {
+        let central = self.world.central();
+        central
+            .robots()
+            .iter()
+            .find(|t| t.id == robot)
+            .map_or_else(|| "?".into(), |t| node_name(central.map(), t.node))
     }
 
     fn after_operator_replan(&mut self, t_s: f64) {
@@ -441,7 +573,7 @@ impl Engine {
             ),
         };
         let map = self.world.central().map();
-        let ids: Vec<String> = nodes.iter().map(|n| map.id(*n).to_string()).collect();
+        let ids: Vec<String> = nodes.iter().map(|n| format!("n{}", map.id(*n))).collect();
         let what = match period_s {
             None => "persistent".to_string(),
             Some(p) => format!("sporadic, {p} s on / {p} s off"),
@@ -460,25 +592,16 @@ impl Engine {
         let t_s = self.world.time_s();
         let map = self.world.central().map();
         let Some(node) = map.station_node(StationId(station)) else {
-            let known: Vec<String> = map.stations().keys().map(|s| s.0.to_string()).collect();
+            let known: Vec<String> = map.stations().keys().map(|s| format!("S{}", s.0)).collect();
             self.message = Some(format!(
-                "no station {station} on this map (stations: {})",
+                "no station S{station} on this map (stations: {})",
                 known.join(", ")
             ));
             return;
         };
-        self.paths_before = planned_paths(self.world.central());
-        match self.world.central_mut().send_to_station(robot, node, t_s) {
-            Ok(()) => {
-                self.log(
-                    t_s,
-                    Module::Operator,
-                    format!("{robot} sent to station {station}"),
-                );
-                self.after_operator_replan(t_s);
-            }
-            Err(e) => self.message = Some(e.to_string()),
-        }
+        self.operator_request(format!("{robot} sent to S{station}"), |central| {
+            central.send_to_station(robot, node, t_s)
+        });
     }
 
     fn start_over(&mut self, loaded: Loaded) {
@@ -545,9 +668,10 @@ impl Engine {
                 injected: z >= file_zones,
             })
             .collect();
-        let events = self
-            .events_cache
-            .get_or_insert_with(|| Arc::new(self.events.iter().cloned().collect()))
+        let events = self.events.clone();
+        let alarms = self
+            .alarms_cache
+            .get_or_insert_with(|| Arc::new(self.alarms.list().to_vec()))
             .clone();
         let history = self
             .history_cache
@@ -568,12 +692,26 @@ impl Engine {
             locked,
             zones,
             events,
+            alarms,
             history,
             replans: self.replans,
             collisions: self.collisions,
             message: self.message.clone(),
             replay: false,
+            attached: false,
         }
+    }
+}
+
+/// The sub-module an alarm's event line is logged under.
+fn alarm_module(kind: AlarmKind) -> Module {
+    match kind {
+        AlarmKind::Stuck => Module::Planning,
+        AlarmKind::Lost => Module::Communication,
+        AlarmKind::NoRecoveryStation => Module::Recovery,
+        AlarmKind::Collision => Module::Sim,
+        AlarmKind::Stranded | AlarmKind::Deadlock | AlarmKind::TimeLimit => Module::Mission,
+        AlarmKind::CentralLinkLost => Module::Operator,
     }
 }
 
@@ -634,7 +772,7 @@ mod tests {
         world.run();
         let words = run_over_in_words(&world);
         let r2 = world.central().robots()[1].node;
-        let expected = format!("R2 on node {} since", map.id(r2).0);
+        let expected = format!("R2 on n{} since", map.id(r2).0);
         assert!(words.starts_with("deadlock"), "{words}");
         assert!(words.contains(&expected), "{words}");
         assert!(words.contains("(no step completed)"), "{words}");

@@ -15,6 +15,7 @@ pub mod action;
 pub mod app;
 pub mod engine;
 pub mod keymap;
+pub mod log_view;
 pub mod remote;
 pub mod replay;
 pub mod shell;

@@ -12,7 +12,8 @@
 
 use super::engine::EngineCommand;
 use super::shell::Driven;
-use crate::console::snapshot::{Snapshot, Speed};
+use crate::console::log::EventLog;
+use crate::console::snapshot::{EventLine, Snapshot, Speed};
 use crate::console::wire::{
     parse_server_line, ConsoleCommand, Hello, LineSplitter, ServerMessage, CONSOLE_WIRE_VERSION,
     MAX_STATE_LINE,
@@ -184,6 +185,26 @@ impl Driven for RemoteEngine {
                     what,
                 );
             }
+            EngineCommand::HoldRobot(robot) => self.forward(
+                ConsoleCommand::Hold { robot: robot.0 },
+                format!("asked the central to hold {robot}"),
+            ),
+            EngineCommand::ReleaseRobot(robot) => self.forward(
+                ConsoleCommand::Release { robot: robot.0 },
+                format!("asked the central to release {robot}"),
+            ),
+            EngineCommand::WithdrawRobot(robot) => self.forward(
+                ConsoleCommand::Withdraw { robot: robot.0 },
+                format!("asked the central to withdraw {robot}"),
+            ),
+            EngineCommand::AcknowledgeAlarms => {
+                self.message = Some("alarms are acknowledged on the central's console".into())
+            }
+            EngineCommand::ClearZone(_) => {
+                self.message = Some(
+                    "an attached console clears every injected zone (x), not one by name".into(),
+                )
+            }
             EngineCommand::ClearInjectedZones => self.forward(
                 ConsoleCommand::ClearZones,
                 "asked the simulated fleet to clear the injected zones".into(),
@@ -236,23 +257,42 @@ fn empty_snapshot(map: Arc<Map>, mission_name: String, mission_path: PathBuf) ->
         node_states: Vec::new(),
         locked: Vec::new(),
         zones: Vec::new(),
-        events: Arc::new(Vec::new()),
+        events: EventLog::new(),
+        alarms: Arc::new(Vec::new()),
         history: Arc::new(Vec::new()),
         replans: 0,
         collisions: 0,
         message: None,
         replay: false,
+        attached: true,
     }
 }
 
 /// The console's view of one connection: the hello's map, then state lines into snapshots.
 pub struct Receiver {
     hello: Option<(Hello, Arc<Map>)>,
+    /// Every event heard from the central: a state line carries only the newest.
+    events: EventLog,
 }
 
 impl Receiver {
     pub fn new() -> Self {
-        Self { hello: None }
+        Self {
+            hello: None,
+            events: EventLog::new(),
+        }
+    }
+
+    /// Appends the events of a state line not kept yet: those after the newest kept one (all
+    /// of them if it is no longer among them, a gap the line cannot fill).
+    fn keep_events(&mut self, events: Vec<EventLine>) {
+        let start = match self.events.last() {
+            None => 0,
+            Some(last) => events.iter().rposition(|e| e == last).map_or(0, |i| i + 1),
+        };
+        for event in events.into_iter().skip(start) {
+            self.events.push(event);
+        }
     }
 
     /// One line from the central: `Ok(None)` for the hello, `Ok(Some)` for a state.
@@ -286,7 +326,8 @@ impl Receiver {
                 snapshot.robots = state.robots;
                 snapshot.node_states = state.node_states;
                 snapshot.locked = state.locked;
-                snapshot.events = Arc::new(state.events);
+                self.keep_events(state.events);
+                snapshot.events = self.events.clone();
                 snapshot.history = Arc::new(state.history.into_iter().map(Arc::new).collect());
                 Ok(Some(snapshot))
             }

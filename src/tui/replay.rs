@@ -287,11 +287,7 @@ impl Driven for Replay {
                 "step_done" => continue,
                 _ => {}
             }
-            events.push(EventLine {
-                t_s: line.t_s,
-                module: module_of(event),
-                text: describe(v),
-            });
+            events.push(EventLine::new(line.t_s, module_of(event), describe(v)));
         }
         // Each replan's "after": the first list each robot got once it was made.
         for record in &mut history {
@@ -327,8 +323,6 @@ impl Driven for Replay {
                 states[node.index()] = NodeState::EntryExit;
             }
         }
-        let start = events.len().saturating_sub(crate::console::MAX_EVENTS);
-        let events = events.split_off(start);
         let robots = self
             .robots
             .iter()
@@ -355,6 +349,8 @@ impl Driven for Replay {
                     wheel_left_mps: 0.0,
                     wheel_right_mps: 0.0,
                     pose,
+                    last_seen_pose: pose,
+                    held: false,
                     path,
                     packet: String::new(),
                     association: None,
@@ -378,12 +374,14 @@ impl Driven for Replay {
             node_states: states,
             locked,
             zones: Vec::new(),
-            events: Arc::new(events),
+            events: events.into(),
+            alarms: Arc::new(Vec::new()),
             replans: history.len() as u32,
             history: Arc::new(history),
             collisions,
             message: self.message.clone(),
             replay: true,
+            attached: false,
         }
     }
 }

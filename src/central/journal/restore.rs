@@ -71,6 +71,7 @@ impl Central {
                     active: t.link.recovering(),
                     deadline_s: r.deadline_s.map(|d| d - now_s),
                 },
+                held_by_operator: t.held_by_operator,
             })
             .collect();
         let comm = self.comm.state();
@@ -398,6 +399,7 @@ impl Decoder<'_> {
         track.done = r.done;
         track.done_at_s = self.time_opt("robots.done_at_s", r.done_at_s)?;
         track.goals_reached = r.goals_reached;
+        track.held_by_operator = r.held_by_operator;
         // Not journaled: a robot the central had heard is taken to have had its lists.
         track.driven = r.heard;
         let schedule_start_s = self.time("robots.schedule_start_s", r.schedule_start_s)?;

@@ -152,6 +152,8 @@ struct PreparedZone {
     min: Point,
     max: Point,
     schedule: Schedule,
+    /// Cleared by the operator (`FaultInjector::clear_zone`): never active again.
+    cleared: bool,
 }
 
 /// Which zone, if any, is active at a point and time; deterministic per seed.
@@ -199,7 +201,8 @@ impl FaultInjector {
         // The nearest node is found at most once per query, and only if some box holds `p`.
         let mut nearest = None;
         for (z, zone) in self.zones.iter_mut().enumerate() {
-            if p.x_m < zone.min.x_m
+            if zone.cleared
+                || p.x_m < zone.min.x_m
                 || p.x_m > zone.max.x_m
                 || p.y_m < zone.min.y_m
                 || p.y_m > zone.max.y_m
@@ -234,6 +237,22 @@ impl FaultInjector {
         self.zones.truncate(count);
     }
 
+    /// Zone `z` is never active again (its index stays, so the others keep theirs); false
+    /// for an unknown zone.
+    pub fn clear_zone(&mut self, z: usize) -> bool {
+        match self.zones.get_mut(z) {
+            Some(zone) => {
+                zone.cleared = true;
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn is_cleared(&self, z: usize) -> bool {
+        self.zones.get(z).is_some_and(|zone| zone.cleared)
+    }
+
     /// Whether zone `z` is active at `t_s` (false for an unknown zone).
     pub fn is_active(&mut self, z: usize, t_s: f64) -> bool {
         let healed = z < self.healing_zones && t_s >= self.heal_at_s;
@@ -241,7 +260,7 @@ impl FaultInjector {
             && self
                 .zones
                 .get_mut(z)
-                .is_some_and(|zone| zone.schedule.is_active(t_s))
+                .is_some_and(|zone| !zone.cleared && zone.schedule.is_active(t_s))
     }
 }
 
@@ -276,6 +295,7 @@ fn prepare_zone(
         min,
         max,
         schedule: Schedule::new(&zone.activity, seed, ZONE_STREAM | z as u64),
+        cleared: false,
     }
 }
 

@@ -44,9 +44,20 @@ pub struct ZoneLayer<'a> {
 
 pub struct RobotMark {
     pub id: RobotId,
+    /// Where it is drawn: for a lost robot, where the central last saw it.
     pub pose: Pose,
     pub colour: Color,
+    /// Lost: drawn with `?` for its heading, at its last known pose.
+    pub lost: bool,
+    /// A lost robot's true pose, the simulator's ground truth the central does not have.
+    pub ghost: Option<Pose>,
 }
+
+/// A lost robot's true pose (simulator ground truth).
+pub const GHOST_GLYPH: &str = "◌";
+
+/// Old plans in the replan history: dotted, so they read apart from the new without colour.
+pub const OLD_PLAN_GLYPH: &str = "┄";
 
 /// Everything the map pane shows.
 pub struct MapView<'a> {
@@ -60,9 +71,13 @@ pub struct MapView<'a> {
     pub show_ids: bool,
     pub cursor: Option<NodeIdx>,
     pub selection: Option<&'a BTreeSet<NodeIdx>>,
+    /// Zoom level (0: the whole map) and the centre shown.
+    pub zoom: u8,
+    pub centre: Point,
 }
 
-/// Map metres to cells of a pane, keeping room on the right for labels.
+/// Map metres to cells of a pane, keeping room on the right for labels; the whole map, or
+/// zoomed in about a centre (each zoom level halves the span shown).
 #[derive(Clone, Copy, Debug)]
 pub struct Projection {
     area: Rect,
@@ -74,14 +89,9 @@ pub struct Projection {
 }
 
 impl Projection {
+    /// The whole map.
     pub fn new(map: &Map, area: Rect, label_room: u16) -> Self {
-        let mut min = Point::new(f64::INFINITY, f64::INFINITY);
-        let mut max = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for node in map.nodes() {
-            let p = node.position;
-            min = Point::new(min.x_m.min(p.x_m), min.y_m.min(p.y_m));
-            max = Point::new(max.x_m.max(p.x_m), max.y_m.max(p.y_m));
-        }
+        let (min, max) = map.bounds();
         Self {
             area,
             min,
@@ -92,13 +102,52 @@ impl Projection {
         }
     }
 
+    /// Zoomed in `zoom` levels about `centre` (0: the whole map, whatever the centre).
+    pub fn zoomed(map: &Map, area: Rect, label_room: u16, zoom: u8, centre: Point) -> Self {
+        let whole = Self::new(map, area, label_room);
+        if zoom == 0 {
+            return whole;
+        }
+        let scale = f64::from(1u32 << zoom.min(16));
+        let (span_x_m, span_y_m) = (whole.span_x_m / scale, whole.span_y_m / scale);
+        Self {
+            min: Point::new(centre.x_m - span_x_m / 2.0, centre.y_m - span_y_m / 2.0),
+            span_x_m,
+            span_y_m,
+            ..whole
+        }
+    }
+
+    /// The cell of a map point, unclamped (it may lie outside the pane).
+    fn cell_f(&self, p: Point) -> (f64, f64) {
+        let fx = (p.x_m - self.min.x_m) / self.span_x_m;
+        let fy = (p.y_m - self.min.y_m) / self.span_y_m;
+        (
+            f64::from(self.area.x) + fx * f64::from(self.cols - 1),
+            f64::from(self.area.y) + fy * f64::from(self.rows - 1),
+        )
+    }
+
     /// The cell of a map point (clamped into the pane).
     pub fn cell(&self, p: Point) -> (u16, u16) {
-        let fx = ((p.x_m - self.min.x_m) / self.span_x_m).clamp(0.0, 1.0);
-        let fy = ((p.y_m - self.min.y_m) / self.span_y_m).clamp(0.0, 1.0);
-        let col = (fx * f64::from(self.cols - 1)).round() as u16;
-        let row = (fy * f64::from(self.rows - 1)).round() as u16;
-        (self.area.x + col, self.area.y + row)
+        let (x, y) = self.cell_f(p);
+        let right = f64::from(self.area.x + self.cols - 1);
+        let bottom = f64::from(self.area.y + self.rows - 1);
+        (
+            x.round().clamp(f64::from(self.area.x), right) as u16,
+            y.round().clamp(f64::from(self.area.y), bottom) as u16,
+        )
+    }
+
+    /// The cell of a map point if it lies in the pane.
+    pub fn visible(&self, p: Point) -> Option<(u16, u16)> {
+        let (x, y) = self.cell_f(p);
+        let (x, y) = (x.round(), y.round());
+        let inside = x >= f64::from(self.area.x)
+            && y >= f64::from(self.area.y)
+            && x < f64::from(self.area.right())
+            && y < f64::from(self.area.bottom());
+        inside.then_some((x as u16, y as u16))
     }
 
     /// The map point at the centre of a cell.
@@ -109,6 +158,47 @@ impl Projection {
             self.min.x_m + fx * self.span_x_m,
             self.min.y_m + fy * self.span_y_m,
         )
+    }
+
+    /// The part of the segment from `a` to `b` inside the pane (Liang-Barsky), as cells.
+    fn clip(&self, a: Point, b: Point) -> Option<((u16, u16), (u16, u16))> {
+        let (p0, p1) = (self.cell_f(a), self.cell_f(b));
+        let (lo_x, lo_y) = (f64::from(self.area.x), f64::from(self.area.y));
+        let (hi_x, hi_y) = (
+            f64::from(self.area.right()) - 1.0,
+            f64::from(self.area.bottom()) - 1.0,
+        );
+        let (dx, dy) = (p1.0 - p0.0, p1.1 - p0.1);
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        for (p, q) in [
+            (-dx, p0.0 - lo_x),
+            (dx, hi_x - p0.0),
+            (-dy, p0.1 - lo_y),
+            (dy, hi_y - p0.1),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else {
+                let t = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(t);
+                } else {
+                    t1 = t1.min(t);
+                }
+            }
+        }
+        if t0 > t1 {
+            return None;
+        }
+        let at = |t: f64| {
+            (
+                (p0.0 + t * dx).round().clamp(lo_x, hi_x) as u16,
+                (p0.1 + t * dy).round().clamp(lo_y, hi_y) as u16,
+            )
+        };
+        Some((at(t0), at(t1)))
     }
 }
 
@@ -193,37 +283,49 @@ impl Widget for MapView<'_> {
             return;
         }
         let map = self.map;
-        let projection = Projection::new(map, area, label_room(self.show_ids));
-        let cells: Vec<(u16, u16)> = map
+        let projection =
+            Projection::zoomed(map, area, label_room(self.show_ids), self.zoom, self.centre);
+        let cells: Vec<Option<(u16, u16)>> = map
             .nodes()
             .iter()
-            .map(|n| projection.cell(n.position))
+            .map(|n| projection.visible(n.position))
             .collect();
         self.draw_zones(&projection, area, buf);
         let link_style = Style::new().fg(self.palette.link());
+        let segment = |a: NodeIdx, b: NodeIdx| {
+            projection
+                .clip(map.position(a), map.position(b))
+                .map(|(ca, cb)| (link_glyph(ca, cb), ends_and_between(ca, cb)))
+        };
         for link in map.links() {
-            let (a, b) = (cells[link.a.index()], cells[link.b.index()]);
-            let glyph = link_glyph(a, b);
-            for cell in between(a, b) {
-                set(buf, cell, glyph, link_style);
-            }
-        }
-        for path in &self.paths {
-            let mut style = Style::new().fg(path.colour);
-            style = if path.dim {
-                style.add_modifier(Modifier::DIM)
-            } else {
-                style.add_modifier(Modifier::BOLD)
-            };
-            for pair in path.nodes.windows(2) {
-                let (a, b) = (cells[pair[0].index()], cells[pair[1].index()]);
-                let glyph = link_glyph(a, b);
-                for cell in between(a, b) {
-                    set(buf, cell, glyph, style);
+            if let Some((glyph, line)) = segment(link.a, link.b) {
+                // Nodes are drawn over the ends after.
+                for cell in line {
+                    set(buf, cell, glyph, link_style);
                 }
             }
         }
-        for (i, &cell) in cells.iter().enumerate() {
+        for path in &self.paths {
+            let style = Style::new().fg(path.colour).add_modifier(if path.dim {
+                Modifier::DIM
+            } else {
+                Modifier::BOLD
+            });
+            for pair in path.nodes.windows(2) {
+                if let Some((glyph, line)) = segment(pair[0], pair[1]) {
+                    let glyph = match (path.dim, glyph) {
+                        (false, glyph) => glyph,
+                        (true, "│") => "┆",
+                        (true, _) => OLD_PLAN_GLYPH,
+                    };
+                    for cell in line {
+                        set(buf, cell, glyph, style);
+                    }
+                }
+            }
+        }
+        for (i, cell) in cells.iter().enumerate() {
+            let Some(cell) = *cell else { continue };
             let node = NodeIdx(i as u32);
             let state = self
                 .node_states
@@ -243,9 +345,8 @@ impl Widget for MapView<'_> {
             };
             set(buf, cell, glyph, style);
         }
-        self.draw_labels(&cells, area, buf);
-        if let Some(cursor) = self.cursor {
-            let (x, y) = cells[cursor.index()];
+        // The cursor first: the labels then find room beside it, not under it.
+        if let Some((x, y)) = self.cursor.and_then(|c| cells[c.index()]) {
             let style = Style::new()
                 .fg(self.palette.cursor())
                 .add_modifier(Modifier::BOLD);
@@ -256,8 +357,17 @@ impl Widget for MapView<'_> {
                 set(buf, (x + 1, y), "]", style);
             }
         }
+        let shown = cells.iter().filter(|c| c.is_some()).count();
+        self.draw_labels(&cells, area, buf, detail(shown, area));
         for robot in &self.robots {
-            let (x, y) = projection.cell(robot.pose.position());
+            if let Some((gx, gy)) = robot.ghost.and_then(|g| projection.visible(g.position())) {
+                // The legend names it (`legend`): the simulator's truth, not the central's.
+                let style = Style::new().fg(robot.colour).add_modifier(Modifier::DIM);
+                set(buf, (gx, gy), GHOST_GLYPH, style);
+            }
+            let Some((x, y)) = projection.visible(robot.pose.position()) else {
+                continue;
+            };
             let digit = char::from_digit(robot.id.0 % 10, 10).unwrap_or('?');
             let body = Style::new()
                 .fg(Color::Black)
@@ -266,14 +376,44 @@ impl Widget for MapView<'_> {
             set(buf, (x, y), &digit.to_string(), body);
             let arrow_at = if x + 1 < area.right() { x + 1 } else { x - 1 };
             let arrow = Style::new().fg(robot.colour).add_modifier(Modifier::BOLD);
-            set(
-                buf,
-                (arrow_at, y),
-                heading_arrow(robot.pose.theta_rad),
-                arrow,
-            );
+            let heading = if robot.lost {
+                "?"
+            } else {
+                heading_arrow(robot.pose.theta_rad)
+            };
+            set(buf, (arrow_at, y), heading, arrow);
         }
     }
+}
+
+/// How many labels a pane has room for, by how crowded its nodes are: ids and stations, then
+/// stations only, then none (level of detail, so labels drop out instead of colliding).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Detail {
+    None,
+    Stations,
+    All,
+}
+
+fn detail(nodes_shown: usize, area: Rect) -> Detail {
+    let cells = usize::from(area.width) * usize::from(area.height);
+    if nodes_shown * 12 <= cells {
+        Detail::All
+    } else if nodes_shown * 4 <= cells {
+        Detail::Stations
+    } else {
+        Detail::None
+    }
+}
+
+/// `between` with both ends.
+fn ends_and_between(a: (u16, u16), b: (u16, u16)) -> Vec<(u16, u16)> {
+    let mut cells = vec![a];
+    cells.extend(between(a, b));
+    if b != a {
+        cells.push(b);
+    }
+    cells
 }
 
 impl MapView<'_> {
@@ -309,7 +449,7 @@ impl MapView<'_> {
         let owner: Vec<Option<NodeIdx>> = (0..w * h)
             .map(|i| {
                 let (x, y) = (area.x + (i % w) as u16, area.y + (i / w) as u16);
-                if x >= area.x + projection.cols || x < lo.0 || x > hi.0 || y < lo.1 || y > hi.1 {
+                if x < lo.0 || x > hi.0 || y < lo.1 || y > hi.1 {
                     return None;
                 }
                 let p = projection.point(x, y);
@@ -349,15 +489,26 @@ impl MapView<'_> {
     }
 
     /// Node ids (with `i`) and station numbers (`*5`) beside their nodes, where there is room.
-    fn draw_labels(&self, cells: &[(u16, u16)], area: Rect, buf: &mut Buffer) {
+    fn draw_labels(
+        &self,
+        cells: &[Option<(u16, u16)>],
+        area: Rect,
+        buf: &mut Buffer,
+        detail: Detail,
+    ) {
+        if detail == Detail::None {
+            return;
+        }
         let style = Style::new().fg(self.palette.label());
         let station_style = Style::new()
             .fg(self.palette.station())
             .add_modifier(Modifier::BOLD);
-        for (i, &(x, y)) in cells.iter().enumerate() {
+        for (i, cell) in cells.iter().enumerate() {
+            let Some((x, y)) = *cell else { continue };
             let node = NodeIdx(i as u32);
             let station = self.map.station_at(node);
-            let id = self.show_ids.then(|| self.map.id(node).to_string());
+            let id =
+                (self.show_ids && detail == Detail::All).then(|| self.map.id(node).to_string());
             let text: Vec<(String, Style)> = match (id, station) {
                 (Some(id), Some(s)) => vec![(id, style), (format!("*{s}"), station_style)],
                 (Some(id), None) => vec![(id, style)],

@@ -7,7 +7,7 @@ mod map;
 mod panes;
 
 pub use map::{heading_arrow, label_room, MapView, PathLayer, Projection, RobotMark, ZoneLayer};
-pub use map::{node_glyph, LOCKED_GLYPH, ZONE_GLYPH};
+pub use map::{node_glyph, GHOST_GLYPH, LOCKED_GLYPH, OLD_PLAN_GLYPH, ZONE_GLYPH};
 
 use super::app::{App, Mode};
 use crate::supervise::communication::NodeState;
@@ -112,6 +112,9 @@ impl Palette {
 /// Below this the layout is the compact one.
 const WIDE_MIN_WIDTH: u16 = 120;
 const WIDE_MIN_HEIGHT: u16 = 30;
+/// The smallest screen the console draws on: the SSH default.
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
 
 /// Draws the whole console.
 pub fn view(app: &App, frame: &mut Frame) {
@@ -120,8 +123,19 @@ pub fn view(app: &App, frame: &mut Frame) {
     draw(app, area, buf);
 }
 
-/// The console into any buffer (the benchmark and the tests draw without a terminal).
-pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
+/// The panes of a screen of `area`.
+struct Panes {
+    map: Rect,
+    /// The wide layout's robot list, or the compact one's bottom strip.
+    robots: Option<Rect>,
+    detail: Option<Rect>,
+    events: Option<Rect>,
+    message: Rect,
+    status: Rect,
+    wide: bool,
+}
+
+fn layout(app: &App, area: Rect) -> Panes {
     let [body, message, status] = Layout::vertical([
         Constraint::Min(3),
         Constraint::Length(1),
@@ -129,15 +143,14 @@ pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
     ])
     .areas(area);
     let wide = area.width >= WIDE_MIN_WIDTH && area.height >= WIDE_MIN_HEIGHT;
+    let history = matches!(app.mode, Mode::History(_));
     if wide {
         let [left, right] =
             Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)])
                 .areas(body);
-        panes::map_pane(app, left, buf);
-        let robots_height = app.snapshot.robots.len() as u16 * 2 + 3;
-        let detail_height = if app.selected_robot.is_some() || matches!(app.mode, Mode::History(_))
-        {
-            12
+        let robots_height = app.snapshot.robots.len().min(12) as u16 * 2 + 3;
+        let detail_height = if app.selected_robot.is_some() || history {
+            14
         } else {
             0
         };
@@ -147,72 +160,95 @@ pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
             Constraint::Min(3),
         ])
         .areas(right);
-        panes::robots_pane(app, robots, buf, false);
-        if detail_height > 0 {
-            panes::detail_pane(app, detail, buf);
-        }
-        panes::events_pane(app, events, buf);
-    } else {
-        let list_height = if app.show_events {
-            8
-        } else {
-            app.snapshot.robots.len().min(5) as u16 + 1
+        return Panes {
+            map: left,
+            robots: Some(robots),
+            detail: (detail_height > 0).then_some(detail),
+            events: Some(events),
+            message,
+            status,
+            wide,
         };
-        let [map_area, bottom] =
-            Layout::vertical([Constraint::Min(6), Constraint::Length(list_height)]).areas(body);
-        panes::map_pane(app, map_area, buf);
-        if app.show_events {
-            panes::events_pane(app, bottom, buf);
-        } else {
-            panes::robots_pane(app, bottom, buf, true);
-        }
-        // The replan under inspection is told on the message line: the map stays in view.
-        if app.selected_robot.is_some() && !matches!(app.mode, Mode::History(_)) {
-            let height = 8.min(map_area.height);
-            let popup = Rect {
-                y: map_area.bottom() - height,
-                height,
-                ..map_area
-            };
-            ratatui::widgets::Clear.render(popup, buf);
-            panes::detail_pane(app, popup, buf);
-        }
     }
-    panes::message_line(app, wide, message, buf);
-    panes::status_bar(app, status, buf);
-    if matches!(app.mode, Mode::Picker) {
-        panes::picker(app, centred(area, 60, 20), buf);
+    // Compact: the map, and one strip below it for the robots, the log or the replan.
+    let strip = if history {
+        body.height / 2
+    } else if app.log.focused || app.show_events {
+        (body.height / 2).max(8)
+    } else {
+        app.snapshot.robots.len().min(5) as u16 + 1
+    };
+    let [map, bottom] =
+        Layout::vertical([Constraint::Min(6), Constraint::Length(strip)]).areas(body);
+    let (robots, detail, events) = if history {
+        (None, Some(bottom), None)
+    } else if app.log.focused || app.show_events {
+        (None, None, Some(bottom))
+    } else {
+        (Some(bottom), None, None)
+    };
+    Panes {
+        map,
+        robots,
+        detail,
+        events,
+        message,
+        status,
+        wide,
+    }
+}
+
+/// The console into any buffer (the benchmark and the tests draw without a terminal).
+pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        panes::too_small(area, buf);
+        return;
+    }
+    let panes = layout(app, area);
+    panes::map_pane(app, panes.map, buf);
+    if let Some(robots) = panes.robots {
+        panes::robots_pane(app, robots, buf, !panes.wide);
+    }
+    if let Some(detail) = panes.detail {
+        panes::detail_pane(app, detail, buf);
+    }
+    if let Some(events) = panes.events {
+        panes::events_pane(app, events, buf);
+    }
+    // Compact: the selected robot's details over the bottom of the map (not while the map
+    // has the keys: it would hide what the operator pans or follows).
+    if !panes.wide
+        && app.selected_robot.is_some()
+        && !matches!(app.mode, Mode::History(_) | Mode::MapView)
+    {
+        let height = 8.min(panes.map.height);
+        let popup = Rect {
+            y: panes.map.bottom() - height,
+            height,
+            ..panes.map
+        };
+        ratatui::widgets::Clear.render(popup, buf);
+        panes::detail_pane(app, popup, buf);
+    }
+    panes::message_line(app, panes.events.is_some(), panes.message, buf);
+    panes::status_bar(app, panes.status, buf);
+    match app.mode {
+        Mode::Picker => panes::picker(app, centred(area, 60, 20), buf),
+        Mode::Alarms => panes::alarm_list(app, centred(area, 110, 20), buf),
+        _ => {}
+    }
+    if app.log.open {
+        panes::event_in_full(app, centred(area, 90, 12), buf);
     }
     if app.help {
-        panes::help(app, centred(area, 150, 44), buf);
+        panes::help(app, centred(area, 110, 44), buf);
     }
 }
 
 /// Where the map's cells are on a screen of `area` (the map pane inside its border), so tests
 /// and tools can find a node's cell with a [`Projection`].
 pub fn map_inner_area(app: &App, area: Rect) -> Rect {
-    let [body, _, _] = Layout::vertical([
-        Constraint::Min(3),
-        Constraint::Length(1),
-        Constraint::Length(1),
-    ])
-    .areas(area);
-    let map_area = if area.width >= WIDE_MIN_WIDTH && area.height >= WIDE_MIN_HEIGHT {
-        let [left, _] =
-            Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)])
-                .areas(body);
-        left
-    } else {
-        let list_height = if app.show_events {
-            8
-        } else {
-            app.snapshot.robots.len().min(5) as u16 + 1
-        };
-        let [map_area, _] =
-            Layout::vertical([Constraint::Min(6), Constraint::Length(list_height)]).areas(body);
-        map_area
-    };
-    Block::bordered().inner(map_area)
+    Block::bordered().inner(layout(app, area).map)
 }
 
 /// A box of at most `width` x `height` in the middle of `area`.
@@ -226,8 +262,9 @@ fn centred(area: Rect, width: u16, height: u16) -> Rect {
     }
 }
 
-/// The legend: each node state in words, in its colour.
-pub fn legend(palette: Palette) -> Line<'static> {
+/// The legend: each node state in words, in its colour (and the ghost of a lost robot's true
+/// pose when one is drawn).
+pub fn legend(palette: Palette, ghost: bool) -> Line<'static> {
     let mut spans = Vec::new();
     for (state, name) in [
         (NodeState::Unfaulted, "unfaulted"),
@@ -247,6 +284,9 @@ pub fn legend(palette: Palette) -> Line<'static> {
     spans.push(Span::raw(format!("{LOCKED_GLYPH}locked ")));
     spans.push(Span::styled(ZONE_GLYPH, palette.zone()));
     spans.push(Span::raw("zone"));
+    if ghost {
+        spans.push(Span::raw(format!(" {GHOST_GLYPH}sim")));
+    }
     Line::from(spans)
 }
 

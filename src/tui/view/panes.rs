@@ -3,12 +3,15 @@
 //! the status bar, the mission picker and the help screen (printed from the key table).
 
 use super::{legend, titled, MapView, PathLayer, RobotMark, ZoneLayer};
+use super::{MIN_HEIGHT, MIN_WIDTH, OLD_PLAN_GLYPH};
 use crate::console::events::{node_name, node_set};
-use crate::console::snapshot::{Module, ReplanRecord, RobotSnapshot, RobotStatus};
+use crate::console::log::Severity;
+use crate::console::snapshot::{Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus};
+use crate::tui::app::view_centre;
 use crate::tui::app::{App, Mode, PromptKind};
 use crate::tui::keymap::{self, Context, BINDINGS};
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
@@ -35,18 +38,32 @@ pub fn map_pane(app: &App, area: Rect, buf: &mut Buffer) {
     let snapshot = &app.snapshot;
     let title = match (history_record(app), &app.mode) {
         (Some(record), Mode::History(i)) => format!(
-            " replan #{} ({}/{}) at {:.1} s: old plans dim, new bright ",
+            " replan #{} ({}/{}) at {:.1} s: old plans {OLD_PLAN_GLYPH}{OLD_PLAN_GLYPH}, new ━━ ",
             record.number,
             i + 1,
             snapshot.history.len(),
             record.t_s
         ),
-        _ => format!(
-            " {} · {} · seed {} ",
-            snapshot.mission_name, snapshot.map.name, snapshot.seed
-        ),
+        _ => {
+            let zoom = match (app.map_view.zoom, app.map_view.follow) {
+                (0, _) => String::new(),
+                (z, Some(robot)) => format!(" · zoom {}x following {robot}", 1u32 << z),
+                (z, None) => format!(" · zoom {}x", 1u32 << z),
+            };
+            format!(
+                " {} · {} · seed {}{zoom} ",
+                snapshot.mission_name, snapshot.map.name, snapshot.seed
+            )
+        }
     };
-    let block = titled(title).title_bottom(legend(app.palette));
+    let centre = view_centre(app);
+    let zoom = app.map_view.zoom;
+    let ghost = history_record(app).is_none()
+        && snapshot
+            .robots
+            .iter()
+            .any(|r| unseen(r) && r.pose != r.last_seen_pose);
+    let block = titled(title).title_bottom(legend(app.palette, ghost));
     let inner = block.inner(area);
     block.render(area, buf);
     let zones = snapshot
@@ -96,11 +113,15 @@ pub fn map_pane(app: &App, area: Rect, buf: &mut Buffer) {
                         id,
                         pose,
                         colour: colour(id),
+                        lost: false,
+                        ghost: None,
                     })
                     .collect(),
                 show_ids: app.show_ids,
                 cursor: None,
                 selection: None,
+                zoom,
+                centre,
             }
         }
         None => MapView {
@@ -123,18 +144,34 @@ pub fn map_pane(app: &App, area: Rect, buf: &mut Buffer) {
                 .robots
                 .iter()
                 .enumerate()
-                .map(|(i, r)| RobotMark {
-                    id: r.id,
-                    pose: r.pose,
-                    colour: app.palette.robot(i),
+                .map(|(i, r)| {
+                    let lost = unseen(r);
+                    RobotMark {
+                        id: r.id,
+                        // The central does not know where a lost robot is: it is drawn where
+                        // it was last seen, its true pose only as the simulator's ghost.
+                        pose: if lost { r.last_seen_pose } else { r.pose },
+                        colour: app.palette.robot(i),
+                        lost,
+                        ghost: (lost && r.pose != r.last_seen_pose).then_some(r.pose),
+                    }
                 })
                 .collect(),
             show_ids: app.show_ids,
             cursor: fault_mode.then_some(app.cursor),
             selection: fault_mode.then_some(&app.selection),
+            zoom,
+            centre,
         },
     };
     view.render(inner, buf);
+}
+
+/// The central does not see the robot now: silent, held since a restart, or recovering
+/// while silent.
+fn unseen(r: &RobotSnapshot) -> bool {
+    matches!(r.status, RobotStatus::Lost | RobotStatus::Held)
+        || (r.status == RobotStatus::Recovering && r.recovery_deadline_s.is_some())
 }
 
 fn status_style(status: RobotStatus) -> Style {
@@ -167,15 +204,19 @@ fn step_text(robot: &RobotSnapshot) -> String {
     }
 }
 
-fn goal_text(app: &App, robot: &RobotSnapshot) -> String {
+/// A node in the console's words: `n34`, or `S6` for a station's node.
+fn node_short(app: &App, node: crate::map::NodeIdx) -> String {
     let map = &app.snapshot.map;
-    match robot.next_goal {
-        Some(goal) => match map.station_at(goal) {
-            Some(st) => format!("st{st}"),
-            None => format!("n{}", map.id(goal)),
-        },
-        None => "-".into(),
+    match map.station_at(node) {
+        Some(st) => format!("S{st}"),
+        None => format!("n{}", map.id(node)),
     }
+}
+
+fn goal_text(app: &App, robot: &RobotSnapshot) -> String {
+    robot
+        .next_goal
+        .map_or_else(|| "-".into(), |goal| node_short(app, goal))
 }
 
 fn wheels_text(robot: &RobotSnapshot) -> String {
@@ -186,47 +227,56 @@ fn wheels_text(robot: &RobotSnapshot) -> String {
     )
 }
 
+/// The status word, with the operator's hold beside it.
+fn status_span(robot: &RobotSnapshot) -> Span<'static> {
+    let name = if robot.held {
+        format!("{} held", robot.status.name())
+    } else {
+        robot.status.name().to_string()
+    };
+    Span::styled(format!(" {name:<12}"), status_style(robot.status))
+}
+
 pub fn robots_pane(app: &App, area: Rect, buf: &mut Buffer, compact: bool) {
-    let map = &app.snapshot.map;
+    if let Some(record) = history_record(app) {
+        return replan_moment(app, record, area, buf, compact);
+    }
     let mut lines = Vec::new();
     if compact {
         lines.push(Line::styled(
-            "robot status      step   node next  control     wheels",
+            "robot status        step   node next  control      wheels",
             Style::new().add_modifier(Modifier::DIM),
         ));
     }
     for (i, robot) in app.snapshot.robots.iter().enumerate() {
-        let status = Span::styled(
-            format!(" {:<10}", robot.status.name()),
-            status_style(robot.status),
-        );
+        let node = node_short(app, robot.node);
         if compact {
             lines.push(Line::from(vec![
                 robot_badge(app, i, robot),
-                status,
+                status_span(robot),
                 Span::raw(format!(
-                    "{:>7} {:>6} {:<5} {:<11} {}",
+                    "{:>7} {:>6} {:<5} {:<12} {}",
                     step_text(robot),
-                    map.id(robot.node).to_string(),
+                    node,
                     goal_text(app, robot),
-                    robot.motion.name(),
+                    robot.motion.words(),
                     wheels_text(robot)
                 )),
             ]));
         } else {
             lines.push(Line::from(vec![
                 robot_badge(app, i, robot),
-                status,
+                status_span(robot),
                 Span::raw(format!(
-                    "step {:<7} node {:<4} next {}",
+                    "step {:<7} at {:<5} next {}",
                     step_text(robot),
-                    map.id(robot.node).to_string(),
+                    node,
                     goal_text(app, robot)
                 )),
             ]));
             lines.push(Line::raw(format!(
-                "    {:<11} wheels {}",
-                robot.motion.name(),
+                "    {:<12} wheels {}",
+                robot.motion.words(),
                 wheels_text(robot)
             )));
         }
@@ -240,14 +290,61 @@ pub fn robots_pane(app: &App, area: Rect, buf: &mut Buffer, compact: bool) {
     }
 }
 
+/// While a replan is inspected, the robots as they stood at it: where, and whether its plan
+/// changed.
+fn replan_moment(app: &App, record: &ReplanRecord, area: Rect, buf: &mut Buffer, compact: bool) {
+    let map = &app.snapshot.map;
+    let mut lines = Vec::new();
+    for (i, robot) in app.snapshot.robots.iter().enumerate() {
+        let at = record
+            .poses
+            .iter()
+            .find(|(id, _)| *id == robot.id)
+            .map_or_else(
+                || "-".into(),
+                |(_, p)| node_short(app, map.nearest_node(p.position())),
+            );
+        let len = |side: &[PlannedPath]| {
+            side.iter()
+                .find(|p| p.robot == robot.id)
+                .map_or(0, |p| p.nodes.len())
+        };
+        let changed = if record.changed.contains(&robot.id) {
+            "changed"
+        } else {
+            "same plan"
+        };
+        lines.push(Line::from(vec![
+            robot_badge(app, i, robot),
+            Span::raw(format!(
+                " at {at:<5} {changed:<9} {} -> {} nodes",
+                len(&record.before),
+                len(&record.after)
+            )),
+        ]));
+    }
+    let title = format!(
+        " Robots at replan #{} ({:.1} s) ",
+        record.number, record.t_s
+    );
+    if compact {
+        Paragraph::new(lines).render(area, buf);
+    } else {
+        Paragraph::new(lines).block(titled(title)).render(area, buf);
+    }
+}
+
 pub fn detail_pane(app: &App, area: Rect, buf: &mut Buffer) {
     let map = &app.snapshot.map;
     let (title, lines): (String, Vec<Line>) = if let Some(record) = history_record(app) {
-        let paths = |side: &[crate::console::snapshot::PlannedPath]| -> Vec<Line<'static>> {
+        let nodes = |nodes: &[crate::map::NodeIdx]| -> String {
+            let names: Vec<String> = nodes.iter().map(|&n| node_short(app, n)).collect();
+            names.join(" ")
+        };
+        let side = |side: &[PlannedPath], robot| {
             side.iter()
-                .filter(|p| record.changed.contains(&p.robot))
-                .map(|p| Line::raw(format!("  {}: {}", p.robot, node_set(map, &p.nodes))))
-                .collect()
+                .find(|p| p.robot == robot)
+                .map_or_else(|| "-".into(), |p| nodes(&p.nodes))
         };
         let changed: Vec<String> = record.changed.iter().map(|r| format!("{r}")).collect();
         let mut lines = vec![
@@ -264,14 +361,23 @@ pub fn detail_pane(app: &App, area: Rect, buf: &mut Buffer) {
                     changed.join(", ")
                 }
             )),
-            Line::styled("before:", Style::new().add_modifier(Modifier::DIM)),
         ];
-        lines.extend(paths(&record.before));
-        lines.push(Line::styled(
-            "after:",
-            Style::new().add_modifier(Modifier::BOLD),
-        ));
-        lines.extend(paths(&record.after));
+        for &robot in &record.changed {
+            lines.push(Line::from(vec![
+                Span::styled(
+                    format!("{robot} before {OLD_PLAN_GLYPH} "),
+                    Style::new().add_modifier(Modifier::DIM),
+                ),
+                Span::raw(side(&record.before, robot)),
+            ]));
+            lines.push(Line::from(vec![
+                Span::styled(
+                    format!("{robot} after  ━ "),
+                    Style::new().add_modifier(Modifier::BOLD),
+                ),
+                Span::raw(side(&record.after, robot)),
+            ]));
+        }
         (
             format!(" Replan #{} ([ ] step, esc live) ", record.number),
             lines,
@@ -298,16 +404,24 @@ pub fn detail_pane(app: &App, area: Rect, buf: &mut Buffer) {
             Some(since) => format!("robot offline for {:.1} s", now - since),
             None => "robot online".into(),
         };
+        let hold = if robot.held {
+            "p releases it"
+        } else {
+            "p holds it"
+        };
         (
-            format!(" {} (t sends it to a station, esc closes) ", robot.id),
+            format!(
+                " {} ({hold}, w withdraws, t sends to a station, esc closes) ",
+                robot.id
+            ),
             vec![
                 Line::from(vec![
-                    Span::styled(robot.status.name(), status_style(robot.status)),
+                    status_span(robot),
                     Span::raw(format!(
                         " · step {} · {} · {}",
                         step_text(robot),
                         node_name(map, robot.node),
-                        robot.motion.name()
+                        robot.motion.words()
                     )),
                 ]),
                 Line::raw(format!("goals: {}", goals.join(", "))),
@@ -341,45 +455,239 @@ fn module_style(module: Module) -> Style {
     Style::new().fg(colour)
 }
 
+fn severity_style(severity: Severity) -> Style {
+    match severity {
+        Severity::Alarm => Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
+        Severity::Warning => Style::new().fg(Color::Yellow),
+        Severity::Notice | Severity::Info => Style::new(),
+    }
+}
+
+/// Width of an event's time, glyph and sub-module columns.
+const EVENT_PREFIX: usize = 24;
+
+/// Splits `text` into lines of at most `width` characters, at spaces where it can.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(8);
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let mut word = word.to_string();
+        loop {
+            let room = width - line.chars().count().min(width);
+            let need = word.chars().count() + usize::from(!line.is_empty());
+            if need <= room {
+                if !line.is_empty() {
+                    line.push(' ');
+                }
+                line.push_str(&word);
+                break;
+            }
+            if line.is_empty() {
+                // A word longer than a line is cut.
+                let cut: String = word.chars().take(width).collect();
+                word = word.chars().skip(width).collect();
+                lines.push(cut);
+                if word.is_empty() {
+                    break;
+                }
+            } else {
+                lines.push(std::mem::take(&mut line));
+            }
+        }
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// An event as the rows it takes at `width`: time, severity glyph, sub-module, then its
+/// text wrapped under itself.
+fn event_rows(event: &crate::console::snapshot::EventLine, width: usize) -> Vec<Line<'static>> {
+    let text_width = width.saturating_sub(EVENT_PREFIX);
+    let style = severity_style(event.severity);
+    wrap(&event.text, text_width)
+        .into_iter()
+        .enumerate()
+        .map(|(i, part)| {
+            if i == 0 {
+                Line::from(vec![
+                    Span::raw(format!("{:>8.2} ", event.t_s)),
+                    Span::styled(format!("{} ", event.severity.glyph()), style),
+                    Span::styled(
+                        format!("{:<13} ", event.module.name()),
+                        module_style(event.module),
+                    ),
+                    Span::styled(part, style),
+                ])
+            } else {
+                Line::from(vec![
+                    Span::raw(" ".repeat(EVENT_PREFIX)),
+                    Span::styled(part, style),
+                ])
+            }
+        })
+        .collect()
+}
+
 fn event_line(event: &crate::console::snapshot::EventLine) -> Line<'static> {
+    let style = severity_style(event.severity);
     Line::from(vec![
         Span::raw(format!("{:>7.2} ", event.t_s)),
+        Span::styled(format!("{} ", event.severity.glyph()), style),
         Span::styled(
             format!("{:<13} ", event.module.name()),
             module_style(event.module),
         ),
-        Span::raw(event.text.clone()),
+        Span::styled(event.text.clone(), style),
     ])
 }
 
 pub fn events_pane(app: &App, area: Rect, buf: &mut Buffer) {
-    let rows = usize::from(area.height.saturating_sub(2));
+    let log = &app.log;
     let events = &app.snapshot.events;
-    let lines: Vec<Line> = events
-        .iter()
-        .skip(events.len().saturating_sub(rows))
-        .map(event_line)
-        .collect();
+    let focused = log.focused;
+    let mut title = format!(" Events {}", log.len());
+    if !log.filter.is_empty() {
+        title.push_str(&format!(" matching \"{}\"", log.filter));
+    }
+    title.push_str(&match (log.back, focused) {
+        (0, _) => " · newest ".to_string(),
+        (n, _) => format!(" · {n} newer below (end follows) "),
+    });
+    if !focused {
+        title.push_str("(tab scrolls) ");
+    }
+    let mut block = titled(title);
+    if focused {
+        block = block.border_style(Style::new().fg(Color::Cyan).add_modifier(Modifier::BOLD));
+    }
+    let inner = block.inner(area);
+    block.render(area, buf);
+    let rows = usize::from(inner.height);
+    let width = usize::from(inner.width);
+    // From the selected event up, as many as fit, wrapped.
+    let mut shown: Vec<Line> = Vec::new();
+    let mut k = log.back;
+    while shown.len() < rows {
+        let Some(event) = log.back_from_newest(events, k) else {
+            break;
+        };
+        let mut lines = event_rows(event, width);
+        if focused && k == log.back {
+            for line in &mut lines {
+                line.style = Style::new().add_modifier(Modifier::REVERSED);
+            }
+            // Seen without colour too: a marker in the time column.
+            if let Some(first) = lines.first_mut().and_then(|l| l.spans.first_mut()) {
+                first.content = format!(">{}", &first.content[1..]).into();
+            }
+        }
+        // The selected event keeps its first rows when it alone overflows the pane.
+        let room = rows - shown.len();
+        if lines.len() > room {
+            if !shown.is_empty() {
+                break;
+            }
+            lines.truncate(room);
+        }
+        lines.append(&mut shown);
+        shown = lines;
+        k += 1;
+    }
+    Paragraph::new(shown).render(inner, buf);
+}
+
+/// The selected event, whole.
+pub fn event_in_full(app: &App, area: Rect, buf: &mut Buffer) {
+    let Some(event) = app.log.selected(&app.snapshot.events) else {
+        return;
+    };
+    Clear.render(area, buf);
+    let lines = vec![
+        Line::from(vec![
+            Span::raw(format!("{:.2} s · ", event.t_s)),
+            Span::styled(event.module.name(), module_style(event.module)),
+            Span::raw(" · "),
+            Span::styled(event.severity.name(), severity_style(event.severity)),
+        ]),
+        Line::raw(""),
+        Line::styled(event.text.clone(), severity_style(event.severity)),
+    ];
     Paragraph::new(lines)
-        .block(titled(" Supervisor events "))
+        .wrap(Wrap { trim: false })
+        .block(titled(" Event (enter or esc closes) "))
         .render(area, buf);
 }
 
-pub fn message_line(app: &App, compact_event: bool, area: Rect, buf: &mut Buffer) {
+/// Every alarm of the run, newest first, the unacknowledged bright.
+pub fn alarm_list(app: &App, area: Rect, buf: &mut Buffer) {
+    Clear.render(area, buf);
+    let alarms = &app.snapshot.alarms;
+    let mut lines: Vec<Line> = alarms
+        .iter()
+        .rev()
+        .map(|alarm| {
+            let (state, style) = match alarm.acknowledged_s {
+                None => (
+                    "NEW".to_string(),
+                    Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
+                ),
+                Some(t) => (
+                    format!("ack {t:.0} s"),
+                    Style::new().add_modifier(Modifier::DIM),
+                ),
+            };
+            let robot = alarm.robot.map_or_else(|| "-".into(), |r| r.to_string());
+            Line::styled(
+                format!(
+                    "#{:<3} {:>8.1} s  {:<4} {:<10} {}  {}",
+                    alarm.number,
+                    alarm.t_s,
+                    robot,
+                    alarm.kind.name(),
+                    state,
+                    alarm.text
+                ),
+                style,
+            )
+        })
+        .collect();
+    if lines.is_empty() {
+        lines.push(Line::raw("no alarm in this run"));
+    }
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .block(titled(" Alarms (a acknowledges all, esc closes) "))
+        .render(area, buf);
+}
+
+pub fn message_line(app: &App, events_shown: bool, area: Rect, buf: &mut Buffer) {
     let map = &app.snapshot.map;
+    let bold = Style::new().add_modifier(Modifier::BOLD);
     let line = match &app.mode {
+        Mode::Confirm { question, .. } => Line::styled(
+            question.text(&app.snapshot),
+            Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
+        ),
         Mode::Prompt { kind, input } => {
             let question = match kind {
                 PromptKind::SporadicPeriod => {
                     "sporadic zone: on and off for how many seconds each? ".to_string()
                 }
-                PromptKind::Station(robot) => format!("send {robot} to station number: "),
+                PromptKind::Station(robot) => format!("send {robot} to station number: S"),
+                PromptKind::GotoNode => "cursor to node id: n".to_string(),
             };
             Line::from(vec![
-                Span::styled(question, Style::new().add_modifier(Modifier::BOLD)),
+                Span::styled(question, bold),
                 Span::raw(format!("{input}_")),
             ])
         }
+        Mode::Filter { input } => Line::from(vec![
+            Span::styled("filter events (words: text, R2, comm, alarm): ", bold),
+            Span::raw(format!("{input}_")),
+        ]),
         _ if app.message.is_some() => Line::styled(
             app.message.clone().unwrap_or_default(),
             Style::new().fg(Color::Yellow),
@@ -399,13 +707,28 @@ pub fn message_line(app: &App, compact_event: bool, area: Rect, buf: &mut Buffer
             )),
             None => Line::raw(""),
         },
-        _ if !compact_event => app
+        _ => match app
             .snapshot
-            .events
-            .last()
-            .map(event_line)
-            .unwrap_or_default(),
-        _ => Line::raw(""),
+            .alarms
+            .iter()
+            .rev()
+            .find(|a| a.acknowledged_s.is_none())
+        {
+            Some(alarm) => Line::styled(
+                format!(
+                    "ALARM #{} {:.1} s {} (a acks, A lists)",
+                    alarm.number, alarm.t_s, alarm.text
+                ),
+                Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
+            ),
+            None if !events_shown => app
+                .snapshot
+                .events
+                .last()
+                .map(event_line)
+                .unwrap_or_default(),
+            None => Line::raw(""),
+        },
     };
     Paragraph::new(line).render(area, buf);
 }
@@ -419,34 +742,54 @@ pub fn status_bar(app: &App, area: Rect, buf: &mut Buffer) {
     } else {
         "running"
     };
-    let mut spans = Vec::new();
-    let mut hints = keymap::hints(app.context());
-    // The global keys (help, quit) first: on a narrow screen they are the ones still seen.
-    let global = hints.iter().filter(|h| h.2).count();
-    hints.rotate_right(global);
-    spans.push(Span::styled(
+    let bold = Style::new().add_modifier(Modifier::BOLD);
+    let brk = if s.break_on_replan { " (break)" } else { "" };
+    let summary = if area.width >= 120 {
         format!(
-            " {} │ {:.1} s │ {} │ {}{} │ replans {} │ collisions {} │",
-            s.mission_name,
-            s.t_s,
-            s.speed,
-            state,
-            if s.break_on_replan {
-                " (break on replan)"
-            } else {
-                ""
-            },
-            s.replans,
-            s.collisions
-        ),
-        Style::new().add_modifier(Modifier::BOLD),
-    ));
-    for (label, help, _) in hints {
+            " {:.1} s │ {} │ {state}{brk} │ replans {} │ collisions {} ",
+            s.t_s, s.speed, s.replans, s.collisions
+        )
+    } else {
+        format!(
+            " {:.1}s {} {state}{brk} │ replans {} │ coll {} ",
+            s.t_s, s.speed, s.replans, s.collisions
+        )
+    };
+    let mut spans = vec![Span::styled(summary, bold)];
+    let unacknowledged = s
+        .alarms
+        .iter()
+        .filter(|a| a.acknowledged_s.is_none())
+        .count();
+    if unacknowledged > 0 {
         spans.push(Span::styled(
-            format!(" {label}"),
-            Style::new().add_modifier(Modifier::BOLD),
+            format!(" ALARM {unacknowledged} "),
+            Style::new()
+                .bg(Color::Red)
+                .fg(Color::White)
+                .add_modifier(Modifier::BOLD),
         ));
-        spans.push(Span::raw(format!(" {help}")));
+    }
+    // The mode's own keys, as many as fit, then always `? help`.
+    let used: usize = spans.iter().map(|s| s.width()).sum();
+    let help = " ? help";
+    let mut room = usize::from(area.width).saturating_sub(used + help.len());
+    for (label, what, global) in keymap::hints(app.context()) {
+        if global {
+            continue;
+        }
+        let hint = format!(" {label} {what}");
+        let width = Line::raw(hint.as_str()).width() + 1;
+        if width > room {
+            break;
+        }
+        room -= width;
+        spans.push(Span::styled(format!(" {label}"), bold));
+        spans.push(Span::raw(format!(" {what} ")));
+    }
+    if app.context() != Context::Help {
+        spans.push(Span::styled(" ?", bold));
+        spans.push(Span::raw(" help"));
     }
     Paragraph::new(Line::from(spans))
         .style(Style::new().bg(Color::DarkGray).fg(Color::White))
@@ -482,19 +825,22 @@ pub fn picker(app: &App, area: Rect, buf: &mut Buffer) {
         .render(area, buf);
 }
 
-pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
-    Clear.render(area, buf);
-    let block = titled(" Keys (esc or ? closes) ");
-    let inner = block.inner(area);
-    block.render(area, buf);
+/// The help screen's lines: every binding, by where it applies.
+fn help_lines(app: &App) -> Vec<Line<'static>> {
     let mut lines = Vec::new();
     let contexts = [
         Context::Global,
         Context::Live,
+        Context::Log,
+        Context::Filter,
         Context::Fault,
         Context::History,
+        Context::MapView,
+        Context::Alarms,
         Context::Picker,
         Context::Prompt,
+        Context::Confirm,
+        Context::Help,
         Context::Replay,
     ];
     for context in contexts {
@@ -512,21 +858,53 @@ pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
             ]));
         }
     }
-    let columns = if lines.len() > usize::from(inner.height) {
-        2
-    } else {
-        1
+    lines
+}
+
+/// The help screen: every key, scrolled with j/k, pgup/pgdn.
+pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
+    Clear.render(area, buf);
+    let lines = help_lines(app);
+    let block = titled(" Keys (j/k scroll, esc or ? closes) ");
+    let inner = block.inner(area);
+    let total = lines.len() as u16;
+    let scroll = app
+        .help_scroll
+        .min(total.saturating_sub(inner.height.saturating_sub(2)));
+    let block = block.title_bottom(format!(
+        " lines {}-{} of {total} ",
+        scroll + 1,
+        (scroll + inner.height).min(total)
+    ));
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .scroll((scroll, 0))
+        .block(block)
+        .render(area, buf);
+}
+
+/// Below 80x24 nothing would fit: this says so, and what to do.
+pub fn too_small(area: Rect, buf: &mut Buffer) {
+    Clear.render(area, buf);
+    let lines = vec![
+        Line::styled(
+            "terminal too small",
+            Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
+        ),
+        Line::raw(format!(
+            "{}x{} here; the console needs {MIN_WIDTH}x{MIN_HEIGHT}",
+            area.width, area.height
+        )),
+        Line::raw("enlarge the window (the run goes on), or q quits"),
+    ];
+    let top = area.height.saturating_sub(3) / 2;
+    let text = Rect {
+        y: area.y + top,
+        height: area.height.saturating_sub(top),
+        ..area
     };
-    let per_column = lines.len().div_ceil(columns);
-    let areas =
-        Layout::horizontal(vec![Constraint::Ratio(1, columns as u32); columns]).split(inner);
-    for (c, column) in areas.iter().enumerate() {
-        let chunk: Vec<Line> = lines
-            .iter()
-            .skip(c * per_column)
-            .take(per_column)
-            .cloned()
-            .collect();
-        Paragraph::new(chunk).render(*column, buf);
-    }
+    Paragraph::new(lines)
+        .alignment(ratatui::layout::Alignment::Center)
+        .wrap(Wrap { trim: true })
+        .render(text, buf);
 }
