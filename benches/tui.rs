@@ -1,4 +1,4 @@
-//! One full console frame at 200x60 into ratatui's `TestBackend`: Test A with an injected zone,
+//! Full console frames at 200x60 into ratatui's `TestBackend`: Test A with an injected zone,
 //! 12 s in (a mapped fault, locked nodes, three robots and their paths, a full event log).
 
 use agv_supervisor::console::snapshot::Speed;
@@ -35,6 +35,33 @@ fn draw_frame_200x60(bencher: divan::Bencher) {
     });
     engine.run_until(12.0);
     let app = App::new(Arc::new(engine.snapshot()), Palette::TrueColor);
+    let mut terminal = Terminal::new(TestBackend::new(200, 60)).expect("test backend");
+    bencher.bench_local(|| {
+        terminal.draw(|frame| view(&app, frame)).expect("draws");
+    });
+}
+
+/// The warehouse (687 nodes, eight robots and their paths) a minute in, at 200x60: the whole
+/// map, and zoomed in four times following R3.
+#[divan::bench(args = ["whole map", "zoomed, following R3"], sample_count = 100)]
+fn draw_warehouse_200x60(bencher: divan::Bencher, view_kind: &str) {
+    let setup = Setup {
+        mission: Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/scale/warehouse-shift.toml"),
+        faults: None,
+        seed: 1,
+        speed: Speed::Factor(1.0),
+        paused: true,
+    };
+    let mut engine = Engine::new(&setup)
+        .expect("the warehouse shift loads")
+        .without_wall_clock();
+    engine.run_until(60.0);
+    let mut app = App::new(Arc::new(engine.snapshot()), Palette::TrueColor);
+    if view_kind != "whole map" {
+        app.selected_robot = Some(agv_supervisor::mission::RobotId(3));
+        app.map_view.zoom = 2;
+        app.map_view.follow = app.selected_robot;
+    }
     let mut terminal = Terminal::new(TestBackend::new(200, 60)).expect("test backend");
     bencher.bench_local(|| {
         terminal.draw(|frame| view(&app, frame)).expect("draws");

@@ -590,17 +590,28 @@ fn a_recording_replays_and_scrubs() {
         .status()
         .expect("agv runs");
     assert!(status.success());
-    let mut replay = Replay::load(&record, None).expect("loads");
+    let mut replay = Replay::load(&record, None, None).expect("loads");
     let start = replay.snapshot();
     assert!(start.replay && start.robots.len() == 3);
     replay.apply(EngineCommand::Scrub { by_s: 30.0 });
     let later = replay.snapshot();
     assert!((later.t_s - 30.0).abs() < 1e-9);
+    // The recorded events in the live console's words.
+    assert!(
+        later.events.iter().any(|e| e.text.contains(" lost at n")),
+        "{:?}",
+        later.events
+    );
     assert!(later
         .events
         .iter()
-        .any(|e| e.text.starts_with("fault_detected")));
-    assert!(later.replans >= 2, "{} replans", later.replans);
+        .any(|e| e.text.starts_with("replan #1 (")));
+    assert!(later.replans >= 1, "{} replans", later.replans);
+    assert!(
+        later.history[0].cause.contains("lost"),
+        "{}",
+        later.history[0].cause
+    );
     assert_ne!(start.robots[0].pose, later.robots[0].pose, "R1 moved");
     replay.apply(EngineCommand::Scrub { by_s: -100.0 });
     assert_eq!(replay.snapshot().t_s, 0.0);
@@ -875,4 +886,109 @@ fn a_robot_that_stops_making_steps_raises_the_stuck_alarm() {
         .expect("a stuck alarm");
     assert_eq!(stuck.robot, Some(RobotId(2)));
     assert!(stuck.text.contains("no step for"), "{}", stuck.text);
+}
+
+/// `agv run --record` of the warehouse, two runs; `agv replay` reads the header, draws the
+/// warehouse it names (not the shop floor), offers the second run, and says when the map
+/// file has changed since or cannot be found.
+#[test]
+fn a_warehouse_recording_replays_on_the_warehouse() {
+    use agv_supervisor::tui::replay::Replay;
+    use agv_supervisor::tui::shell::Driven;
+    let dir = std::env::temp_dir().join(format!("agv-replay-wh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The mission and its map copied, so the map can be changed after the recording.
+    std::fs::create_dir_all(dir.join("maps")).unwrap();
+    std::fs::create_dir_all(dir.join("missions")).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(
+        root.join("maps/warehouse.xml"),
+        dir.join("maps/warehouse.xml"),
+    )
+    .unwrap();
+    let mission_text = std::fs::read_to_string(mission("scale/warehouse-shift.toml"))
+        .unwrap()
+        .replace("../../maps/warehouse.xml", "../maps/warehouse.xml");
+    std::fs::write(dir.join("missions/shift.toml"), mission_text).unwrap();
+    let record = dir.join("shift.jsonl");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_agv"))
+        .args(["run", "--mission"])
+        .arg(dir.join("missions/shift.toml"))
+        .args(["--runs", "2", "--record"])
+        .arg(&record)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("agv runs");
+    assert!(status.success());
+    let mut replay = Replay::load(&record, None, Some(2)).expect("loads run 2");
+    assert!(
+        replay.notice().contains("its SHA-256 matches"),
+        "{}",
+        replay.notice()
+    );
+    assert!(
+        replay.notice().contains("run 2 of 2"),
+        "{}",
+        replay.notice()
+    );
+    let snapshot = replay.snapshot();
+    assert_eq!(snapshot.map.name, "warehouse");
+    assert_eq!(snapshot.map.node_count(), 687);
+    assert_eq!(snapshot.seed, 2);
+    assert_eq!(snapshot.robots.len(), 8);
+    replay.apply(EngineCommand::Scrub { by_s: 60.0 });
+    let later = replay.snapshot();
+    assert!(
+        later.robots.iter().all(|r| r.step > 1 && r.steps > r.step),
+        "{:?}",
+        later
+            .robots
+            .iter()
+            .map(|r| (r.step, r.steps))
+            .collect::<Vec<_>>()
+    );
+    let mut app = App::new(Arc::new(replay.snapshot()), Palette::Ansi16);
+    for (width, height) in [(80, 24), (120, 40)] {
+        let screen = text(&render(&app, width, height));
+        assert!(
+            screen
+                .contains("replay Warehouse shift run 2/2 (map as recorded) · warehouse · seed 2"),
+            "{screen}"
+        );
+        insta::assert_snapshot!(format!("replay_warehouse_{width}x{height}"), screen);
+    }
+    // Live-only keys are refused with a message.
+    for key in ["f", "r", "m", "p"] {
+        assert!(press(&mut app, &chars(key)).is_empty());
+        let message = app.message.clone().unwrap_or_default();
+        assert!(
+            message.starts_with("a replay shows a recorded run"),
+            "{key}: {message}"
+        );
+        assert_eq!(app.mode, Mode::Live);
+    }
+    assert!(Replay::load(&record, None, Some(3))
+        .err()
+        .is_some_and(|e| e.to_string().contains("runs 1 to 2")));
+    // The map changed since the recording: said, not hidden.
+    let mut xml = std::fs::read_to_string(dir.join("maps/warehouse.xml")).unwrap();
+    xml.push_str("<!-- edited -->\n");
+    std::fs::write(dir.join("maps/warehouse.xml"), xml).unwrap();
+    let changed = Replay::load(&record, None, None).expect("loads");
+    assert!(
+        changed.notice().contains("CHANGED since the recording"),
+        "{}",
+        changed.notice()
+    );
+    // Gone: the error says where it looked and how to name it.
+    std::fs::remove_file(dir.join("maps/warehouse.xml")).unwrap();
+    let gone = Replay::load(&record, None, None)
+        .err()
+        .expect("no map")
+        .to_string();
+    assert!(
+        gone.contains("is not found") && gone.contains("--map"),
+        "{gone}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -73,7 +73,7 @@ const KEYS: [&str; 15] = [
 ];
 
 /// A run's keys beyond the figures: the final fault map, node states and finish times.
-const RUN_ONLY_KEYS: [&str; 3] = ["faults", "node_states", "robot_done_s"];
+const RUN_ONLY_KEYS: [&str; 4] = ["alarms", "faults", "node_states", "robot_done_s"];
 
 #[test]
 fn test_a_runs_safely_and_reports_every_key() {
@@ -490,4 +490,41 @@ fn soak_reports_each_failure_with_a_line_that_replays_it() {
         assert_eq!(out.status.code(), Some(3), "{replay} replays a failure");
     }
     let _ = std::fs::remove_dir_all(&out_dir);
+}
+
+/// The alarms a run raised are in its report and its record, in the console's words: Test G
+/// maps two faults, each a robot lost.
+#[test]
+fn alarms_are_reported_and_recorded() {
+    // Arguments of its own: the record's file name comes from them.
+    let (report, events) = agv_run_recorded(&[
+        "--mission",
+        "missions/test-g.toml",
+        "--seed",
+        "1",
+        "--format",
+        "json",
+    ]);
+    let alarms = report["runs"][0]["alarms"].as_array().expect("alarms");
+    assert!(!alarms.is_empty(), "{report}");
+    for alarm in alarms {
+        assert_eq!(alarm["kind"], "lost", "{alarm}");
+        assert!(
+            alarm["text"].as_str().unwrap().contains(" lost at n"),
+            "{alarm}"
+        );
+    }
+    let recorded: Vec<&Value> = events
+        .iter()
+        .filter(|e| e["event"] == "alarm_raised")
+        .collect();
+    assert_eq!(recorded.len(), alarms.len());
+    assert_eq!(recorded[0]["number"], 1);
+    // The record opens with its header: format, version, map and its hash.
+    let header = &events[0];
+    assert_eq!(header["event"], "header");
+    assert_eq!(header["format"], "agv-record");
+    assert_eq!(header["version"], 2);
+    assert_eq!(header["map_name"], "shopfloor");
+    assert_eq!(header["map_sha256"].as_str().map(str::len), Some(64));
 }

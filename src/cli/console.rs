@@ -49,7 +49,7 @@ pub fn attach(address: &str) -> Result<()> {
     run_console(remote)
 }
 
-pub fn replay(file: &Path, map: Option<&Path>) -> Result<()> {
-    let replay = Replay::load(file, map)?;
+pub fn replay(file: &Path, map: Option<&Path>, run: Option<u32>) -> Result<()> {
+    let replay = Replay::load(file, map, run)?;
     run_console(replay)
 }

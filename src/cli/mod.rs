@@ -137,9 +137,13 @@ enum Command {
     Replay {
         /// The JSON lines file.
         file: PathBuf,
-        /// The map the recorded mission ran on (default: maps/shopfloor.xml).
+        /// The map to draw it on (default: the one its header names; a recording without a
+        /// header, the shop floor).
         #[arg(long)]
         map: Option<PathBuf>,
+        /// Which run of a multi-run recording (1-based; default the first).
+        #[arg(long)]
+        run: Option<u32>,
     },
     /// The Central Control Module as its own process: hears the camera, sends command lists
     /// over UDP, journals its state and resumes from it (thesis Fig. 3.1).
@@ -323,7 +327,7 @@ pub fn run() -> ExitCode {
             attach: Some(address),
             ..
         } => console::attach(&address),
-        Command::Replay { file, map } => console::replay(&file, map.as_deref()),
+        Command::Replay { file, map, run } => console::replay(&file, map.as_deref(), run),
         Command::Central {
             config,
             mission,

@@ -1,20 +1,22 @@
 //! `agv run`: headless seeded runs of a mission on the simulated fleet, reported as the thesis's
-//! tables or as JSON. The format owner of the run report and of the `--record` JSON lines.
+//! tables or as JSON. The format owner of the run report; the `--record` JSON lines are
+//! `console::record`'s.
 
 use super::RunFormat;
-use crate::central::{CentralEvent, ReplanCause};
+use crate::central::CentralEvent;
+use crate::console::alarms::{self, Alarms};
+use crate::console::record::{sha256_hex, Header, RecordWriter};
 use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
 use crate::mission::{load_mission, SupervisorMode};
 use crate::sim::scanner::ScannerParams;
 use crate::sim::{load_faults, Outcome, World, WorldConfig};
-use crate::supervise::communication::{CommEvent, NodeState};
-use crate::supervise::planning::Trigger;
+use crate::supervise::communication::NodeState;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -78,6 +80,8 @@ struct RunReport {
     node_states: BTreeMap<u32, &'static str>,
     /// When each robot finished its mission, by robot id (null if it did not).
     robot_done_s: BTreeMap<u32, Option<f64>>,
+    /// The alarms the run raised (`console::alarms`), as the console shows them.
+    alarms: Vec<AlarmReport>,
     #[serde(skip)]
     failed: bool,
 }
@@ -90,6 +94,16 @@ struct StuckReport {
     since_s: f64,
     /// `silent` or `no_progress`.
     reason: &'static str,
+}
+
+#[derive(Serialize, Clone)]
+struct AlarmReport {
+    t_s: f64,
+    /// `stuck`, `lost`, `no_recovery_station`, `collision`, `stranded`, `deadlock`,
+    /// `time_limit`.
+    kind: &'static str,
+    robot: Option<u32>,
+    text: String,
 }
 
 #[derive(Serialize, Clone)]
@@ -180,9 +194,9 @@ pub fn run(args: RunArgs) -> Result<()> {
         None => None,
     };
     let mut record = match args.record {
-        Some(path) => Some(std::io::BufWriter::new(
+        Some(path) => Some(RecordWriter::new(std::io::BufWriter::new(
             std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
-        )),
+        ))),
         None => None,
     };
     let started = Instant::now();
@@ -199,6 +213,19 @@ pub fn run(args: RunArgs) -> Result<()> {
         let mut world = World::new(map.clone(), &mission, config)
             .with_context(|| format!("{}: no initial plan", args.mission.display()))?;
         world.set_recording(record.is_some());
+        if let Some(out) = record.as_mut() {
+            let bytes = std::fs::read(&mission.map_path)
+                .with_context(|| format!("reading {}", mission.map_path.display()))?;
+            out.header(Header::new(
+                &mission,
+                &map,
+                &mission.map_path,
+                sha256_hex(&bytes),
+                seed,
+                (i + 1, args.runs),
+            ))?;
+        }
+        let mut alarms = Alarms::new();
         let mut replan_us_max = 0u128;
         let run_started = Instant::now();
         while !world.is_over() {
@@ -219,46 +246,45 @@ pub fn run(args: RunArgs) -> Result<()> {
             if replanned {
                 replan_us_max = replan_us_max.max(tick_started.elapsed().as_micros());
             }
+            // The alarms the console would raise, for the report and the record.
+            let mut raised = Vec::new();
+            for event in &outcome.events {
+                let central = world.central();
+                let last_seen = |robot: RobotId| {
+                    central
+                        .robots()
+                        .iter()
+                        .find(|t| t.id == robot)
+                        .map(|t| t.node)
+                };
+                raised.extend(alarms::of_central_event(&map, event, &last_seen));
+            }
+            let poses: Vec<(RobotId, Pose)> = world.poses().collect();
+            for &(a, b) in &outcome.new_contacts {
+                let id = |i: usize| poses.get(i).map_or(RobotId(0), |(id, _)| *id);
+                raised.push(alarms::of_contact(id(a), id(b)));
+            }
+            if world.is_over() {
+                raised.extend(alarms::of_outcome(&map, &world.summary()));
+            }
+            let first_new = alarms.list().len();
+            for alarm in raised {
+                alarms.raise(outcome.t_s, alarm);
+            }
             if let Some(out) = record.as_mut() {
                 let t_s = outcome.t_s;
                 for (robot, pose) in &outcome.localisations {
-                    let line = serde_json::json!({
-                        "seed": seed, "t_s": t_s, "event": "localisation", "robot": robot.0,
-                        "x_m": pose.x_m, "y_m": pose.y_m, "theta_deg": pose.theta_rad.to_degrees(),
-                    });
-                    writeln!(out, "{line}")?;
+                    out.localisation(seed, t_s, *robot, *pose)?;
                 }
                 for (robot, list) in &outcome.commands {
-                    let steps: Vec<_> = list
-                        .steps
-                        .iter()
-                        .map(|s| serde_json::json!([s.index, s.x_m, s.y_m, s.heading.compass()]))
-                        .collect();
-                    let line = serde_json::json!({
-                        "seed": seed, "t_s": t_s, "event": "command", "robot": robot.0,
-                        "steps": steps, "at_destination": list.at_destination,
-                    });
-                    writeln!(out, "{line}")?;
+                    out.command(seed, t_s, *robot, list)?;
                 }
                 for event in &outcome.events {
-                    writeln!(out, "{}", event_json(seed, &map, event))?;
+                    out.central_event(seed, world.central(), event)?;
                 }
-                if !outcome.new_contacts.is_empty() {
-                    // True body poses (not the camera's), to see where the two touched.
-                    let poses: Vec<(RobotId, Pose)> = world.poses().collect();
-                    for &(a, b) in &outcome.new_contacts {
-                        let pose = |i: usize| {
-                            poses.get(i).map(|(id, p)| {
-                                serde_json::json!({"robot": id.0, "x_m": p.x_m, "y_m": p.y_m,
-                                    "theta_deg": p.theta_rad.to_degrees()})
-                            })
-                        };
-                        let line = serde_json::json!({
-                            "seed": seed, "t_s": t_s, "event": "contact",
-                            "robots": [pose(a), pose(b)],
-                        });
-                        writeln!(out, "{line}")?;
-                    }
+                // True body poses (not the camera's), to see where the two touched.
+                for &(a, b) in &outcome.new_contacts {
+                    out.contact(seed, t_s, [poses.get(a).copied(), poses.get(b).copied()])?;
                 }
                 let zone_name = |z: usize| {
                     world
@@ -266,17 +292,15 @@ pub fn run(args: RunArgs) -> Result<()> {
                         .and_then(|f| f.zones.get(z))
                         .map_or("", |zone| zone.name.as_str())
                 };
-                for (kind, changes) in [
-                    ("zone_entered", &outcome.zone_entries),
-                    ("zone_left", &outcome.zone_exits),
-                ] {
+                for (entered, changes) in
+                    [(true, &outcome.zone_entries), (false, &outcome.zone_exits)]
+                {
                     for &(robot, zone) in changes {
-                        let line = serde_json::json!({
-                            "seed": seed, "t_s": t_s, "event": kind, "robot": robot.0,
-                            "zone": zone_name(zone), "zone_index": zone,
-                        });
-                        writeln!(out, "{line}")?;
+                        out.zone(seed, t_s, entered, robot, zone_name(zone), zone)?;
                     }
+                }
+                for alarm in &alarms.list()[first_new..] {
+                    out.alarm(seed, alarm)?;
                 }
             }
         }
@@ -317,8 +341,19 @@ pub fn run(args: RunArgs) -> Result<()> {
                 reason: stuck.reason.name(),
             })
             .collect();
+        let alarm_reports = alarms
+            .list()
+            .iter()
+            .map(|a| AlarmReport {
+                t_s: a.t_s,
+                kind: a.kind.name(),
+                robot: a.robot.map(|r| r.0),
+                text: a.text.clone(),
+            })
+            .collect();
         runs.push(RunReport {
             seed,
+            alarms: alarm_reports,
             outcome: s.outcome.name(),
             failed: s.outcome.is_failure(),
             stuck_robots,
@@ -470,11 +505,20 @@ fn table(name: &str, runs: &[RunReport], summary: &Summary) -> String {
             seed_list(&summary.failed_seeds)
         );
     }
+    // The alarms an operator would have seen, by kind over all runs.
+    let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+    for alarm in runs.iter().flat_map(|r| &r.alarms) {
+        *kinds.entry(alarm.kind).or_default() += 1;
+    }
+    if !kinds.is_empty() {
+        let counts: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        let _ = writeln!(out, "alarms: {}", counts.join(", "));
+    }
     for run in runs.iter().filter(|r| r.failed) {
         for stuck in &run.stuck_robots {
             let _ = writeln!(
                 out,
-                "  seed {}: R{} on node {} since {:.1} s ({})",
+                "  seed {}: R{} on n{} since {:.1} s ({})",
                 run.seed, stuck.id, stuck.node, stuck.since_s, stuck.reason
             );
         }
@@ -482,229 +526,7 @@ fn table(name: &str, runs: &[RunReport], summary: &Summary) -> String {
     out
 }
 
-/// One supervisor condition as a `--record` object: `condition` is 1, 2, 3 (thesis 4.1) or
-/// "strict", with the robots and figures that made it fire.
-fn trigger_json(map: &Map, trigger: &Trigger) -> serde_json::Value {
-    match *trigger {
-        Trigger::AheadOfFleet {
-            robot,
-            distance_m,
-            lowest_step,
-        } => serde_json::json!({
-            "condition": 1, "robot": robot.0, "distance_m": distance_m, "lowest_step": lowest_step.0,
-        }),
-        Trigger::StepDifference {
-            ahead,
-            behind,
-            difference,
-        } => serde_json::json!({
-            "condition": 2, "ahead": ahead.0, "behind": behind.0, "difference": difference,
-        }),
-        Trigger::NodeOccupied { robot, other, node } => serde_json::json!({
-            "condition": 3, "robot": robot.0, "other": other.0, "node": map.id(node).0,
-        }),
-        Trigger::OutOfSync { ahead, behind } => serde_json::json!({
-            "condition": "strict", "ahead": ahead.0, "behind": behind.0,
-        }),
-    }
-}
-
 /// Node indices as the map's node ids, for reports.
 fn node_ids<'a>(map: &Map, nodes: impl IntoIterator<Item = &'a NodeIdx>) -> Vec<u32> {
     nodes.into_iter().map(|n| map.id(*n).0).collect()
-}
-
-fn robot_ids(robots: &[RobotId]) -> Vec<u32> {
-    robots.iter().map(|r| r.0).collect()
-}
-
-/// A Communication Supervision event (thesis 4.2) as a `--record` object, nodes by id.
-fn comm_event_json(map: &Map, event: &CommEvent) -> serde_json::Value {
-    let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
-    match event {
-        CommEvent::Detected {
-            robot,
-            fault,
-            nodes,
-            entry_exit,
-        } => serde_json::json!({
-            "event": "fault_detected", "robot": robot.0, "fault": fault,
-            "nodes": ids(nodes), "entry_exit": ids(entry_exit),
-        }),
-        CommEvent::Extended {
-            robot,
-            fault,
-            added,
-        } => serde_json::json!({
-            "event": "fault_extended", "robot": robot.0, "fault": fault, "added": ids(added),
-        }),
-        CommEvent::Merged {
-            robot,
-            into,
-            from,
-            added,
-        } => serde_json::json!({
-            "event": "fault_merged", "robot": robot.0, "fault": into, "from": from,
-            "added": ids(added),
-        }),
-        CommEvent::Corrected {
-            robot,
-            fault,
-            exit,
-            removed,
-        } => serde_json::json!({
-            "event": "fault_corrected", "robot": robot.0, "fault": fault,
-            "exit": map.id(*exit).0, "removed": ids(removed),
-        }),
-        CommEvent::Removed { fault, by, node } => serde_json::json!({
-            "event": "fault_removed", "robot": by.0, "fault": fault, "node": map.id(*node).0,
-        }),
-        CommEvent::Cleared { fault, by, node } => serde_json::json!({
-            "event": "fault_node_cleared", "robot": by.0, "fault": fault, "node": map.id(*node).0,
-        }),
-        CommEvent::RecoveryPathAdded {
-            robot,
-            fault,
-            added,
-        } => serde_json::json!({
-            "event": "fault_recovery_path", "robot": robot.0, "fault": fault, "added": ids(added),
-        }),
-    }
-}
-
-/// One `--record` line per central event.
-fn event_json(seed: u64, map: &Map, event: &CentralEvent) -> String {
-    let cause = |c: &ReplanCause| match c {
-        ReplanCause::Initial => serde_json::json!({"kind": "initial"}),
-        ReplanCause::Planning(triggers) => serde_json::json!({
-            "kind": "planning",
-            "conditions": triggers.iter().map(|t| trigger_json(map, t)).collect::<Vec<_>>(),
-        }),
-        ReplanCause::RobotsLost(robots) => serde_json::json!({
-            "kind": "communication", "what": "robots_lost", "robots": robot_ids(robots),
-        }),
-        ReplanCause::RobotsFound(robots) => serde_json::json!({
-            "kind": "communication", "what": "robots_found", "robots": robot_ids(robots),
-        }),
-        ReplanCause::Recovery(robot) => serde_json::json!({
-            "kind": "communication", "what": "recovery", "robots": [robot.0],
-        }),
-        ReplanCause::LockWindow => serde_json::json!({
-            "kind": "communication", "what": "lock_window",
-        }),
-        ReplanCause::Operator => serde_json::json!({"kind": "operator"}),
-        ReplanCause::Stalled { robot, since_s } => serde_json::json!({
-            "kind": "stalled", "robots": [robot.0], "since_s": since_s,
-        }),
-        ReplanCause::Watchdog {
-            robot,
-            since_s,
-            aside,
-        } => serde_json::json!({
-            "kind": "watchdog", "robots": [robot.0], "since_s": since_s,
-            "aside": aside
-                .iter()
-                .map(|(r, n)| serde_json::json!({"robot": r.0, "node": map.id(*n).0}))
-                .collect::<Vec<_>>(),
-        }),
-        ReplanCause::AsideOver => serde_json::json!({"kind": "watchdog", "what": "aside_over"}),
-    };
-    let ids = |nodes: &[NodeIdx]| node_ids(map, nodes);
-    let value = match event {
-        CentralEvent::Replanned {
-            t_s,
-            cause: c,
-            makespan,
-            priority_raises,
-            expansions,
-            fallback,
-        } => {
-            let mut value = serde_json::json!({
-                "seed": seed, "t_s": t_s, "event": "replanned", "cause": cause(c),
-                "makespan": makespan, "priority_raises": priority_raises, "expansions": expansions,
-            });
-            if *fallback {
-                value["planner"] = "complete".into();
-            }
-            value
-        }
-        CentralEvent::ReplanFailed {
-            t_s,
-            cause: c,
-            error,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "replan_failed", "cause": cause(c), "error": error.to_string(),
-        }),
-        CentralEvent::StepDone { t_s, robot, done } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "step_done", "robot": robot.0, "k": done.k.0,
-        }),
-        CentralEvent::GoalReached { t_s, robot, node } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "goal_reached", "robot": robot.0, "node": map.id(*node).0,
-        }),
-        CentralEvent::MissionDone { t_s, robot } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "mission_done", "robot": robot.0,
-        }),
-        CentralEvent::Communication { t_s, event } => {
-            let mut value = comm_event_json(map, event);
-            value["seed"] = serde_json::json!(seed);
-            value["t_s"] = serde_json::json!(t_s);
-            value
-        }
-        CentralEvent::RecoveryActivated {
-            t_s,
-            robot,
-            from,
-            station,
-            steps,
-        }
-        | CentralEvent::RecoveryForeseen {
-            t_s,
-            robot,
-            from,
-            station,
-            steps,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "robot": robot.0,
-            "event": if matches!(event, CentralEvent::RecoveryForeseen { .. }) {
-                "recovery_foreseen"
-            } else {
-                "recovery"
-            },
-            "from": map.id(*from).0, "station_node": map.id(*station).0,
-            "path": ids(&steps.iter().map(|s| s.node).collect::<Vec<_>>()),
-        }),
-        CentralEvent::Locks { t_s, nodes } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "locks", "nodes": ids(nodes),
-        }),
-        CentralEvent::Alarm {
-            t_s,
-            robot,
-            node,
-            since_s,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "alarm", "robot": robot.0,
-            "node": map.id(*node).0, "since_s": since_s,
-        }),
-        CentralEvent::RecoveryImpossible { t_s, robot } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "recovery_impossible", "robot": robot.0,
-        }),
-        CentralEvent::RestReassigned {
-            t_s,
-            robot,
-            from,
-            to,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "rest_reassigned", "robot": robot.0,
-            "from": map.id(*from).0, "to": map.id(*to).0,
-        }),
-        CentralEvent::FalseLoss {
-            t_s,
-            robot,
-            silent_s,
-        } => serde_json::json!({
-            "seed": seed, "t_s": t_s, "event": "false_loss", "robot": robot.0,
-            "silent_s": silent_s,
-        }),
-    };
-    value.to_string()
 }

@@ -8,6 +8,7 @@ pub mod alarms;
 pub mod events;
 pub mod feed;
 pub mod log;
+pub mod record;
 pub mod snapshot;
 pub mod wire;
 

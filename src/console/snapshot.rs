@@ -227,6 +227,21 @@ pub enum Module {
 }
 
 impl Module {
+    pub const ALL: [Module; 7] = [
+        Module::Planning,
+        Module::Communication,
+        Module::Recovery,
+        Module::Planner,
+        Module::Mission,
+        Module::Sim,
+        Module::Operator,
+    ];
+
+    /// The module `name` names (`Module::name`).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Module::Planning => "Planning",

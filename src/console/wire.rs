@@ -294,18 +294,7 @@ fn node_states_of(text: &str, map: &Map) -> Result<Vec<NodeState>, String> {
 }
 
 fn module_of(name: &str) -> Result<Module, String> {
-    [
-        Module::Planning,
-        Module::Communication,
-        Module::Recovery,
-        Module::Planner,
-        Module::Mission,
-        Module::Sim,
-        Module::Operator,
-    ]
-    .into_iter()
-    .find(|m| m.name() == name)
-    .ok_or_else(|| format!("no module {name:?}"))
+    Module::from_name(name).ok_or_else(|| format!("no module {name:?}"))
 }
 
 /// A node index the console may draw: one of the map's.

@@ -163,6 +163,8 @@ impl App {
 
     fn with_log(mut self) -> Self {
         self.log.refresh(&self.snapshot.events);
+        // What the engine said before the first frame (a replay's header) is shown too.
+        self.message.clone_from(&self.snapshot.message);
         self
     }
 
@@ -219,6 +221,18 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
     let engine = |c| vec![Effect::Engine(c)];
     if !matches!(action, Action::MissionsListed(_)) {
         app.message = None;
+    }
+    if app.snapshot.replay {
+        if let Some(what) = live_only(&action) {
+            app.say(format!(
+                "a replay shows a recorded run: {what} needs a live one (agv console)"
+            ));
+            return effects;
+        }
+        if action == Action::Restart {
+            // Back to the recording's start: nothing is lost, so nothing is asked.
+            return engine(EngineCommand::Restart);
+        }
     }
     match action {
         Action::Quit => {
@@ -545,6 +559,21 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
         }
     }
     effects
+}
+
+/// What a live-only action is called, for the replay's refusal.
+fn live_only(action: &Action) -> Option<&'static str> {
+    Some(match action {
+        Action::EnterFaultMode => "fault injection (f)",
+        Action::ForceReplan => "a replan (r)",
+        Action::ToggleBreakOnReplan => "break on replan (b)",
+        Action::AskStation => "sending a robot to a station (t)",
+        Action::ToggleHoldRobot => "holding a robot (p)",
+        Action::AskWithdraw => "withdrawing a robot (w)",
+        Action::OpenMissionPicker => "loading a mission (m)",
+        Action::AcknowledgeAlarms => "acknowledging alarms (a)",
+        _ => return None,
+    })
 }
 
 /// Events a page of the log moves.

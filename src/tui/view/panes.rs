@@ -774,7 +774,13 @@ pub fn status_bar(app: &App, area: Rect, buf: &mut Buffer) {
     let used: usize = spans.iter().map(|s| s.width()).sum();
     let help = " ? help";
     let mut room = usize::from(area.width).saturating_sub(used + help.len());
-    for (label, what, global) in keymap::hints(app.context()) {
+    let mut hints = keymap::hints(app.context());
+    if app.snapshot.replay && app.context() == Context::Live {
+        // A replay's own keys, then the live ones a replay keeps.
+        hints.retain(|(label, _, _)| matches!(*label, "space" | "[" | "1-9" | "z"));
+        hints.splice(0..0, keymap::hints(Context::Replay));
+    }
+    for (label, what, global) in hints {
         if global {
             continue;
         }
