@@ -138,12 +138,13 @@ fn text_plan_shows_steps_and_the_command_packet() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
-        text.contains("   k  node      x      y heading  action"),
+        text.contains("   k  node      x      y   heading  action"),
         "{text}"
     );
-    // Rows are aligned under the header: k, node, x, y, heading, action (station).
+    // Rows are aligned under the header: k, node, x, y, heading in degrees and as the
+    // packet's compass D, action (station), in the console's words (n34, S8).
     assert!(
-        text.contains("\n   0    34  1.580  0.040       6  start  (station 8)\n"),
+        text.contains("\n   0   n34  1.580  0.040   180° D6  start  (S8)\n"),
         "{text}"
     );
     let packets: Vec<&str> = text

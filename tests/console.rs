@@ -808,8 +808,10 @@ fn a_held_robot_stays_and_the_others_are_planned_around_it() {
         .expect("the hold is an event");
     assert_eq!(held.module.name(), "Operator");
     assert!(snapshot.history.last().unwrap().cause == "asked by the operator");
-    engine.run_until(120.0);
+    // Long after the others are done: a hold is the operator's, not a deadlock.
+    engine.run_until(400.0);
     let snapshot = engine.snapshot();
+    assert!(!snapshot.over, "the run waits for the held robot");
     assert_eq!(snapshot.robot(RobotId(2)).unwrap().node, r2, "R2 stays");
     for other in [RobotId(1), RobotId(3)] {
         assert!(
@@ -825,11 +827,12 @@ fn a_held_robot_stays_and_the_others_are_planned_around_it() {
         vec![Effect::Engine(EngineCommand::ReleaseRobot(RobotId(2)))]
     );
     apply_effects(&mut engine, effects);
-    engine.run_until(400.0);
+    engine.run_until(800.0);
     let snapshot = engine.snapshot();
     assert!(
         snapshot.robot(RobotId(2)).unwrap().done,
-        "released, R2 finishes"
+        "released, R2 finishes: {:?}",
+        snapshot.events.iter().rev().take(6).collect::<Vec<_>>()
     );
     assert!(snapshot
         .events

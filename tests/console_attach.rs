@@ -252,6 +252,18 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
     });
     assert!(gone.message.unwrap().contains("retrying"));
     assert_eq!(gone.robots.len(), 3);
+    // Greyed and said, and the lost link is an alarm of this console's until acknowledged.
+    assert!(gone
+        .stale
+        .as_deref()
+        .is_some_and(|s| s.contains("DISCONNECTED")));
+    assert!(
+        gone.alarms
+            .iter()
+            .any(|a| a.kind.name() == "central_link_lost" && a.acknowledged_s.is_none()),
+        "{:?}",
+        gone.alarms
+    );
     // A new central (resumed from the journal) and the console is back.
     let fleet_path = fleet.to_str().unwrap();
     f.central = spawn(&[
@@ -265,6 +277,24 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
         !s.mission_name.contains("disconnected")
     });
     assert_eq!(back.robots.len(), 3);
+    assert!(back.stale.is_none());
+    // The resumed central says so, and the events heard before the restart stay.
+    let resumed = wait_for(&mut remote, "the resume announced", &|s| {
+        s.events
+            .iter()
+            .any(|e| e.text.starts_with("central resumed from its journal"))
+    });
+    assert!(resumed.events.iter().any(|e| e.text.contains("first plan")));
+    assert!(resumed
+        .events
+        .iter()
+        .any(|e| e.text.starts_with("replan #") && e.text.contains("asked by the operator")));
+    remote.apply(EngineCommand::AcknowledgeAlarms);
+    assert!(remote
+        .snapshot()
+        .alarms
+        .iter()
+        .all(|a| a.acknowledged_s.is_some()));
     assert_eq!(remote.bad_lines(), 0);
 
     let _ = stop(f.central);

@@ -122,23 +122,28 @@ fn text_report(name: &str, map: &Map, plan: &FleetPlan, planning_us: u64) -> Str
         );
         let _ = writeln!(
             out,
-            "{:>4} {:>5} {:>6} {:>6} {:>7}  action",
+            "{:>4} {:>5} {:>6} {:>6} {:>9}  action",
             "k", "node", "x", "y", "heading"
         );
         for s in &robot.steps {
             let p = map.position(s.node);
             let station = map
                 .station_at(s.node)
-                .map(|st| format!("  (station {st})"))
+                .map(|st| format!("  (S{st})"))
                 .unwrap_or_default();
             let _ = writeln!(
                 out,
-                "{:>4} {:>5} {:>6.3} {:>6.3} {:>7}  {}{}",
+                "{:>4} {:>5} {:>6.3} {:>6.3} {:>9}  {}{}",
                 s.k.0,
-                map.id(s.node).0,
+                format!("n{}", map.id(s.node).0),
                 p.x_m,
                 p.y_m,
-                s.heading.compass(),
+                // In degrees, as missions give headings; the packet's compass D after it.
+                format!(
+                    "{:.0}° D{}",
+                    s.heading.to_degrees().rem_euclid(360.0),
+                    s.heading.compass()
+                ),
                 s.action.name(),
                 station
             );

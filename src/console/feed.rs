@@ -51,6 +51,21 @@ impl ConsoleFeed {
         self.replans
     }
 
+    /// A central resumed from its journal: its replans are numbered on from the journaled
+    /// interventions (the supervisions' replans before the restart), and the consoles are told.
+    pub fn resumed(&mut self, central: &Central, t_s: f64) {
+        self.replans = central.planning_interventions() + central.communication_interventions();
+        self.log(
+            t_s,
+            Module::Operator,
+            format!(
+                "central resumed from its journal ({} supervision replans before the restart): replans numbered on from #{}",
+                self.replans,
+                self.replans + 1
+            ),
+        );
+    }
+
     pub fn log(&mut self, t_s: f64, module: Module, text: String) {
         self.log_line(EventLine::new(t_s, module, text));
     }

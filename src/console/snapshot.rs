@@ -376,6 +376,11 @@ pub struct Snapshot {
     pub replay: bool,
     /// A central in another process (`agv console --attach`): quitting leaves it running.
     pub attached: bool,
+    /// The robots' own side (Velocity Control state, wheel speeds) is known: the embedded
+    /// simulator's; a central over the wire and a recording do not have it.
+    pub robot_side: bool,
+    /// Why what is drawn is not live any more (an attached console's lost link).
+    pub stale: Option<String>,
 }
 
 impl Snapshot {

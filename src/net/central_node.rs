@@ -80,7 +80,9 @@ impl CentralNode {
 
     /// The node around a central resumed from its journal.
     pub fn resumed(central: Central, config: FleetConfig, mission: &Mission, epoch: u64) -> Self {
-        Self::around(central, config, mission, epoch, true)
+        let mut node = Self::around(central, config, mission, epoch, true);
+        node.feed.resumed(&node.central, 0.0);
+        node
     }
 
     fn around(

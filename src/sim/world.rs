@@ -588,8 +588,12 @@ impl World {
                 .schedule_start_s()
                 .is_some_and(|start_s| now_s < start_s + t.remaining_steps() as f64 * step_time_s)
         });
+        // A robot the operator holds stands by the operator's choice: the fleet waiting on it
+        // is no deadlock of the system, and the clock starts again when it is released.
+        let operator_hold = self.central.robots().iter().any(|t| t.held_by_operator);
         if moved
             || silent_on_schedule
+            || operator_hold
             || outcome
                 .events
                 .iter()

@@ -699,6 +699,8 @@ impl Engine {
             message: self.message.clone(),
             replay: false,
             attached: false,
+            robot_side: true,
+            stale: None,
         }
     }
 }

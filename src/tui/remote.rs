@@ -12,6 +12,7 @@
 
 use super::engine::EngineCommand;
 use super::shell::Driven;
+use crate::console::alarms::{self, Alarms};
 use crate::console::log::EventLog;
 use crate::console::snapshot::{EventLine, Snapshot, Speed};
 use crate::console::wire::{
@@ -62,6 +63,10 @@ pub struct RemoteEngine {
     local_version: u64,
     /// The newest state drawn (kept while disconnected).
     last: Snapshot,
+    /// This console's own alarms (the link to the central lost), kept until acknowledged.
+    alarms: Alarms,
+    /// Connected at the last snapshot (a change raises or clears the link alarm).
+    was_connected: bool,
 }
 
 impl RemoteEngine {
@@ -109,6 +114,8 @@ impl RemoteEngine {
             time_scale,
             message: None,
             local_version: 0,
+            alarms: Alarms::new(),
+            was_connected: true,
         })
     }
 
@@ -198,7 +205,10 @@ impl Driven for RemoteEngine {
                 format!("asked the central to withdraw {robot}"),
             ),
             EngineCommand::AcknowledgeAlarms => {
-                self.message = Some("alarms are acknowledged on the central's console".into())
+                let t_s = self.last.t_s;
+                if self.alarms.acknowledge_all(t_s) == 0 {
+                    self.message = Some("no alarm to acknowledge".into());
+                }
             }
             EngineCommand::ClearZone(_) => {
                 self.message = Some(
@@ -226,9 +236,17 @@ impl Driven for RemoteEngine {
         if let Some(newest) = &shared.snapshot {
             self.last.clone_from(newest);
         }
+        let connected = shared.connected;
+        drop(shared);
         let mut snapshot = self.last.clone();
         snapshot.speed = Speed::Factor(self.time_scale);
-        if shared.connected {
+        if self.was_connected && !connected {
+            let raised = alarms::central_link_lost(&self.address, "no state line, retrying");
+            self.alarms.raise(snapshot.t_s, raised);
+            self.local_version += 1;
+        }
+        self.was_connected = connected;
+        if connected {
             snapshot.mission_name = format!("{} @ {}", snapshot.mission_name, self.address);
             snapshot.message.clone_from(&self.message);
         } else {
@@ -236,8 +254,14 @@ impl Driven for RemoteEngine {
                 "{} @ {} (disconnected, retrying)",
                 snapshot.mission_name, self.address
             );
-            snapshot.message = Some(format!("disconnected from {}, retrying", self.address));
+            let why = format!(
+                "DISCONNECTED from the central at {} since {:.1} s: what is drawn is its last state; retrying",
+                self.address, snapshot.t_s
+            );
+            snapshot.message = Some(why.clone());
+            snapshot.stale = Some(why);
         }
+        snapshot.alarms = Arc::new(self.alarms.list().to_vec());
         snapshot
     }
 }
@@ -265,6 +289,8 @@ fn empty_snapshot(map: Arc<Map>, mission_name: String, mission_path: PathBuf) ->
         message: None,
         replay: false,
         attached: true,
+        robot_side: false,
+        stale: None,
     }
 }
 
@@ -354,6 +380,8 @@ fn client(
     hello: &mpsc::Sender<Result<f64, String>>,
 ) {
     let mut told_hello = false;
+    // One receiver for every connection: the events heard before a restart stay.
+    let mut receiver = Receiver::new();
     loop {
         let stream = address
             .to_socket_addrs()
@@ -361,7 +389,14 @@ fn client(
             .and_then(|mut addrs| addrs.next())
             .and_then(|a| TcpStream::connect_timeout(&a, RETRY).ok());
         if let Some(stream) = stream {
-            let ended = serve(stream, shared, commands, hello, &mut told_hello);
+            let ended = serve(
+                stream,
+                shared,
+                commands,
+                hello,
+                &mut told_hello,
+                &mut receiver,
+            );
             let mut s = lock(shared);
             s.connected = false;
             s.version += 1;
@@ -385,6 +420,7 @@ fn serve(
     commands: &mpsc::Receiver<ConsoleCommand>,
     hello: &mpsc::Sender<Result<f64, String>>,
     told_hello: &mut bool,
+    receiver: &mut Receiver,
 ) -> bool {
     if stream.set_read_timeout(Some(POLL)).is_err()
         || stream.set_write_timeout(Some(WRITE_TIMEOUT)).is_err()
@@ -392,7 +428,6 @@ fn serve(
         return false;
     }
     let _ = stream.set_nodelay(true);
-    let mut receiver = Receiver::new();
     let mut lines = LineSplitter::new(MAX_STATE_LINE);
     let mut buffer = vec![0u8; 64 * 1024];
     loop {

@@ -508,6 +508,8 @@ impl Driven for Replay {
             message: self.message.clone(),
             replay: true,
             attached: false,
+            robot_side: false,
+            stale: None,
         }
     }
 }

@@ -230,6 +230,15 @@ pub fn draw(app: &App, area: Rect, buf: &mut ratatui::buffer::Buffer) {
         ratatui::widgets::Clear.render(popup, buf);
         panes::detail_pane(app, popup, buf);
     }
+    // An attached console whose central went quiet: everything drawn is greyed, the message
+    // line says since when.
+    if app.snapshot.stale.is_some() {
+        let body = Rect {
+            height: panes.message.y.saturating_sub(area.y),
+            ..area
+        };
+        buf.set_style(body, Style::new().add_modifier(Modifier::DIM));
+    }
     panes::message_line(app, panes.events.is_some(), panes.message, buf);
     panes::status_bar(app, panes.status, buf);
     match app.mode {

@@ -219,12 +219,25 @@ fn goal_text(app: &App, robot: &RobotSnapshot) -> String {
         .map_or_else(|| "-".into(), |goal| node_short(app, goal))
 }
 
-fn wheels_text(robot: &RobotSnapshot) -> String {
+fn wheels_text(app: &App, robot: &RobotSnapshot) -> String {
+    if !app.snapshot.robot_side {
+        return "-".into();
+    }
     format!(
         "L{:+.0} R{:+.0} mm/s",
         robot.wheel_left_mps * 1000.0,
         robot.wheel_right_mps * 1000.0
     )
+}
+
+/// The Velocity Control state in words, or `-` where only the robot knows it (attached,
+/// replayed).
+fn motion_text(app: &App, robot: &RobotSnapshot) -> &'static str {
+    if app.snapshot.robot_side {
+        robot.motion.words()
+    } else {
+        "-"
+    }
 }
 
 /// The status word, with the operator's hold beside it.
@@ -259,8 +272,8 @@ pub fn robots_pane(app: &App, area: Rect, buf: &mut Buffer, compact: bool) {
                     step_text(robot),
                     node,
                     goal_text(app, robot),
-                    robot.motion.words(),
-                    wheels_text(robot)
+                    motion_text(app, robot),
+                    wheels_text(app, robot)
                 )),
             ]));
         } else {
@@ -276,8 +289,8 @@ pub fn robots_pane(app: &App, area: Rect, buf: &mut Buffer, compact: bool) {
             ]));
             lines.push(Line::raw(format!(
                 "    {:<12} wheels {}",
-                robot.motion.words(),
-                wheels_text(robot)
+                motion_text(app, robot),
+                wheels_text(app, robot)
             )));
         }
     }
@@ -421,7 +434,7 @@ pub fn detail_pane(app: &App, area: Rect, buf: &mut Buffer) {
                         " · step {} · {} · {}",
                         step_text(robot),
                         node_name(map, robot.node),
-                        robot.motion.words()
+                        motion_text(app, robot)
                     )),
                 ]),
                 Line::raw(format!("goals: {}", goals.join(", "))),
