@@ -67,28 +67,32 @@ impl Central {
     /// until [`Central::release`]. Its goals stay. Refused for a silent robot (no list could
     /// reach it); a failed plan leaves it unheld.
     pub fn hold(&mut self, robot: RobotId, now_s: f64) -> Result<(), OperatorError> {
-        let i = self.operable(robot)?;
-        if self.robots[i].held_by_operator {
-            return Err(OperatorError::AlreadyHeld(robot));
-        }
-        self.robots[i].held_by_operator = true;
-        if let Err(error) = self.replan(ReplanCause::Operator, now_s) {
-            self.robots[i].held_by_operator = false;
-            return Err(error.into());
-        }
-        Ok(())
+        self.set_hold(robot, true, now_s)
     }
 
     /// Lets a held robot go on with its goals, and replans at once. A failed plan keeps it
     /// held.
     pub fn release(&mut self, robot: RobotId, now_s: f64) -> Result<(), OperatorError> {
-        let i = self.index(robot)?;
-        if !self.robots[i].held_by_operator {
-            return Err(OperatorError::NotHeld(robot));
+        self.set_hold(robot, false, now_s)
+    }
+
+    fn set_hold(&mut self, robot: RobotId, held: bool, now_s: f64) -> Result<(), OperatorError> {
+        // Holding needs a list to reach the robot; releasing a silent one only lets it go.
+        let i = if held {
+            self.operable(robot)?
+        } else {
+            self.index(robot)?
+        };
+        if self.robots[i].held_by_operator == held {
+            return Err(if held {
+                OperatorError::AlreadyHeld(robot)
+            } else {
+                OperatorError::NotHeld(robot)
+            });
         }
-        self.robots[i].held_by_operator = false;
+        self.robots[i].held_by_operator = held;
         if let Err(error) = self.replan(ReplanCause::Operator, now_s) {
-            self.robots[i].held_by_operator = true;
+            self.robots[i].held_by_operator = !held;
             return Err(error.into());
         }
         Ok(())

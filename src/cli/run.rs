@@ -249,15 +249,7 @@ pub fn run(args: RunArgs) -> Result<()> {
             // The alarms the console would raise, for the report and the record.
             let mut raised = Vec::new();
             for event in &outcome.events {
-                let central = world.central();
-                let last_seen = |robot: RobotId| {
-                    central
-                        .robots()
-                        .iter()
-                        .find(|t| t.id == robot)
-                        .map(|t| t.node)
-                };
-                raised.extend(alarms::of_central_event(&map, event, &last_seen));
+                raised.extend(alarms::of_event(world.central(), event));
             }
             let poses: Vec<(RobotId, Pose)> = world.poses().collect();
             for &(a, b) in &outcome.new_contacts {

@@ -145,6 +145,11 @@ impl Alarms {
     }
 }
 
+/// The alarm an event of `central` raises, if any, with the robots where it last placed them.
+pub fn of_event(central: &crate::central::Central, event: &CentralEvent) -> Option<Raised> {
+    of_central_event(central.map(), event, &super::events::last_seen(central))
+}
+
 /// The alarm a central event raises, if any. `last_seen` is the node the central last placed
 /// a robot on.
 pub fn of_central_event(

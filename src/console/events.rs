@@ -152,16 +152,20 @@ pub fn severity(event: &CentralEvent) -> Severity {
     }
 }
 
-/// [`module_and_text`] with the central's own tracks for where each robot was last placed.
-pub fn event_in_words(central: &Central, event: &CentralEvent) -> (Module, String) {
-    let last_seen = |robot: RobotId| {
+/// Where the central last placed each robot (where a lost robot went silent).
+pub fn last_seen(central: &Central) -> impl Fn(RobotId) -> Option<NodeIdx> + '_ {
+    move |robot| {
         central
             .robots()
             .iter()
             .find(|t| t.id == robot)
             .map(|t| t.node)
-    };
-    module_and_text(central.map(), event, &last_seen)
+    }
+}
+
+/// [`module_and_text`] with the central's own tracks for where each robot was last placed.
+pub fn event_in_words(central: &Central, event: &CentralEvent) -> (Module, String) {
+    module_and_text(central.map(), event, &last_seen(central))
 }
 
 /// Any central event in words, with the sub-module it came from. `last_seen` is the node the

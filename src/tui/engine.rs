@@ -304,15 +304,7 @@ impl Engine {
                 }
                 CentralEvent::StepDone { .. } => step_done = true,
                 _ => {
-                    let central = self.world.central();
-                    let last_seen = |robot: RobotId| {
-                        central
-                            .robots()
-                            .iter()
-                            .find(|t| t.id == robot)
-                            .map(|t| t.node)
-                    };
-                    let raised = alarms::of_central_event(central.map(), event, &last_seen);
+                    let raised = alarms::of_event(self.world.central(), event);
                     // The watchdog's alarm is told once, as the alarm.
                     if !matches!(event, CentralEvent::Alarm { .. }) {
                         let (module, text) =
