@@ -367,11 +367,14 @@ fn a_zone_injected_from_an_attached_console_silences_a_robot() {
             .iter()
             .any(|e| e["text"].as_str().unwrap().contains(what))
     };
-    client.state_until(Duration::from_secs(10), |s| {
+    let state = client.state_until(Duration::from_secs(10), |s| {
         said(s, "no node n999")
             && said(s, "select nodes first")
             && said(s, "injected zone Z1 = {n35, n36}")
     });
+    // The zone is in the state, for attached consoles to draw.
+    assert_eq!(state["zones"][0]["name"], "Z1", "{}", state["zones"]);
+    assert_eq!(state["zones"][0]["nodes"].as_array().map(Vec::len), Some(2));
     // Lost in the zone. A stall of a loaded machine can also silence a robot for a moment, even
     // at the zone's door; such a loss is taken back once the robot is heard within a second of
     // simulated time, so a loss counts only when it is still standing 1.5 s of wall time later.

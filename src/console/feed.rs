@@ -7,7 +7,7 @@
 use super::snapshot::planned_paths;
 use super::wire::{
     hello_line, node_states_text, state_line, Hello, StateHead, WireEvent, WireReplan, WireRobot,
-    CONSOLE_WIRE_VERSION,
+    WireZone, CONSOLE_WIRE_VERSION,
 };
 use super::{MAX_HISTORY, WIRE_EVENTS};
 use crate::central::{Central, CentralEvent, ReplanCause};
@@ -25,6 +25,8 @@ pub struct ConsoleFeed {
     replans: u32,
     /// Each robot's path as of the last control cycle (the "before" of the next replan).
     paths_before: Vec<PlannedPath>,
+    /// The zones consoles asked the simulated fleet for, not cleared since.
+    zones: Vec<WireZone>,
 }
 
 impl ConsoleFeed {
@@ -34,6 +36,7 @@ impl ConsoleFeed {
             history: VecDeque::new(),
             replans: 0,
             paths_before: planned_paths(central),
+            zones: Vec::new(),
         }
     }
 
@@ -49,6 +52,16 @@ impl ConsoleFeed {
 
     pub fn replans(&self) -> u32 {
         self.replans
+    }
+
+    /// A console asked the simulated fleet for this zone: attached consoles draw it.
+    pub fn zone_injected(&mut self, zone: WireZone) {
+        self.zones.push(zone);
+    }
+
+    /// A console asked the simulated fleet to clear its injected zones.
+    pub fn zones_cleared(&mut self) {
+        self.zones.clear();
     }
 
     /// A central resumed from its journal: its replans are numbered on from the journaled
@@ -142,6 +155,7 @@ impl ConsoleFeed {
             robots: robots(central).iter().map(WireRobot::of).collect(),
             node_states: node_states_text(&central.communication().node_states(central.map())),
             locked: central.locked_nodes().iter().map(|n| n.0).collect(),
+            zones: self.zones.clone(),
         };
         state_line(
             &head,
@@ -162,7 +176,7 @@ fn robots(central: &Central) -> Vec<RobotSnapshot> {
 mod tests {
     use super::*;
     use crate::console::wire::{parse_server_line, ServerMessage};
-    use crate::map::parse_map;
+    use crate::map::{parse_map, NodeIdx};
     use crate::mission::load_mission;
     use std::path::Path;
 
@@ -195,6 +209,11 @@ mod tests {
         let map = parse_map(&hello.map_xml, Path::new("wire")).unwrap();
         assert_eq!(map.node_count(), central.map().node_count());
 
+        feed.zone_injected(WireZone {
+            name: "Z1".into(),
+            nodes: vec![3, 4],
+            period_s: None,
+        });
         let line = feed.state_line(&central, 0.5);
         assert!(line.ends_with('\n') && !line[..line.len() - 1].contains('\n'));
         let ServerMessage::State(message) = parse_server_line(&line).unwrap() else {
@@ -202,6 +221,10 @@ mod tests {
         };
         let state = message.to_state(&map).unwrap();
         assert_eq!(state.t_s, 0.5);
+        // The zone a console asked for, for every attached console to draw.
+        assert_eq!(state.zones.len(), 1);
+        assert_eq!(state.zones[0].name, "Z1");
+        assert_eq!(state.zones[0].nodes, vec![NodeIdx(3), NodeIdx(4)]);
         assert_eq!(state.replans, 1);
         assert_eq!(state.robots, robots(&central));
         assert_eq!(

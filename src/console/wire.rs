@@ -17,10 +17,12 @@
 use crate::console::log::Severity;
 use crate::console::snapshot::{
     EventLine, FaultAssociation, Module, PlannedPath, ReplanRecord, RobotSnapshot, RobotStatus,
+    ZoneSnapshot,
 };
 use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
+use crate::sim::ZoneKind;
 use crate::supervise::communication::NodeState;
 use serde::{Deserialize, Serialize};
 
@@ -150,6 +152,18 @@ pub struct StateHead {
     pub robots: Vec<WireRobot>,
     pub node_states: String,
     pub locked: Vec<u32>,
+    /// The zones consoles asked the simulated fleet for (absent from older centrals).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub zones: Vec<WireZone>,
+}
+
+/// An operator's fault zone as the central asked the simulated fleet for it: its name, its
+/// nodes (indices) and, if sporadic, its period.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WireZone {
+    pub name: String,
+    pub nodes: Vec<u32>,
+    pub period_s: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -498,6 +512,7 @@ pub struct ConsoleState {
     pub robots: Vec<RobotSnapshot>,
     pub node_states: Vec<NodeState>,
     pub locked: Vec<NodeIdx>,
+    pub zones: Vec<ZoneSnapshot>,
     pub events: Vec<EventLine>,
     pub history: Vec<ReplanRecord>,
 }
@@ -516,6 +531,25 @@ impl StateMessage {
                 .collect::<Result<_, _>>()?,
             node_states: node_states_of(&self.head.node_states, map)?,
             locked: nodes(map, &self.head.locked)?,
+            zones: self
+                .head
+                .zones
+                .iter()
+                .map(|z| {
+                    Ok(ZoneSnapshot {
+                        name: z.name.clone(),
+                        kind: if z.period_s.is_some() {
+                            ZoneKind::Sporadic
+                        } else {
+                            ZoneKind::Persistent
+                        },
+                        nodes: nodes(map, &z.nodes)?,
+                        // The central does not see a sporadic zone's phase: drawn as active.
+                        active: true,
+                        injected: true,
+                    })
+                })
+                .collect::<Result<_, String>>()?,
             events: self
                 .events
                 .iter()

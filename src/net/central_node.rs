@@ -11,6 +11,7 @@ use crate::central::{Central, CentralConfig, CentralEvent};
 use crate::console::feed::ConsoleFeed;
 use crate::console::snapshot::Module;
 use crate::console::wire::ConsoleCommand;
+use crate::console::wire::WireZone;
 use crate::map::{Map, StationId};
 use crate::mission::{Mission, RobotId};
 use crate::proto::auth::AuthKey;
@@ -197,6 +198,7 @@ impl CentralNode {
                 .map(|e| format!("replan failed: {e}")),
             ConsoleCommand::Inject { nodes, period_s } => self.inject(nodes, period_s, now_s),
             ConsoleCommand::ClearZones => {
+                self.feed.zones_cleared();
                 self.outbox.push((
                     self.config.sim_fleet_control,
                     wire::OperatorZone::Clear.to_datagram(),
@@ -296,6 +298,17 @@ impl CentralNode {
             "injected zone {name} = {{{}}} ({what}) in the simulated fleet",
             ids.join(", ")
         );
+        // Checked above: every id is on the map.
+        let indices = nodes
+            .iter()
+            .filter_map(|id| map.index_of(crate::map::NodeId(*id)))
+            .map(|n| n.0)
+            .collect();
+        self.feed.zone_injected(WireZone {
+            name: name.clone(),
+            nodes: indices,
+            period_s,
+        });
         let zone = wire::OperatorZone::Inject {
             name,
             nodes,

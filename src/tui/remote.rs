@@ -352,6 +352,7 @@ impl Receiver {
                 snapshot.robots = state.robots;
                 snapshot.node_states = state.node_states;
                 snapshot.locked = state.locked;
+                snapshot.zones = state.zones;
                 self.keep_events(state.events);
                 snapshot.events = self.events.clone();
                 snapshot.history = Arc::new(state.history.into_iter().map(Arc::new).collect());

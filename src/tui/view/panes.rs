@@ -50,9 +50,15 @@ pub fn map_pane(app: &App, area: Rect, buf: &mut Buffer) {
                 (z, Some(robot)) => format!(" · zoom {}x following {robot}", 1u32 << z),
                 (z, None) => format!(" · zoom {}x", 1u32 << z),
             };
+            // A central in another process has no seed of its own (the simulated fleet has it).
+            let seed = if snapshot.attached {
+                String::new()
+            } else {
+                format!(" · seed {}", snapshot.seed)
+            };
             format!(
-                " {} · {} · seed {}{zoom} ",
-                snapshot.mission_name, snapshot.map.name, snapshot.seed
+                " {} · {}{seed}{zoom} ",
+                snapshot.mission_name, snapshot.map.name
             )
         }
     };
