@@ -5,7 +5,7 @@
 //! counts and ignores.
 
 use serde_json::Value;
-use std::io::{BufRead as _, BufReader, Write as _};
+use std::io::{BufRead as _, BufReader, Write};
 use std::net::TcpStream;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -23,25 +23,36 @@ fn console_address(fleet: &Path) -> String {
         .to_string()
 }
 
-/// A console without a terminal: reads lines, writes commands.
+/// A console without a terminal: reads lines, writes commands (over the Unix socket of
+/// `unix:PATH`, or TCP).
 struct Client {
-    reader: BufReader<TcpStream>,
-    writer: TcpStream,
+    reader: BufReader<Box<dyn std::io::Read + Send>>,
+    writer: Box<dyn Write + Send>,
+    /// The connection's access line (`open`, `keyed` with a nonce, `watch_only`).
+    access: Value,
 }
 
 impl Client {
     fn connect(address: &str, within: Duration) -> Self {
         let start = Instant::now();
         loop {
-            match TcpStream::connect(address) {
-                Ok(stream) => {
-                    stream
-                        .set_read_timeout(Some(Duration::from_secs(10)))
-                        .unwrap();
-                    let writer = stream.try_clone().unwrap();
+            let connected: std::io::Result<(Box<dyn std::io::Read + Send>, Box<dyn Write + Send>)> =
+                match address.strip_prefix("unix:") {
+                    Some(path) => std::os::unix::net::UnixStream::connect(path).and_then(|s| {
+                        s.set_read_timeout(Some(Duration::from_secs(10)))?;
+                        Ok((Box::new(s.try_clone()?) as _, Box::new(s) as _))
+                    }),
+                    None => TcpStream::connect(address).and_then(|s| {
+                        s.set_read_timeout(Some(Duration::from_secs(10)))?;
+                        Ok((Box::new(s.try_clone()?) as _, Box::new(s) as _))
+                    }),
+                };
+            match connected {
+                Ok((reader, writer)) => {
                     return Self {
-                        reader: BufReader::new(stream),
+                        reader: BufReader::new(reader),
                         writer,
+                        access: Value::Null,
                     };
                 }
                 Err(e) if start.elapsed() > within => panic!("no console server on {address}: {e}"),
@@ -50,14 +61,23 @@ impl Client {
         }
     }
 
+    /// The next line but the access line, which is kept (`access`).
     fn line(&mut self) -> Value {
-        let mut line = String::new();
-        let n = self
-            .reader
-            .read_line(&mut line)
-            .expect("a line within 10 s");
-        assert!(n > 0, "the central closed the connection");
-        serde_json::from_str(&line).unwrap_or_else(|e| panic!("not JSON ({e}): {line}"))
+        loop {
+            let mut line = String::new();
+            let n = self
+                .reader
+                .read_line(&mut line)
+                .expect("a line within 10 s");
+            assert!(n > 0, "the central closed the connection");
+            let value: Value =
+                serde_json::from_str(&line).unwrap_or_else(|e| panic!("not JSON ({e}): {line}"));
+            if value["type"] == "access" {
+                self.access = value;
+                continue;
+            }
+            return value;
+        }
     }
 
     /// The next state line for which `accept` holds, within `within`.
@@ -109,6 +129,16 @@ fn a_console_attached_to_the_central_sees_the_fleet_and_asks_for_a_replan() {
     assert_eq!(hello["time_scale"], 4.0);
     assert!(hello["map_xml"].as_str().unwrap().contains("<node "));
     assert!(!hello["mission"].as_str().unwrap().is_empty());
+    // The default console port is a Unix socket only its owner can open; its commands are
+    // taken as they come.
+    let _ = client.line();
+    assert_eq!(client.access["commands"], "open", "{}", client.access);
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let path = address.trim_start_matches("unix:");
+        let mode = std::fs::metadata(path).unwrap().permissions().mode();
+        assert_eq!(mode & 0o777, 0o600, "{path}: {mode:o}");
+    }
 
     let first = client.state_until(Duration::from_secs(5), |_| true);
     assert_eq!(first["robots"].as_array().unwrap().len(), 3, "{first}");
@@ -191,7 +221,8 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
     let (dir, fleet) = fleet_file(3, 4.0, "");
     let address = console_address(&fleet);
     let mut f = start_fleet(&fleet, "missions/test-a.toml", &[], &[]);
-    let mut remote = RemoteEngine::attach(&address, Duration::from_secs(10)).expect("attached");
+    let mut remote =
+        RemoteEngine::attach(&address, None, Duration::from_secs(10)).expect("attached");
     let wait_for =
         |remote: &mut RemoteEngine,
          what: &str,
@@ -427,5 +458,89 @@ fn a_zone_injected_from_an_attached_console_silences_a_robot() {
     assert_eq!(u(&sim, "zones_injected"), 1, "{sim}");
     assert!(u(&sim, "radio_cut") > 0, "{sim}");
     assert!(u(&central, "losses") >= 1, "{central}");
+    drop(dir);
+}
+
+/// A console port on TCP takes only commands signed with `[security] console_key` over the
+/// connection's nonce, each with a new sequence number: an unsigned command, one signed with
+/// another key and a replayed one are refused and counted; the signed one is carried out.
+#[test]
+fn a_tcp_console_port_takes_only_signed_commands() {
+    use agv_supervisor::console::wire::{signed_line, ConsoleCommand};
+    use agv_supervisor::proto::auth::AuthKey;
+    use agv_supervisor::tui::remote::RemoteEngine;
+    use agv_supervisor::tui::shell::Driven;
+    use agv_supervisor::tui::EngineCommand;
+    let _one = one_at_a_time();
+    let key_hex = "00112233445566778899aabbccddeeff";
+    let (dir, fleet) = fleet_file(
+        3,
+        4.0,
+        &format!("[security]\nconsole_key = \"{key_hex}\"\n"),
+    );
+    let address = format!("127.0.0.1:{}", free_port());
+    let text = std::fs::read_to_string(&fleet).unwrap();
+    let unix_line = text.lines().find(|l| l.starts_with("console = ")).unwrap();
+    std::fs::write(
+        &fleet,
+        text.replace(unix_line, &format!("console = \"{address}\"")),
+    )
+    .unwrap();
+    let f = start_fleet(&fleet, "missions/test-a.toml", &[], &[]);
+    let mut client = Client::connect(&address, Duration::from_secs(10));
+    assert_eq!(client.line()["type"], "hello");
+    let _ = client.state_until(Duration::from_secs(5), |_| true);
+    assert_eq!(client.access["commands"], "keyed", "{}", client.access);
+    let nonce = client.access["nonce"].as_str().unwrap().to_string();
+    assert!(!nonce.is_empty());
+
+    let key = AuthKey::from_hex(key_hex).unwrap();
+    let other = AuthKey::from_hex("ffeeddccbbaa99887766554433221100").unwrap();
+    client.send(&ConsoleCommand::Replan.to_line());
+    client.send(&signed_line(&other, &nonce, 1, &ConsoleCommand::Replan));
+    client.send(&signed_line(&key, &nonce, 1, &ConsoleCommand::Replan));
+    client.send(&signed_line(&key, &nonce, 1, &ConsoleCommand::Replan));
+    let said = |s: &Value, what: &str| {
+        s["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["text"].as_str().unwrap().contains(what))
+            .count()
+    };
+    let replanned = client.state_until(Duration::from_secs(10), |s| {
+        said(s, "(asked by the operator)") >= 1
+    });
+    assert_eq!(said(&replanned, "(asked by the operator)"), 1, "one replan");
+
+    // The console's own client signs with the key it is given (`agv console --attach ADDR
+    // --key-file FILE`).
+    let mut remote = RemoteEngine::attach(&address, Some(key.clone()), Duration::from_secs(10))
+        .expect("attached");
+    remote.apply(EngineCommand::ForceReplan);
+    let start = Instant::now();
+    while !remote
+        .snapshot()
+        .events
+        .iter()
+        .any(|e| e.text.starts_with("replan #2 (asked by the operator)"))
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(15),
+            "no signed replan from the console"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    drop(remote);
+
+    let central = stop(f.central);
+    let _ = stop(f.control);
+    let _ = stop(f.sim);
+    assert_eq!(u(&central, "console_commands"), 2, "{central}");
+    assert_eq!(
+        u(&central, "console_refused_commands"),
+        3,
+        "unsigned, another key's, replayed: {central}"
+    );
     drop(dir);
 }

@@ -5,7 +5,7 @@ use crate::console::snapshot::Speed;
 use crate::tui::remote::RemoteEngine;
 use crate::tui::replay::Replay;
 use crate::tui::{run_console, Engine, Setup};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -42,10 +42,22 @@ pub fn console(
     run_console(engine)
 }
 
-/// `agv console --attach ADDR`: the console on `agv central` in another process.
-pub fn attach(address: &str) -> Result<()> {
+/// `agv console --attach ADDR [--key-file FILE]`: the console on `agv central` in another
+/// process.
+pub fn attach(address: &str, key_file: Option<&Path>) -> Result<()> {
+    let key = match key_file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading the console key {}", path.display()))?;
+            Some(
+                crate::proto::auth::AuthKey::from_hex(text.trim())
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
+            )
+        }
+        None => None,
+    };
     // Connected before the terminal is taken, so a wrong address is reported on a normal screen.
-    let remote = RemoteEngine::attach(address, ATTACH_WITHIN)?;
+    let remote = RemoteEngine::attach(address, key, ATTACH_WITHIN)?;
     run_console(remote)
 }
 

@@ -127,10 +127,14 @@ enum Command {
         /// Start paused (space resumes).
         #[arg(long)]
         paused: bool,
-        /// Attach to `agv central` at this address (its fleet file's `[central] console`)
-        /// instead of running the fleet here.
+        /// Attach to `agv central` at this address (its fleet file's `[central] console`:
+        /// `unix:PATH` or `HOST:PORT`) instead of running the fleet here.
         #[arg(long, value_name = "ADDR", conflicts_with_all = ["mission", "faults", "seed", "speed", "paused"])]
         attach: Option<String>,
+        /// With `--attach` to a TCP port: the file holding the console key (hex, the fleet
+        /// file's `[security] console_key`); without it a keyed port takes no command.
+        #[arg(long, value_name = "FILE", requires = "attach")]
+        key_file: Option<PathBuf>,
     },
     /// The console on a recording made by `agv run --record`: its poses and events, stepped
     /// through by time and by replan.
@@ -313,6 +317,7 @@ pub fn run() -> ExitCode {
         speed: crate::console::snapshot::Speed::Factor(1.0),
         paused: false,
         attach: None,
+        key_file: None,
     });
     let result = match command {
         Command::Console {
@@ -322,11 +327,13 @@ pub fn run() -> ExitCode {
             speed,
             paused,
             attach: None,
+            ..
         } => console::console(mission, faults, seed, speed, paused),
         Command::Console {
             attach: Some(address),
+            key_file,
             ..
-        } => console::attach(&address),
+        } => console::attach(&address, key_file.as_deref()),
         Command::Replay { file, map, run } => console::replay(&file, map.as_deref(), run),
         Command::Central {
             config,

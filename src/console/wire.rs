@@ -22,6 +22,7 @@ use crate::console::snapshot::{
 use crate::geometry::Pose;
 use crate::map::{Map, NodeIdx};
 use crate::mission::RobotId;
+use crate::proto::auth::AuthKey;
 use crate::sim::ZoneKind;
 use crate::supervise::communication::NodeState;
 use serde::{Deserialize, Serialize};
@@ -179,7 +180,168 @@ pub struct StateMessage {
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum ServerMessage {
     Hello(Hello),
+    /// Right after the hello: what this connection may do, and its nonce.
+    Access(Access),
     State(StateMessage),
+}
+
+/// What a connection may ask of the central, told to the console after the hello.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Access {
+    /// `open` (a Unix socket: its file permissions are the gate), `keyed` (TCP with
+    /// `[security] console_key`: every command signed, `SignedCommand`) or `watch_only` (TCP
+    /// without a key: every command refused and counted).
+    pub commands: String,
+    /// This connection's nonce: signatures cover it, so a command seen on one connection
+    /// cannot be played on another.
+    pub nonce: String,
+}
+
+impl Access {
+    pub fn to_line(&self) -> String {
+        let body = serde_json::to_string(self).unwrap_or_default();
+        format!("{{\"type\":\"access\",{}\n", &body[1..])
+    }
+}
+
+/// Where consoles attach: a Unix socket (`unix:PATH`, the default; owner-only) or a TCP
+/// address (`HOST:PORT`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ConsoleEndpoint {
+    Unix(std::path::PathBuf),
+    Tcp(String),
+}
+
+impl ConsoleEndpoint {
+    pub fn parse(text: &str) -> Self {
+        match text.strip_prefix("unix:") {
+            Some(path) => ConsoleEndpoint::Unix(path.into()),
+            None => ConsoleEndpoint::Tcp(text.to_string()),
+        }
+    }
+}
+
+impl std::fmt::Display for ConsoleEndpoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ConsoleEndpoint::Unix(path) => write!(f, "unix:{}", path.display()),
+            ConsoleEndpoint::Tcp(address) => f.write_str(address),
+        }
+    }
+}
+
+/// A command with its sequence number and its HMAC-SHA256 (hex) over the connection's
+/// nonce, the sequence number and the command's JSON (`command_mac`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SignedCommand {
+    pub seq: u64,
+    pub mac: String,
+    pub command: ConsoleCommand,
+}
+
+/// The bytes a command's signature covers.
+fn signed_bytes(nonce: &str, seq: u64, command: &ConsoleCommand) -> Vec<u8> {
+    let json = serde_json::to_string(command).unwrap_or_default();
+    format!("{nonce}\n{seq}\n{json}").into_bytes()
+}
+
+pub fn command_mac(key: &AuthKey, nonce: &str, seq: u64, command: &ConsoleCommand) -> String {
+    key.mac(&signed_bytes(nonce, seq, command))
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// A command line signed for a keyed connection.
+pub fn signed_line(key: &AuthKey, nonce: &str, seq: u64, command: &ConsoleCommand) -> String {
+    let signed = SignedCommand {
+        seq,
+        mac: command_mac(key, nonce, seq, command),
+        command: command.clone(),
+    };
+    let mut line = serde_json::to_string(&signed).unwrap_or_default();
+    line.push('\n');
+    line
+}
+
+/// What gates a connection's commands.
+#[derive(Clone)]
+pub enum CommandGate {
+    /// Every well-formed command (a Unix socket's permissions are the gate).
+    Open,
+    /// Only commands signed with the key over this nonce, each with a higher `seq`.
+    Keyed { key: AuthKey, nonce: String },
+    /// None (TCP without a key).
+    WatchOnly,
+}
+
+/// Why a command line was not taken.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CommandRefused {
+    /// Not a command at all (counted as a bad line).
+    Malformed(String),
+    /// A command the gate does not let through (counted as refused).
+    Refused(&'static str),
+}
+
+impl CommandGate {
+    pub fn access(&self) -> Access {
+        let (commands, nonce) = match self {
+            CommandGate::Open => ("open", ""),
+            CommandGate::Keyed { nonce, .. } => ("keyed", nonce.as_str()),
+            CommandGate::WatchOnly => ("watch_only", ""),
+        };
+        Access {
+            commands: commands.into(),
+            nonce: nonce.into(),
+        }
+    }
+
+    /// The command of `line` if this gate lets it through; `last_seq` is the connection's
+    /// highest sequence number taken so far.
+    pub fn check(&self, line: &str, last_seq: &mut u64) -> Result<ConsoleCommand, CommandRefused> {
+        let signed = serde_json::from_str::<SignedCommand>(line.trim());
+        match self {
+            CommandGate::Open => signed
+                .map(|s| s.command)
+                .or_else(|_| parse_command(line))
+                .map_err(CommandRefused::Malformed),
+            CommandGate::WatchOnly => match parse_command(line).is_ok() || signed.is_ok() {
+                true => Err(CommandRefused::Refused(
+                    "this console port takes no commands",
+                )),
+                false => Err(CommandRefused::Malformed("not a command".into())),
+            },
+            CommandGate::Keyed { key, nonce } => {
+                let signed = signed.map_err(|e| {
+                    if parse_command(line).is_ok() {
+                        CommandRefused::Refused("an unsigned command on a keyed port")
+                    } else {
+                        CommandRefused::Malformed(e.to_string())
+                    }
+                })?;
+                if signed.seq <= *last_seq {
+                    return Err(CommandRefused::Refused("a sequence number already used"));
+                }
+                let tag =
+                    hex_bytes(&signed.mac).ok_or(CommandRefused::Refused("a bad signature"))?;
+                key.verify(&signed_bytes(nonce, signed.seq, &signed.command), &tag)
+                    .map_err(|_| CommandRefused::Refused("a bad signature"))?;
+                *last_seq = signed.seq;
+                Ok(signed.command)
+            }
+        }
+    }
+}
+
+fn hex_bytes(text: &str) -> Option<Vec<u8>> {
+    if text.len() % 2 != 0 {
+        return None;
+    }
+    (0..text.len())
+        .step_by(2)
+        .map(|i| u8::from_str_radix(text.get(i..i + 2)?, 16).ok())
+        .collect()
 }
 
 pub fn hello_line(hello: &Hello) -> String {
@@ -624,5 +786,60 @@ mod tests {
             NodeState::Frontier,
         ];
         assert_eq!(node_states_text(&states), "nufer");
+    }
+}
+
+#[cfg(test)]
+mod gate_tests {
+    use super::*;
+
+    fn key() -> AuthKey {
+        AuthKey::from_hex("00112233445566778899aabbccddeeff").unwrap()
+    }
+
+    /// A keyed gate takes a command signed over its nonce with a new sequence number, and
+    /// refuses an unsigned one, one signed over another nonce, a replay and a bad tag; a
+    /// watch-only gate refuses every command; an open one takes a bare or a signed command.
+    #[test]
+    fn each_gate_takes_what_it_should_and_refuses_the_rest() {
+        let gate = CommandGate::Keyed {
+            key: key(),
+            nonce: "n-1".into(),
+        };
+        let mut seq = 0;
+        let signed = signed_line(&key(), "n-1", 1, &ConsoleCommand::Replan);
+        assert_eq!(gate.check(&signed, &mut seq), Ok(ConsoleCommand::Replan));
+        assert_eq!(seq, 1);
+        let refused = |gate: &CommandGate, line: &str, seq: &mut u64| {
+            matches!(gate.check(line, seq), Err(CommandRefused::Refused(_)))
+        };
+        assert!(refused(&gate, &signed, &mut seq), "a replay");
+        assert!(refused(&gate, &ConsoleCommand::Replan.to_line(), &mut seq));
+        let elsewhere = signed_line(&key(), "n-2", 2, &ConsoleCommand::Replan);
+        assert!(refused(&gate, &elsewhere, &mut seq), "another connection's");
+        let tampered = signed_line(&key(), "n-1", 3, &ConsoleCommand::Replan)
+            .replace("\"replan\"", "\"clear_zones\"");
+        assert!(refused(&gate, &tampered, &mut seq), "{tampered}");
+        assert!(matches!(
+            gate.check("{not json", &mut seq),
+            Err(CommandRefused::Malformed(_))
+        ));
+        let watch = CommandGate::WatchOnly;
+        assert!(refused(&watch, &ConsoleCommand::Replan.to_line(), &mut 0));
+        assert!(refused(&watch, &signed, &mut 0));
+        let open = CommandGate::Open;
+        assert_eq!(
+            open.check(&ConsoleCommand::ClearZones.to_line(), &mut 0),
+            Ok(ConsoleCommand::ClearZones)
+        );
+        assert_eq!(open.check(&signed, &mut 0), Ok(ConsoleCommand::Replan));
+        assert_eq!(
+            ConsoleEndpoint::parse("unix:/run/agv.sock").to_string(),
+            "unix:/run/agv.sock"
+        );
+        assert_eq!(
+            ConsoleEndpoint::parse("127.0.0.1:47101"),
+            ConsoleEndpoint::Tcp("127.0.0.1:47101".into())
+        );
     }
 }

@@ -47,6 +47,9 @@ pub struct CentralStats {
     pub consoles_attached: u64,
     pub console_commands: u64,
     pub console_bad_lines: u64,
+    /// Well-formed console commands the port's gate refused (unsigned or badly signed on a
+    /// keyed TCP port, any on a watch-only one).
+    pub console_refused_commands: u64,
 }
 
 pub struct CentralNode {

@@ -13,7 +13,8 @@
 //!
 //! [central]
 //! bind = "127.0.0.1:47100"             # localisation packets in
-//! console = "127.0.0.1:47101"          # consoles attach here
+//! console = "unix:central.console"    # consoles attach here: a Unix socket (owner-only,
+//!                                      # relative to this file) or "HOST:PORT" (TCP, keyed)
 //! journal = "central.journal"          # relative to this file
 //!
 //! [robot_control]
@@ -33,10 +34,13 @@
 //!
 //! [security]
 //! command_key = "00112233..."          # optional, hex: HMAC-SHA256 on command packets
+//! console_key = "8899aabb..."          # hex: a TCP console port takes only commands signed
+//!                                      # with it (without it, TCP consoles may only watch)
 //! ```
 //!
 //! Errors name the file, the line and the field, as the mission and fault files do.
 
+use crate::console::wire::ConsoleEndpoint;
 use crate::toml_position::{line_at, locate};
 use serde::Deserialize;
 use std::collections::BTreeSet;
@@ -65,6 +69,9 @@ pub struct FleetConfig {
     pub robots: Vec<RobotNet>,
     /// The HMAC-SHA256 key of command packets, if set.
     pub command_key: Option<Vec<u8>>,
+    /// The key a TCP console port's commands are signed with (`console::wire::SignedCommand`);
+    /// without it a TCP port takes no commands.
+    pub console_key: Option<Vec<u8>>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,7 +101,8 @@ impl Default for Timing {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CentralNet {
     pub bind: SocketAddr,
-    pub console: SocketAddr,
+    /// A Unix socket's path is as written (`FleetConfig::resolve` places it beside the file).
+    pub console: ConsoleEndpoint,
     pub journal: PathBuf,
 }
 
@@ -214,10 +222,13 @@ struct RawRobot {
 #[serde(deny_unknown_fields)]
 struct RawSecurity {
     command_key: Option<Spanned<String>>,
+    console_key: Option<Spanned<String>>,
 }
 
 pub const DEFAULT_CENTRAL_BIND: &str = "127.0.0.1:47100";
-pub const DEFAULT_CONSOLE_BIND: &str = "127.0.0.1:47101";
+/// Consoles attach on a Unix socket beside the fleet file by default: only its owner (the
+/// user running `agv central`, and whoever logs in as them over SSH) can open it.
+pub const DEFAULT_CONSOLE_BIND: &str = "unix:central.console";
 pub const DEFAULT_ROBOT_CONTROL_BIND: &str = "127.0.0.1:47110";
 pub const DEFAULT_SIM_FLEET_BUS: &str = "127.0.0.1:47120";
 pub const DEFAULT_SIM_FLEET_CONTROL: &str = "127.0.0.1:47124";
@@ -294,11 +305,7 @@ pub fn parse_fleet_config(text: &str, path: &Path) -> Result<FleetConfig, Config
             DEFAULT_CENTRAL_BIND,
             "central.bind",
         )?,
-        console: check.address(
-            central.and_then(|c| c.console.as_ref()),
-            DEFAULT_CONSOLE_BIND,
-            "central.console",
-        )?,
+        console: check.console(central.and_then(|c| c.console.as_ref()))?,
         journal: PathBuf::from(
             central
                 .and_then(|c| c.journal.clone())
@@ -370,7 +377,11 @@ pub fn parse_fleet_config(text: &str, path: &Path) -> Result<FleetConfig, Config
     }
     let command_key = match raw.security.as_ref().and_then(|s| s.command_key.as_ref()) {
         None => None,
-        Some(key) => Some(check.hex_key(key)?),
+        Some(key) => Some(check.hex_key(key, "security.command_key")?),
+    };
+    let console_key = match raw.security.as_ref().and_then(|s| s.console_key.as_ref()) {
+        None => None,
+        Some(key) => Some(check.hex_key(key, "security.console_key")?),
     };
     Ok(FleetConfig {
         path: path.to_owned(),
@@ -383,6 +394,7 @@ pub fn parse_fleet_config(text: &str, path: &Path) -> Result<FleetConfig, Config
         sim_fleet_control,
         robots,
         command_key,
+        console_key,
     })
 }
 
@@ -432,17 +444,41 @@ impl Checker<'_> {
             path: self.path.to_owned(),
             line: offset.map(|o| line_at(self.text, o)),
             field: field.into(),
-            message: format!("expected an address like \"127.0.0.1:47100\", found {text:?}"),
+            message: format!(
+                "expected an address like \"127.0.0.1:47100\"{}, found {text:?}",
+                if field == "central.console" {
+                    " or \"unix:PATH\""
+                } else {
+                    ""
+                }
+            ),
         })
     }
 
+    /// `[central] console`: `unix:PATH` or a TCP address.
+    fn console(&self, value: Option<&Spanned<String>>) -> Result<ConsoleEndpoint, ConfigError> {
+        let text = value.map_or(DEFAULT_CONSOLE_BIND, |v| v.get_ref().as_str());
+        match ConsoleEndpoint::parse(text) {
+            ConsoleEndpoint::Unix(path) if path.as_os_str().is_empty() => Err(ConfigError {
+                path: self.path.to_owned(),
+                line: value.map(|v| line_at(self.text, v.span().start)),
+                field: "central.console".into(),
+                message: "expected a socket path after \"unix:\"".into(),
+            }),
+            ConsoleEndpoint::Unix(path) => Ok(ConsoleEndpoint::Unix(path)),
+            ConsoleEndpoint::Tcp(_) => self
+                .address(value, DEFAULT_CONSOLE_BIND, "central.console")
+                .map(|a| ConsoleEndpoint::Tcp(a.to_string())),
+        }
+    }
+
     /// The key as bytes, checked as `proto::auth` will use it (16 to 64 bytes of hex).
-    fn hex_key(&self, key: &Spanned<String>) -> Result<Vec<u8>, ConfigError> {
+    fn hex_key(&self, key: &Spanned<String>, field: &str) -> Result<Vec<u8>, ConfigError> {
         let text = key.get_ref().trim();
         crate::proto::auth::AuthKey::from_hex(text).map_err(|e| {
             self.error(
                 key.span().start,
-                "security.command_key",
+                field,
                 format!("expected 32 to 128 hex digits (a 16- to 64-byte key): {e}"),
             )
         })?;

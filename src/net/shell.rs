@@ -5,13 +5,15 @@
 use super::central_node::{CentralNode, CentralOptions, CentralStats};
 use super::clock::FleetClock;
 use super::config::FleetConfig;
-use super::console_server::ConsoleServer;
+use super::console_server::{ConsoleListener, ConsoleServer};
 use super::robot_control_node::{RobotControlNode, RobotControlStats};
 use crate::central::journal::JOURNAL_EVERY_S;
 use crate::central::Central;
 use crate::central::Journal;
 use crate::console::feed::ConsoleFeed;
+use crate::console::wire::ConsoleEndpoint;
 use crate::mission::load_mission;
+use crate::proto::auth::AuthKey;
 use anyhow::{Context, Result};
 use std::future::Future;
 use std::path::Path;
@@ -105,6 +107,37 @@ fn drain(socket: &UdpSocket, buffer: &mut [u8], mut receive: impl FnMut(&[u8])) 
 /// Datagrams one late cycle reads before it runs.
 const DRAIN_MAX: usize = 1024;
 
+/// The console port of `[central] console`: a Unix socket beside the fleet file (owner-only),
+/// or a TCP port, keyed with `[security] console_key` or else watch-only (said on stderr).
+async fn console_listener(config: &FleetConfig) -> Result<ConsoleListener> {
+    match &config.central.console {
+        ConsoleEndpoint::Unix(path) => {
+            let path = config.resolve(path);
+            ConsoleListener::unix(&path)
+                .with_context(|| format!("cannot serve consoles on unix:{}", path.display()))
+        }
+        ConsoleEndpoint::Tcp(address) => {
+            let listener = TcpListener::bind(address.as_str())
+                .await
+                .with_context(|| format!("cannot serve consoles on {address}"))?;
+            let key = match &config.console_key {
+                Some(bytes) => Some(
+                    AuthKey::new(bytes)
+                        .map_err(|e| anyhow::anyhow!("security.console_key: {e}"))?,
+                ),
+                None => {
+                    eprintln!(
+                        "agv central: consoles on TCP {address} without [security] console_key \
+                         may watch but not command (every command is refused and counted)"
+                    );
+                    None
+                }
+            };
+            Ok(ConsoleListener::Tcp(listener, key))
+        }
+    }
+}
+
 /// `agv central`: until the mission is done (with `exit_when_done`) or a signal.
 pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result<CentralStats> {
     let (mission, map) = load_mission(&options.mission, None)?;
@@ -112,9 +145,7 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
     let socket = UdpSocket::bind(config.central.bind)
         .await
         .with_context(|| format!("cannot listen on {}", config.central.bind))?;
-    let consoles = TcpListener::bind(config.central.console)
-        .await
-        .with_context(|| format!("cannot serve consoles on {}", config.central.console))?;
+    let consoles = console_listener(&config).await?;
     // The mission's clock starts with the first datagram from the camera: a central started
     // before its camera would otherwise take every robot for lost (a loss is 3 frames unheard).
     let mut buffer = vec![0u8; DATAGRAM_MAX];
@@ -161,6 +192,7 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
         consoles,
         hello,
         node.feed.state_line(&node.central, clock.now_s()),
+        epoch,
     );
     let mut told = Instant::now();
     let mut tick = period(&clock, config.timing.control_period_ms);
@@ -216,6 +248,7 @@ pub async fn run_central(config: FleetConfig, options: CentralOptions) -> Result
     let counters = &server.counters;
     node.stats.consoles_attached = counters.attached.load(Ordering::Relaxed);
     node.stats.console_bad_lines = counters.bad_commands.load(Ordering::Relaxed);
+    node.stats.console_refused_commands = counters.refused_commands.load(Ordering::Relaxed);
     Ok(node.stats)
 }
 

@@ -16,12 +16,13 @@ use crate::console::alarms::{self, Alarms};
 use crate::console::log::EventLog;
 use crate::console::snapshot::{EventLine, Snapshot, Speed};
 use crate::console::wire::{
-    parse_server_line, ConsoleCommand, Hello, LineSplitter, ServerMessage, CONSOLE_WIRE_VERSION,
-    MAX_STATE_LINE,
+    parse_server_line, signed_line, Access, ConsoleCommand, ConsoleEndpoint, Hello, LineSplitter,
+    ServerMessage, CONSOLE_WIRE_VERSION, MAX_STATE_LINE,
 };
 use crate::map::{parse_map, Map};
+use crate::proto::auth::AuthKey;
 use anyhow::{bail, Context as _, Result};
-use std::io::{ErrorKind, Read as _, Write as _};
+use std::io::{ErrorKind, Read, Write};
 use std::net::{TcpStream, ToSocketAddrs};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, RecvTimeoutError, SyncSender, TryRecvError};
@@ -51,6 +52,8 @@ struct Shared {
     connected: bool,
     /// State lines that did not parse or named nodes off the map (counted, not drawn).
     bad_lines: u64,
+    /// What the connection may do (`Access::commands`), once told.
+    access: Option<String>,
 }
 
 pub struct RemoteEngine {
@@ -77,7 +80,7 @@ impl RemoteEngine {
 
     /// Connects to the central's console address and waits for its first state, for at most
     /// `within` (so a wrong address is reported before the terminal is taken).
-    pub fn attach(address: &str, within: Duration) -> Result<Self> {
+    pub fn attach(address: &str, key: Option<AuthKey>, within: Duration) -> Result<Self> {
         let shared = Arc::new(Mutex::new(Shared::default()));
         let (commands, receiver) = mpsc::sync_channel(COMMAND_QUEUE);
         let (hello_tx, hello_rx) = mpsc::channel();
@@ -85,7 +88,15 @@ impl RemoteEngine {
         let client_address = address.to_string();
         std::thread::Builder::new()
             .name("agv-attach".into())
-            .spawn(move || client(&client_address, &client_shared, &receiver, &hello_tx))
+            .spawn(move || {
+                client(
+                    &client_address,
+                    key.as_ref(),
+                    &client_shared,
+                    &receiver,
+                    &hello_tx,
+                )
+            })
             .context("starting the console's client thread")?;
         let deadline = Instant::now() + within;
         let time_scale = match hello_rx.recv_timeout(within) {
@@ -120,8 +131,19 @@ impl RemoteEngine {
     }
 
     fn forward(&mut self, command: ConsoleCommand, what: String) {
-        if !lock(&self.shared).connected {
+        let (connected, access) = {
+            let shared = lock(&self.shared);
+            (shared.connected, shared.access.clone())
+        };
+        if !connected {
             self.message = Some(format!("not connected to {}: key dropped", self.address));
+            return;
+        }
+        if access.as_deref() == Some("watch_only") {
+            self.message = Some(format!(
+                "{} is a TCP console port without a key: it takes no commands (watch only)",
+                self.address
+            ));
             return;
         }
         self.message = Some(match self.commands.try_send(command) {
@@ -297,6 +319,8 @@ fn empty_snapshot(map: Arc<Map>, mission_name: String, mission_path: PathBuf) ->
 /// The console's view of one connection: the hello's map, then state lines into snapshots.
 pub struct Receiver {
     hello: Option<(Hello, Arc<Map>)>,
+    /// What this connection may do, and the nonce its commands are signed over.
+    access: Option<Access>,
     /// Every event heard from the central: a state line carries only the newest.
     events: EventLog,
 }
@@ -305,6 +329,7 @@ impl Receiver {
     pub fn new() -> Self {
         Self {
             hello: None,
+            access: None,
             events: EventLog::new(),
         }
     }
@@ -336,6 +361,10 @@ impl Receiver {
                 self.hello = Some((hello, Arc::new(map)));
                 Ok(None)
             }
+            ServerMessage::Access(access) => {
+                self.access = Some(access);
+                Ok(None)
+            }
             ServerMessage::State(message) => {
                 let Some((hello, map)) = &self.hello else {
                     return Err("a state before the hello".into());
@@ -364,6 +393,11 @@ impl Receiver {
     pub fn time_scale(&self) -> Option<f64> {
         self.hello.as_ref().map(|(h, _)| h.time_scale)
     }
+
+    /// The connection's access, once told.
+    pub fn access(&self) -> Option<&Access> {
+        self.access.as_ref()
+    }
 }
 
 impl Default for Receiver {
@@ -376,6 +410,7 @@ impl Default for Receiver {
 /// the engine side is dropped (its command sender with it).
 fn client(
     address: &str,
+    key: Option<&AuthKey>,
     shared: &Mutex<Shared>,
     commands: &mpsc::Receiver<ConsoleCommand>,
     hello: &mpsc::Sender<Result<f64, String>>,
@@ -383,21 +418,16 @@ fn client(
     let mut told_hello = false;
     // One receiver for every connection: the events heard before a restart stay.
     let mut receiver = Receiver::new();
+    let endpoint = ConsoleEndpoint::parse(address);
     loop {
-        let stream = address
-            .to_socket_addrs()
-            .ok()
-            .and_then(|mut addrs| addrs.next())
-            .and_then(|a| TcpStream::connect_timeout(&a, RETRY).ok());
-        if let Some(stream) = stream {
-            let ended = serve(
-                stream,
+        if let Some(stream) = connect(&endpoint) {
+            let link = Link {
                 shared,
                 commands,
                 hello,
-                &mut told_hello,
-                &mut receiver,
-            );
+                key,
+            };
+            let ended = serve(stream, &link, &mut told_hello, &mut receiver);
             let mut s = lock(shared);
             s.connected = false;
             s.version += 1;
@@ -414,28 +444,64 @@ fn client(
     }
 }
 
+/// A console connection's byte stream: TCP or a Unix socket.
+trait Duplex: Read + Write {}
+impl<T: Read + Write> Duplex for T {}
+
+/// Connects to the central, with the console's timeouts set.
+fn connect(endpoint: &ConsoleEndpoint) -> Option<Box<dyn Duplex>> {
+    match endpoint {
+        ConsoleEndpoint::Tcp(address) => {
+            let stream = address
+                .to_socket_addrs()
+                .ok()
+                .and_then(|mut addrs| addrs.next())
+                .and_then(|a| TcpStream::connect_timeout(&a, RETRY).ok())?;
+            stream.set_read_timeout(Some(POLL)).ok()?;
+            stream.set_write_timeout(Some(WRITE_TIMEOUT)).ok()?;
+            let _ = stream.set_nodelay(true);
+            Some(Box::new(stream))
+        }
+        ConsoleEndpoint::Unix(path) => {
+            let stream = std::os::unix::net::UnixStream::connect(path).ok()?;
+            stream.set_read_timeout(Some(POLL)).ok()?;
+            stream.set_write_timeout(Some(WRITE_TIMEOUT)).ok()?;
+            Some(Box::new(stream))
+        }
+    }
+}
+
+/// What one connection shares with the rest of the client.
+struct Link<'a> {
+    shared: &'a Mutex<Shared>,
+    commands: &'a mpsc::Receiver<ConsoleCommand>,
+    hello: &'a mpsc::Sender<Result<f64, String>>,
+    key: Option<&'a AuthKey>,
+}
+
 /// One connection until it is lost; `true` when the engine side is gone.
 fn serve(
-    mut stream: TcpStream,
-    shared: &Mutex<Shared>,
-    commands: &mpsc::Receiver<ConsoleCommand>,
-    hello: &mpsc::Sender<Result<f64, String>>,
+    mut stream: Box<dyn Duplex>,
+    link: &Link,
     told_hello: &mut bool,
     receiver: &mut Receiver,
 ) -> bool {
-    if stream.set_read_timeout(Some(POLL)).is_err()
-        || stream.set_write_timeout(Some(WRITE_TIMEOUT)).is_err()
-    {
-        return false;
-    }
-    let _ = stream.set_nodelay(true);
     let mut lines = LineSplitter::new(MAX_STATE_LINE);
     let mut buffer = vec![0u8; 64 * 1024];
+    let mut seq = 0u64;
     loop {
         loop {
-            match commands.try_recv() {
+            match link.commands.try_recv() {
                 Ok(command) => {
-                    if stream.write_all(command.to_line().as_bytes()).is_err() {
+                    // Signed over this connection's nonce where the central asks for it.
+                    let line = match (receiver.access(), link.key) {
+                        (Some(access), Some(key)) if access.commands == "keyed" => {
+                            seq += 1;
+                            signed_line(key, &access.nonce, seq, &command)
+                        }
+                        _ => command.to_line(),
+                    };
+                    if stream.write_all(line.as_bytes()).is_err() {
                         return false;
                     }
                 }
@@ -456,22 +522,25 @@ fn serve(
             match line.and_then(|l| receiver.line(&l)) {
                 Ok(Some(snapshot)) => newest = Some(snapshot),
                 Ok(None) => {
+                    if let Some(access) = receiver.access() {
+                        lock(link.shared).access = Some(access.commands.clone());
+                    }
                     if !*told_hello {
                         *told_hello = true;
-                        let _ = hello.send(Ok(receiver.time_scale().unwrap_or(1.0)));
+                        let _ = link.hello.send(Ok(receiver.time_scale().unwrap_or(1.0)));
                     }
                 }
                 Err(why) => {
                     if !*told_hello && why.contains("console format") {
-                        let _ = hello.send(Err(why));
+                        let _ = link.hello.send(Err(why));
                         return true;
                     }
-                    lock(shared).bad_lines += 1;
+                    lock(link.shared).bad_lines += 1;
                 }
             }
         }
         if let Some(snapshot) = newest {
-            let mut s = lock(shared);
+            let mut s = lock(link.shared);
             s.snapshot = Some(snapshot);
             s.connected = true;
             s.version += 1;

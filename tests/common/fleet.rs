@@ -23,13 +23,16 @@ pub fn free_port() -> u16 {
         .expect("a free port")
 }
 
-/// A fleet file for `robots` robots (markers 23, 33, 43, ...) in a fresh folder.
+/// A fleet file for `robots` robots (markers 23, 33, 43, ...) in a fresh folder; consoles
+/// attach on the default, a Unix socket in that folder (`console.sock`, absolute here so a
+/// test can open it).
 pub fn fleet_file(robots: u32, time_scale: f64, extra: &str) -> (tempdir::Dir, PathBuf) {
     let dir = tempdir::Dir::new();
+    let socket = dir.path().join("console.sock");
     let mut text = format!(
-        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"127.0.0.1:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\ncontrol = \"127.0.0.1:{}\"\n\n",
+        "[timing]\ntime_scale = {time_scale}\n\n[central]\nbind = \"127.0.0.1:{}\"\nconsole = \"unix:{}\"\njournal = \"central.journal\"\n\n[robot_control]\nbind = \"127.0.0.1:{}\"\n\n[sim_fleet]\nbus = \"127.0.0.1:{}\"\ncontrol = \"127.0.0.1:{}\"\n\n",
         free_port(),
-        free_port(),
+        socket.display(),
         free_port(),
         free_port(),
         free_port()
