@@ -316,6 +316,13 @@ fn the_remote_engine_follows_the_central_and_comes_back_after_a_restart() {
             .any(|e| e.text.starts_with("central resumed from its journal"))
     });
     assert!(resumed.events.iter().any(|e| e.text.contains("first plan")));
+    // And the mission's clock goes on from where it was, not from zero.
+    assert!(
+        resumed.t_s > gone.t_s,
+        "{} s after a restart at {} s",
+        resumed.t_s,
+        gone.t_s
+    );
     assert!(resumed
         .events
         .iter()

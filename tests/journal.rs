@@ -92,6 +92,9 @@ fn a_resumed_central_journals_what_it_was_given() {
     // were connected: silent until heard, their lists' nodes held, their timers running.
     let mut expected = original.clone();
     expected.now_s = 0.0;
+    // The mission's clock goes on: the new clock's 0 is the mission's `t`.
+    assert!((resumed.mission_time_s(0.0) - t).abs() < 1e-9);
+    expected.mission_offset_s = again.mission_offset_s;
     expected.restart_holds = again.restart_holds.clone();
     let mut held_ids = Vec::new();
     for (i, (want, got)) in expected.robots.iter_mut().zip(&again.robots).enumerate() {

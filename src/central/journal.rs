@@ -95,6 +95,14 @@ pub struct Journal {
     pub locked: Vec<u32>,
     /// Robots not heard since an earlier restart.
     pub restart_holds: Vec<RestartHold>,
+    /// The mission's clock minus the central's when the journal was taken (0 before any
+    /// restart; absent in older journals).
+    #[serde(default, with = "exact", skip_serializing_if = "is_zero")]
+    pub mission_offset_s: f64,
+}
+
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
 }
 
 /// Which mission a journal belongs to.

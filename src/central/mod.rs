@@ -428,6 +428,10 @@ pub struct Central {
     false_losses: u32,
     /// Plans refused because they broke the planner's rules (`plan::verify`; must stay 0).
     plans_refused: u32,
+    /// The mission's clock minus this process's: 0 until a resume from a journal, then how
+    /// much mission time had passed when this clock started (journaled, so it adds up across
+    /// restarts; `Central::mission_time_s`).
+    mission_clock_offset_s: f64,
     /// No stall retry (`stalled`) before this time.
     stall_retry_at_s: f64,
     /// Per robot (mission order), the progress watchdog: since when it has completed no step
@@ -522,6 +526,7 @@ impl Central {
             locked: Vec::new(),
             false_losses: 0,
             plans_refused: 0,
+            mission_clock_offset_s: 0.0,
             stall_retry_at_s: 0.0,
             watch: vec![Watch::default(); mission.robots.len()],
             detours: Vec::new(),

@@ -41,6 +41,13 @@ impl Central {
         &self.map
     }
 
+    /// The mission's time at `now_s` on this central's clock: the same as `now_s` until a
+    /// resume from a journal, then counting on from the mission's start across restarts (the
+    /// time consoles show).
+    pub fn mission_time_s(&self, now_s: f64) -> f64 {
+        now_s + self.mission_clock_offset_s
+    }
+
     /// The nodes locked in the last plan (faults, silent robots' reservations).
     pub fn locked_nodes(&self) -> &[NodeIdx] {
         &self.locked

@@ -27,6 +27,9 @@ pub struct ConsoleFeed {
     paths_before: Vec<PlannedPath>,
     /// The zones consoles asked the simulated fleet for, not cleared since.
     zones: Vec<WireZone>,
+    /// Added to every time the feed is given: the mission's clock minus the central's
+    /// (`Central::mission_time_s`), so a resumed central's consoles see the clock go on.
+    clock_offset_s: f64,
 }
 
 impl ConsoleFeed {
@@ -37,6 +40,7 @@ impl ConsoleFeed {
             replans: 0,
             paths_before: planned_paths(central),
             zones: Vec::new(),
+            clock_offset_s: central.mission_time_s(0.0),
         }
     }
 
@@ -79,11 +83,13 @@ impl ConsoleFeed {
         );
     }
 
+    /// Logs an event at `t_s` on the central's clock.
     pub fn log(&mut self, t_s: f64, module: Module, text: String) {
         self.log_line(EventLine::new(t_s, module, text));
     }
 
-    fn log_line(&mut self, event: EventLine) {
+    fn log_line(&mut self, mut event: EventLine) {
+        event.t_s += self.clock_offset_s;
         if self.events.len() >= WIRE_EVENTS {
             self.events.pop_front();
         }
@@ -133,7 +139,7 @@ impl ConsoleFeed {
         let record = ReplanRecord::of(
             central,
             self.replans,
-            t_s,
+            t_s + self.clock_offset_s,
             cause,
             self.paths_before.clone(),
             planned_paths(central),
@@ -149,7 +155,7 @@ impl ConsoleFeed {
     /// The state line for the consoles at `t_s`.
     pub fn state_line(&self, central: &Central, t_s: f64) -> String {
         let head = StateHead {
-            t_s,
+            t_s: t_s + self.clock_offset_s,
             over: central.all_done(),
             replans: self.replans,
             robots: robots(central).iter().map(WireRobot::of).collect(),

@@ -123,6 +123,7 @@ impl Central {
             version: JOURNAL_VERSION,
             mission: self.identity.clone(),
             now_s,
+            mission_offset_s: self.mission_clock_offset_s,
             robots,
             counters: Counters {
                 planning_interventions: self.planning_interventions,
@@ -274,6 +275,9 @@ impl Central {
         central.recovered_robots = recovered.into_iter().collect::<BTreeSet<_>>();
         central.window_locks = window_locks;
         central.locked = locked;
+        // The journal's moment was `journal.now_s` on the old clock and is `taken_s` on this
+        // one: the mission's clock goes on from where it was (plus the downtime).
+        central.mission_clock_offset_s = journal.mission_offset_s + journal.now_s - taken_s;
         for i in 0..central.robots.len() {
             if !central.robots[i].is_silent() {
                 central.hold_until_heard(i, taken_s, now_s);

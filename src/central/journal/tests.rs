@@ -194,3 +194,27 @@ fn a_resume_after_downtime_keeps_the_timers_and_waits_for_a_pose() {
         "still waiting for a fresh pose, not lost"
     );
 }
+
+/// The mission's clock goes on across restarts: a journal taken at 50 s and resumed on a new
+/// clock where its moment is 2 s puts the mission at 51 s at 3 s, and a second restart keeps
+/// adding up; a central never resumed has the process's clock.
+#[test]
+fn the_mission_clock_goes_on_across_restarts() {
+    let (central, mission, map) = faulted_central();
+    let config = central.config().clone();
+    assert_eq!(central.mission_time_s(7.5), 7.5);
+    let journal = central.journal(50.0);
+    let first =
+        Central::resume_after_downtime(map.clone(), &mission, config.clone(), journal, 2.0, 3.0)
+            .unwrap();
+    assert!((first.mission_time_s(3.0) - 51.0).abs() < 1e-9);
+    let journal = first.journal(10.0);
+    let bytes = journal.to_bytes();
+    let journal = Journal::from_bytes(&bytes).unwrap();
+    let second = Central::resume_after_downtime(map, &mission, config, journal, 1.0, 1.0).unwrap();
+    assert!(
+        (second.mission_time_s(1.0) - 58.0).abs() < 1e-9,
+        "{}",
+        second.mission_time_s(1.0)
+    );
+}
