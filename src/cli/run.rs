@@ -251,7 +251,12 @@ pub fn run(args: RunArgs) -> Result<()> {
             for event in &outcome.events {
                 raised.extend(alarms::of_event(world.central(), event));
             }
-            let poses: Vec<(RobotId, Pose)> = world.poses().collect();
+            // True body poses, only on a tick with a contact (no allocation on the others).
+            let poses: Vec<(RobotId, Pose)> = if outcome.new_contacts.is_empty() {
+                Vec::new()
+            } else {
+                world.poses().collect()
+            };
             for &(a, b) in &outcome.new_contacts {
                 let id = |i: usize| poses.get(i).map_or(RobotId(0), |(id, _)| *id);
                 raised.push(alarms::of_contact(id(a), id(b)));
