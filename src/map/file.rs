@@ -72,7 +72,14 @@ pub fn parse_map(text: &str, path: &Path) -> Result<Map, MapError> {
     };
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| err(e.pos().row, MapErrorKind::Xml(e.to_string())))?;
-    let line_of = |node: roxmltree::Node| doc.text_pos_at(node.range().start).row;
+    // roxmltree's `text_pos_at` scans from the start of the text on every call, which made
+    // loading quadratic in the file's size (0.45 s for a 5.7k-node map): find lines by a
+    // binary search over the offsets of the line breaks instead.
+    let line_breaks: Vec<usize> = text.match_indices('\n').map(|(i, _)| i).collect();
+    let line_of = |node: roxmltree::Node| {
+        u32::try_from(line_breaks.partition_point(|&b| b < node.range().start) + 1)
+            .unwrap_or(u32::MAX)
+    };
     let root = doc.root_element();
     if root.tag_name().name() != "map" {
         return Err(err(
