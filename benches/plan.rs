@@ -140,3 +140,64 @@ fn shopfloor_fallback_8_robots(bencher: divan::Bencher) {
             .count()
     });
 }
+
+/// The Moving AI benchmark `warehouse-10-20-10-2-1` (in the shared benchmark folder beside the
+/// repository, converted as `agv bench mapf` does): the first k agents of its first random
+/// scenario, heading 0, each resting at its goal. Cold: a fresh planner per plan, so the
+/// heuristic tables are computed each time, as `agv bench mapf` times them.
+fn movingai_instance(robots: usize) -> Option<(Map, PlanRequest)> {
+    use agv_supervisor::map::movingai::{parse_grid, parse_scenario};
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/movingai");
+    let map_path = folder.join("warehouse-10-20-10-2-1.map");
+    let scen_path = folder.join("warehouse-10-20-10-2-1-random-1.scen");
+    let grid = parse_grid(&std::fs::read_to_string(&map_path).ok()?, &map_path, 1.0).ok()?;
+    let agents = parse_scenario(&std::fs::read_to_string(&scen_path).ok()?, &scen_path).ok()?;
+    let fleet = agents[..robots]
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            Some(RobotRequest {
+                id: RobotId(i as u32 + 1),
+                node: grid.node_at(a.start.0, a.start.1)?,
+                heading: Heading::wrapping(0),
+                goals: vec![grid.node_at(a.goal.0, a.goal.1)?],
+                priority: i as u32 + 1,
+                ignore_faults: false,
+            })
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some((grid.map, PlanRequest::without_faults(fleet, 0.0)))
+}
+
+#[divan::bench(args = [10, 100], sample_count = 20)]
+fn movingai_warehouse_cold(bencher: divan::Bencher, robots: usize) {
+    let Some((map, request)) = movingai_instance(robots) else {
+        eprintln!("movingai_warehouse_cold: the Moving AI files are not beside the repository");
+        return;
+    };
+    bencher.bench_local(|| {
+        Planner::new(&map)
+            .plan(divan::black_box(&request))
+            .map(|p| p.makespan)
+    });
+}
+
+/// Reading a 5,699-node map file: `warehouse-10-20-10-2-1` imported and written as map XML
+/// (439 kB), then parsed and validated as `read_map` does.
+#[divan::bench(sample_count = 20)]
+fn map_load_5699_nodes(bencher: divan::Bencher) {
+    use agv_supervisor::map::{movingai::parse_grid, parse_map, write_map};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/benchmarks/movingai/warehouse-10-20-10-2-1.map");
+    let Some(grid) = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|text| parse_grid(&text, &path, 1.0).ok())
+    else {
+        eprintln!("map_load_5699_nodes: the Moving AI files are not beside the repository");
+        return;
+    };
+    let xml = write_map(&grid.map);
+    bencher.bench_local(|| {
+        parse_map(divan::black_box(&xml), Path::new("warehouse.xml")).map(|m| m.node_count())
+    });
+}

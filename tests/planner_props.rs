@@ -154,6 +154,7 @@ fn request(tasks: &[Task]) -> PlanRequest {
         locked: vec![],
         heuristic_weight: 1.0,
         one_step_robust: true,
+        rotations: true,
     }
 }
 

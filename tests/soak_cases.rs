@@ -358,12 +358,13 @@ fn case_4894_a_retreat_the_central_did_not_predict_but_holds_passes_and_is_count
     assert_eq!(verdict.summary.recovery_paths_unguarded, 0);
 }
 
-/// An open failure, kept so the check is seen to bite: robot 2's retreat from node 3 leaves
-/// the nodes the central holds for it (the central foresaw a retreat to another station), so
-/// the campaign fails the case on that path, not on its outcome.
+/// An open failure, kept so the check is seen to bite: a robot's retreat leaves the nodes the
+/// central holds for it, so the campaign fails the case on that path, not on its outcome. (Case
+/// 7233 showed it first; since the planner searches safe intervals its plans there differ and
+/// the retreat no longer happens, while case 7169 fails this way with either planner.)
 #[test]
-fn case_7233_a_retreat_onto_nodes_the_central_does_not_hold_fails_the_campaign() {
-    let verdict = verdict_with_restarts(7233, DEFAULT_RESTART_SHARE);
+fn case_7169_a_retreat_onto_nodes_the_central_does_not_hold_fails_the_campaign() {
+    let verdict = verdict_with_restarts(7169, DEFAULT_RESTART_SHARE);
     assert_eq!(verdict.summary.outcome, Outcome::Complete);
     assert_eq!(verdict.summary.recovery_paths_unguarded, 1);
     assert_eq!(

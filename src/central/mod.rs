@@ -63,6 +63,10 @@ pub struct CentralConfig {
     pub association_jump_m: f64,
     /// Plan 1-robust (the default; `PlanRequest::one_step_robust`).
     pub one_step_robust: bool,
+    /// The mission's `[planner] heuristic_weight` (`PlanRequest::heuristic_weight`).
+    pub heuristic_weight: f64,
+    /// The mission's planner budget.
+    pub plan_budget: crate::plan::Budget,
     /// A robot not localised for this long is inside a communication fault (thesis 4.2: three
     /// localisation cycles, 3 x 170 ms).
     pub lost_after_s: f64,
@@ -90,7 +94,12 @@ impl CentralConfig {
             arrived_within_m: 0.04,
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
-            one_step_robust: true,
+            one_step_robust: mission.planner.one_step_robust,
+            heuristic_weight: mission
+                .planner
+                .heuristic_weight
+                .unwrap_or(crate::plan::DEFAULT_HEURISTIC_WEIGHT),
+            plan_budget: crate::plan::Budget::of_mission(&mission.planner),
             lost_after_s: LOST_AFTER_S,
         }
     }
@@ -469,7 +478,8 @@ impl Central {
 
     /// The central of `mission` before its first plan: robots at their starts, nothing learned.
     fn unplanned(map: Map, mission: &Mission, config: CentralConfig) -> Self {
-        let planner = Planner::new(&map);
+        let mut planner = Planner::new(&map);
+        planner.set_budget(config.plan_budget);
         let robots = mission
             .robots
             .iter()
@@ -1295,8 +1305,9 @@ impl Central {
             fault_probability,
             fault_cost: self.config.fault_cost,
             locked: locked.into_iter().collect(),
-            heuristic_weight: 1.0,
+            heuristic_weight: self.config.heuristic_weight,
             one_step_robust: self.config.one_step_robust,
+            rotations: true,
         };
         let sent_off = self.send_off_locked_nodes(&mut request);
         let mut result = self.planner.plan(&request);

@@ -547,6 +547,8 @@ mod tests {
             heading_within_rad: 10f64.to_radians(),
             association_jump_m: 0.3,
             one_step_robust: true,
+            heuristic_weight: 1.0,
+            plan_budget: crate::plan::Budget::default(),
             lost_after_s: 0.51,
             stall_retry_s: 5.0,
             watchdog_s: 30.0,

@@ -50,3 +50,22 @@ pub fn check(input: &Path) -> Result<()> {
     ))?;
     Ok(())
 }
+
+pub fn import(input: &Path, output: &Path, cell_m: f64) -> Result<()> {
+    let text =
+        std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
+    let grid = crate::map::movingai::parse_grid(&text, input, cell_m)?;
+    std::fs::write(output, write_map(&grid.map))
+        .with_context(|| format!("writing {}", output.display()))?;
+    super::emit(&format!(
+        "{}: {} x {} cells -> {}: {} nodes, {} links ({} free cells outside the largest part left out)\n",
+        input.display(),
+        grid.width,
+        grid.height,
+        output.display(),
+        grid.map.node_count(),
+        grid.map.links().len(),
+        grid.dropped_cells
+    ))?;
+    Ok(())
+}

@@ -1,6 +1,7 @@
 //! The command line: clap definitions and dispatch. This is the imperative shell: it reads
 //! files, reads the clock and writes to the terminal; everything it calls is pure.
 
+mod bench;
 mod console;
 mod map;
 mod net;
@@ -37,6 +38,8 @@ enum Command {
         map: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        #[command(flatten)]
+        planner: PlannerArgs,
     },
     /// Run a mission on the simulated fleet, headless, for one or more seeds.
     Run {
@@ -62,10 +65,10 @@ enum Command {
         /// Write every central event as JSON lines.
         #[arg(long)]
         record: Option<PathBuf>,
-        /// Steps of slack the plans keep between robots: 1 (default, 1-robust) or 0 (the
-        /// thesis's TEA*, for comparison).
-        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=1))]
-        robustness: u8,
+        /// Steps of slack the plans keep between robots: 1 (1-robust) or 0 (the thesis's TEA*,
+        /// for comparison); default: the mission's `[planner] robustness` (1 unless set).
+        #[arg(long, value_parser = clap::value_parser!(u8).range(0..=1))]
+        robustness: Option<u8>,
         /// Pace the run to wall time: simulated seconds per wall second (1 = real time). Without
         /// it the run goes as fast as the CPU allows.
         #[arg(long, value_parser = parse_speed)]
@@ -198,6 +201,11 @@ enum Command {
         #[arg(long, default_value_t = 0.0)]
         duplicate: f64,
     },
+    /// Benchmarks on standard instances.
+    Bench {
+        #[command(subcommand)]
+        command: BenchCommand,
+    },
     /// Work with map files.
     Map {
         #[command(subcommand)]
@@ -242,7 +250,51 @@ enum Command {
 }
 
 #[derive(Subcommand)]
+enum BenchCommand {
+    /// Plan the first k agents of Moving AI scenarios (heading 0, resting at their goals) and
+    /// print success, planning time, and sum of costs and makespan against their lower bounds.
+    Mapf {
+        /// The Moving AI grid (`.map`); one node per free cell, 4-connected.
+        #[arg(long)]
+        map: PathBuf,
+        /// Scenario files (`.scen`), one or more.
+        #[arg(long, required = true, num_args = 1..)]
+        scen: Vec<PathBuf>,
+        /// Fleet sizes, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "10,100")]
+        robots: Vec<usize>,
+        /// Rotation steps: on (as the product plans) or off (for comparison with planners that
+        /// have no headings).
+        #[arg(long, value_enum, default_value_t = Switch::On)]
+        headings: Switch,
+        /// Weight on the heuristic (1 = plain A*).
+        #[arg(long, default_value_t = crate::plan::DEFAULT_HEURISTIC_WEIGHT)]
+        weight: f64,
+        /// Steps of slack between robots: 1 (1-robust, as the product plans) or 0.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=1))]
+        robustness: u8,
+        /// Expansions of one robot's search, at most.
+        #[arg(long, default_value_t = crate::plan::Budget::default().search_expansions)]
+        search_budget: u32,
+        /// Expansions of one whole plan, at most.
+        #[arg(long, default_value_t = crate::plan::Budget::default().plan_expansions)]
+        plan_budget: u64,
+    },
+}
+
+#[derive(Subcommand)]
 enum MapCommand {
+    /// Convert a Moving AI grid (`.map`) into a map file: one node per free cell of its largest
+    /// 4-connected part, `--cell-m` apart. Node ids are `row x width + column + 1`.
+    Import {
+        /// The Moving AI `.map` file.
+        input: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Side of one cell, metres.
+        #[arg(long, default_value_t = 1.0)]
+        cell_m: f64,
+    },
     /// Split links longer than twice the target length (thesis 3.2.2, Map Decomposition Module).
     Decompose {
         /// The map to decompose.
@@ -259,6 +311,23 @@ enum MapCommand {
         /// The map to check.
         input: PathBuf,
     },
+}
+
+/// `agv plan`'s overrides of the mission's `[planner]` table.
+#[derive(clap::Args)]
+struct PlannerArgs {
+    /// Weight on TEA*'s heuristic, 1 to 10 (1: each robot planned optimally).
+    #[arg(long)]
+    weight: Option<f64>,
+    /// Steps of slack between robots: 1 (1-robust) or 0 (the thesis's TEA*).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(0..=1))]
+    robustness: Option<u8>,
+    /// Expansions of one robot's search, at most.
+    #[arg(long)]
+    search_budget: Option<u32>,
+    /// Expansions of one whole plan, at most.
+    #[arg(long)]
+    plan_budget: Option<u64>,
 }
 
 /// On or off.
@@ -367,7 +436,8 @@ pub fn run() -> ExitCode {
             mission,
             map,
             format,
-        } => plan::run(&mission, map.as_deref(), format),
+            planner,
+        } => plan::run(&mission, map.as_deref(), format, &planner),
         Command::Soak {
             missions,
             seed,
@@ -412,7 +482,7 @@ pub fn run() -> ExitCode {
             supervisor: supervisor.map(Into::into),
             format,
             record: record.as_deref(),
-            one_step_robust: robustness == 1,
+            one_step_robust: robustness.map(|r| r == 1),
             speed,
             scanner: scanner == Switch::On,
         }),
@@ -427,6 +497,38 @@ pub fn run() -> ExitCode {
         Command::Map {
             command: MapCommand::Check { input },
         } => map::check(&input),
+        Command::Map {
+            command:
+                MapCommand::Import {
+                    input,
+                    output,
+                    cell_m,
+                },
+        } => map::import(&input, &output, cell_m),
+        Command::Bench {
+            command:
+                BenchCommand::Mapf {
+                    map,
+                    scen,
+                    robots,
+                    headings,
+                    weight,
+                    robustness,
+                    search_budget,
+                    plan_budget,
+                },
+        } => bench::mapf(&bench::MapfArgs {
+            map: &map,
+            scenarios: &scen,
+            robots: &robots,
+            rotations: headings == Switch::On,
+            heuristic_weight: weight,
+            one_step_robust: robustness == 1,
+            budget: crate::plan::Budget {
+                search_expansions: search_budget,
+                plan_expansions: plan_budget,
+            },
+        }),
         Command::Calibrate {
             images,
             board,

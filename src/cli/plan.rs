@@ -39,10 +39,32 @@ struct StepReport {
     action: &'static str,
 }
 
-pub fn run(mission_path: &Path, map_override: Option<&Path>, format: Format) -> Result<()> {
-    let (mission, map) = load_mission(mission_path, map_override)?;
+pub fn run(
+    mission_path: &Path,
+    map_override: Option<&Path>,
+    format: Format,
+    overrides: &super::PlannerArgs,
+) -> Result<()> {
+    let (mut mission, map) = load_mission(mission_path, map_override)?;
+    let config = &mut mission.planner;
+    if let Some(weight) = overrides.weight {
+        if !(1.0..=10.0).contains(&weight) {
+            anyhow::bail!("--weight: expected a number from 1 to 10, found {weight}");
+        }
+        config.heuristic_weight = Some(weight);
+    }
+    if let Some(robustness) = overrides.robustness {
+        config.one_step_robust = robustness == 1;
+    }
+    if let Some(expansions) = overrides.search_budget {
+        config.search_expansions = Some(expansions);
+    }
+    if let Some(expansions) = overrides.plan_budget {
+        config.plan_expansions = Some(expansions);
+    }
     let request = PlanRequest::from_mission(&mission, &map);
     let mut planner = Planner::new(&map);
+    planner.set_budget(crate::plan::Budget::of_mission(&mission.planner));
     let started = Instant::now();
     let plan = planner
         .plan(&request)

@@ -176,8 +176,8 @@ pub struct RunArgs<'a> {
     pub supervisor: Option<SupervisorMode>,
     pub format: RunFormat,
     pub record: Option<&'a Path>,
-    /// Plan 1-robust (default) or as the thesis's TEA*.
-    pub one_step_robust: bool,
+    /// Plan 1-robust or as the thesis's TEA*; `None`: as the mission's `[planner] robustness`.
+    pub one_step_robust: Option<bool>,
     /// Simulated seconds per wall second, or `None` to run as fast as the CPU allows.
     pub speed: Option<f64>,
     /// Whether the robots carry their safety scanner.
@@ -188,6 +188,9 @@ pub fn run(args: RunArgs) -> Result<()> {
     let (mut mission, map) = load_mission(args.mission, args.map)?;
     if let Some(mode) = args.supervisor {
         mission.supervisor.mode = mode;
+    }
+    if let Some(robust) = args.one_step_robust {
+        mission.planner.one_step_robust = robust;
     }
     let faults = match args.faults.or(mission.faults_path.as_deref()) {
         Some(path) => Some(load_faults(path, &map)?),
@@ -205,7 +208,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     for i in 0..args.runs {
         let seed = args.seed.wrapping_add(u64::from(i));
         let config = WorldConfig {
-            one_step_robust: args.one_step_robust,
+            one_step_robust: mission.planner.one_step_robust,
             faults: faults.clone(),
             scanner: args.scanner.then(ScannerParams::default),
             ..WorldConfig::new(&mission, &map, seed)

@@ -109,6 +109,10 @@ impl From<RawMode> for SupervisorMode {
 #[serde(deny_unknown_fields)]
 struct RawPlanner {
     fault_cost: Option<Spanned<f64>>,
+    heuristic_weight: Option<Spanned<f64>>,
+    robustness: Option<Spanned<i64>>,
+    search_expansions: Option<Spanned<i64>>,
+    plan_expansions: Option<Spanned<i64>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -221,6 +225,30 @@ impl MissionFile {
         Err(self.error_at(span, field, message))
     }
 
+    /// A whole number within `range`, or `default` when the key is absent.
+    fn whole_in_range(
+        &self,
+        value: &Option<Spanned<i64>>,
+        field: &str,
+        default: i64,
+        range: std::ops::RangeInclusive<i64>,
+    ) -> Result<i64, MissionError> {
+        match value {
+            None => Ok(default),
+            Some(v) if range.contains(v.get_ref()) => Ok(*v.get_ref()),
+            Some(v) => self.error(
+                Some(v.span()),
+                field,
+                format!(
+                    "expected a whole number from {} to {}, found {}",
+                    range.start(),
+                    range.end(),
+                    v.get_ref()
+                ),
+            ),
+        }
+    }
+
     fn number_in_range(
         &self,
         value: &Option<Spanned<f64>>,
@@ -312,13 +340,50 @@ impl MissionFile {
                 some => Some(self.number_in_range(some, "supervisor.stuck_alarm_s", 1.0, false)?),
             },
         };
+        let planner_defaults = PlannerConfig::default();
+        let heuristic_weight = match &raw.planner.heuristic_weight {
+            None => None,
+            Some(v) if v.get_ref().is_finite() && (1.0..=10.0).contains(v.get_ref()) => {
+                Some(*v.get_ref())
+            }
+            Some(v) => {
+                return self.error(
+                    Some(v.span()),
+                    "planner.heuristic_weight",
+                    format!("expected a number from 1 to 10, found {}", v.get_ref()),
+                )
+            }
+        };
+        let optional_whole = |value: &Option<Spanned<i64>>, field: &str, max: i64| match value {
+            None => Ok(None),
+            some => self.whole_in_range(some, field, 1, 1..=max).map(Some),
+        };
         let planner = PlannerConfig {
             fault_cost: self.number_in_range(
                 &raw.planner.fault_cost,
                 "planner.fault_cost",
-                10.0,
+                planner_defaults.fault_cost,
                 true,
             )?,
+            heuristic_weight,
+            one_step_robust: self.whole_in_range(
+                &raw.planner.robustness,
+                "planner.robustness",
+                1,
+                0..=1,
+            )? == 1,
+            search_expansions: optional_whole(
+                &raw.planner.search_expansions,
+                "planner.search_expansions",
+                i64::from(u32::MAX),
+            )?
+            .map(|n| n as u32),
+            plan_expansions: optional_whole(
+                &raw.planner.plan_expansions,
+                "planner.plan_expansions",
+                1_000_000_000_000,
+            )?
+            .map(|n| n as u64),
         };
         let defaults = Kinematics::default();
         let kinematics = Kinematics {

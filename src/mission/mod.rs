@@ -108,11 +108,26 @@ impl Default for SupervisorConfig {
 pub struct PlannerConfig {
     /// COST of thesis eq. 4.2, in plan steps per unit of fault probability; 0 disables it.
     pub fault_cost: f64,
+    /// Weight on TEA*'s heuristic (`PlanRequest::heuristic_weight`); `None`: the planner's
+    /// default (1, each robot planned optimally, as the thesis).
+    pub heuristic_weight: Option<f64>,
+    /// Plans keep one step of slack between robots (`PlanRequest::one_step_robust`).
+    pub one_step_robust: bool,
+    /// Expansions of one robot's search and of one whole replan, at most; `None`: the
+    /// planner's defaults (`plan::Budget`).
+    pub search_expansions: Option<u32>,
+    pub plan_expansions: Option<u64>,
 }
 
 impl Default for PlannerConfig {
     fn default() -> Self {
-        Self { fault_cost: 10.0 }
+        Self {
+            fault_cost: 10.0,
+            heuristic_weight: None,
+            one_step_robust: true,
+            search_expansions: None,
+            plan_expansions: None,
+        }
     }
 }
 

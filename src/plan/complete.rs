@@ -1,24 +1,28 @@
-//! The complete fallback planner: a search over fleet configurations after LaCAM (Okumura,
-//! "LaCAM: Search-Based Algorithm for Quick Multi-Agent Pathfinding", AAAI 2023), for when
-//! prioritised TEA* finds no plan in any order it tries (issue: a crowd in a corridor, robots at
-//! rest walling another's goals in, a fleet re-planned mid-way through a fault).
+//! The complete planner: a search over fleet configurations after LaCAM (Okumura, "LaCAM:
+//! Search-Based Algorithm for Quick Multi-Agent Pathfinding", AAAI 2023) with PIBT as its
+//! generator (Okumura et al., "Priority Inheritance with Backtracking for Iterative Multi-agent
+//! Path Finding", AIJ 2022). It plans when prioritised TEA* finds no plan in any order it tries
+//! (a crowd in a corridor, robots at rest walling another's goals in, a fleet re-planned mid-way
+//! through a fault) and, first, for fleets too dense for prioritised planning.
 //!
 //! The search runs over *configurations*: the node of every robot and how many of its goals it
-//! has reached. One transition moves any set of robots one link each, each into a node that no
-//! robot stands on before the transition and no other robot enters in it. That is exactly what a
-//! 1-robust plan allows between two layers (no robot takes a node one layer after another held
-//! it, `PlanRequest::one_step_robust`), so the node sequence of every 1-robust plan is a path of
-//! this search: a search that runs out of configurations proves that no 1-robust plan exists
-//! with the given locks. Headings only add time, not room: a transition becomes plan layers as
-//! the rotations its movers need (all robots wait meanwhile), then one layer in which they all
-//! move (`layers_of`).
+//! has reached. One transition moves any set of robots one link each, no two into one node, no
+//! two swapping along a link, and a robot may enter a node another leaves in the same
+//! transition as long as such followers form chains, not cycles. A transition becomes 1-robust
+//! plan layers (`layers_of`): the movers turn to their links (the others wait), then move chain
+//! by chain, the head of each chain first and each follower one layer after the robot ahead of
+//! it (no robot takes a node one layer after another held it, `PlanRequest::one_step_robust`).
+//! Every transition of a 1-robust plan is such a transition, so a search that runs out of
+//! configurations proves that no 1-robust plan exists with the given locks.
 //!
 //! LaCAM's two levels: a depth-first search over configurations, and per configuration a lazily
 //! grown breadth-first tree of constraints ("robot i goes to v next"), one popped each time the
-//! configuration is visited. A greedy generator fills in the robots a constraint leaves free:
-//! in priority order (farthest from its goals first), each takes the free neighbour nearest its
-//! current goal, or stays. Every successor of a configuration is reached through some
-//! constraint, so the search is complete; the greedy generator is what makes it quick.
+//! configuration is visited. PIBT fills in the robots a constraint leaves free: in priority
+//! order each takes the neighbour nearest its current goal that is not taken, and a robot on
+//! that node inherits the priority and must move first (or the choice is undone). A robot's
+//! priority grows with every transition it spends away from its last goal, so none waits for
+//! ever. Every successor of a configuration is reached through some constraint, so the search is
+//! complete; PIBT is what makes it quick.
 //!
 //! Robots without goals take part, with their node as their goal: a robot at rest steps aside
 //! and comes back. Robots that ignore faults (Recovery Mode) cross locked nodes. Pure and
@@ -51,6 +55,8 @@ pub enum Failure {
 
 /// Bound on the configurations the search keeps (each a few words per robot).
 pub const MAX_CONFIGURATIONS: usize = 200_000;
+/// Bound on the robot entries of all configurations kept (4 words each): about 400 MB.
+const MAX_CONFIGURATION_ENTRIES: usize = 25_000_000;
 /// Bound on constraint pops, so a replan that falls back ends in bounded time (about 0.2 s on
 /// a shop floor with 8 robots; the hardest of the planner's random test missions takes 180,000).
 pub const MAX_POPS: usize = 250_000;
@@ -70,6 +76,8 @@ pub struct Floor<'a> {
     pub move_target: &'a [u32],
     pub no_node: u32,
     pub locked: &'a [bool],
+    /// Turning takes steps (`PlanRequest::rotations`).
+    pub rotations: bool,
 }
 
 impl Floor<'_> {
@@ -122,21 +130,37 @@ struct Constraint {
 struct Visit {
     config: Config,
     parent: Option<usize>,
+    /// Per agent: transitions since it last stood on its last goal (PIBT's priority).
+    waited: Vec<u32>,
     /// Agents by priority, most urgent first.
-    order: Vec<usize>,
+    order: Vec<u32>,
     constraints: VecDeque<Constraint>,
 }
+
+/// No agent, no node.
+const NONE: u32 = u32::MAX;
 
 struct Search<'a> {
     floor: &'a Floor<'a>,
     agents: &'a [Agent],
     /// Per agent, per goal: links to it from every node.
     dist: Vec<Vec<Vec<u32>>>,
-    /// Scratch, per node: `epoch` once a robot stands there in the configuration being expanded
-    /// or enters it in the transition being built (`epoch` moves on per transition, so nothing
-    /// is cleared).
-    marks: Vec<u32>,
+    /// Scratch of one transition (`epoch` marks entries as current, so nothing is cleared):
+    /// per node, the agent on it before the transition ...
+    occupant: Vec<u32>,
+    occupant_epoch: Vec<u32>,
+    /// ... and the agent that takes it after;
+    claimed_by: Vec<u32>,
+    claimed_epoch: Vec<u32>,
+    /// per agent, the node it takes (`NONE`: not decided yet), and whether PIBT is deciding
+    /// it now (on the recursion's stack).
+    next: Vec<u32>,
+    deciding: Vec<bool>,
     epoch: u32,
+    /// Per agent: its depth in a chain of followers (`layers_of`), `NONE` when not known.
+    depth: Vec<u32>,
+    /// Per agent: its place among agents with equal priority (`order`).
+    rank: Vec<u32>,
 }
 
 /// Plans the agents with the complete configuration search, within `max_pops` constraint pops.
@@ -171,9 +195,18 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
         floor,
         agents,
         dist,
-        marks: vec![0; floor.nodes],
+        occupant: vec![NONE; floor.nodes],
+        occupant_epoch: vec![0; floor.nodes],
+        claimed_by: vec![NONE; floor.nodes],
+        claimed_epoch: vec![0; floor.nodes],
+        next: vec![NONE; agents.len()],
+        deciding: vec![false; agents.len()],
         epoch: 0,
+        depth: vec![NONE; agents.len()],
+        rank: Vec::new(),
     };
+    let max_configurations =
+        MAX_CONFIGURATIONS.min(MAX_CONFIGURATION_ENTRIES / agents.len().max(1));
     let start: Config = agents
         .iter()
         .map(|a| (a.node << 8) | search.advance(a, 0, a.node) as u32)
@@ -187,10 +220,22 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
     }
     let mut visits: Vec<Visit> = Vec::new();
     let mut known: FxHashMap<Config, usize> = FxHashMap::default();
-    let order = search.order(&start);
+    // The fixed rank: most goals left, then most links to go, at the start.
+    let mut by_work: Vec<usize> = (0..agents.len()).collect();
+    by_work.sort_by_key(|&i| {
+        let left = agents[i].goals.len() - reached_of(start[i]).min(agents[i].goals.len());
+        (std::cmp::Reverse((left, search.to_go(i, start[i]))), i)
+    });
+    search.rank = vec![0; agents.len()];
+    for (place, &i) in by_work.iter().enumerate() {
+        search.rank[i] = place as u32;
+    }
+    let waited = vec![0; agents.len()];
+    let order = search.order(&waited);
     visits.push(Visit {
         config: start.clone(),
         parent: None,
+        waited,
         order,
         constraints: VecDeque::from([Constraint { bound: Vec::new() }]),
     });
@@ -206,13 +251,13 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
             continue;
         };
         pops += 1;
-        if pops > max_pops || visits.len() >= MAX_CONFIGURATIONS {
+        if pops > max_pops || visits.len() >= max_configurations {
             return Err(Failure::Budget);
         }
         // Grow the constraint tree one agent deeper (LaCAM's low level).
         let depth = constraint.bound.len();
         if depth < agents.len() {
-            let agent = visits[top].order[depth];
+            let agent = visits[top].order[depth] as usize;
             let here = node_of(visits[top].config[agent]);
             let mut choices = vec![here];
             choices.extend(search.floor.neighbours(here).map(|(v, _)| v));
@@ -228,10 +273,12 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
         if known.contains_key(&next) {
             continue;
         }
-        let order = search.order(&next);
+        let waited = search.waited_after(&next, &visits[top].waited);
+        let order = search.order(&waited);
         visits.push(Visit {
             config: next.clone(),
             parent: Some(top),
+            waited,
             order,
             constraints: VecDeque::from([Constraint { bound: Vec::new() }]),
         });
@@ -273,74 +320,159 @@ impl Search<'_> {
             .all(|(&e, a)| reached_of(e) == a.goals.len() && Some(&node_of(e)) == a.goals.last())
     }
 
-    /// Priority: agents with the most still to do first (goals left, then links to go), then by
-    /// index; agents done last.
-    fn order(&self, config: &Config) -> Vec<usize> {
-        let mut order: Vec<usize> = (0..self.agents.len()).collect();
-        order.sort_by_key(|&i| {
-            let left =
-                self.agents[i].goals.len() - reached_of(config[i]).min(self.agents[i].goals.len());
-            (std::cmp::Reverse((left, self.to_go(i, config[i]))), i)
-        });
+    /// Whether the agent stands on its last goal with every goal reached.
+    fn at_rest(&self, agent: usize, entry: u32) -> bool {
+        let a = &self.agents[agent];
+        reached_of(entry) == a.goals.len() && Some(&node_of(entry)) == a.goals.last()
+    }
+
+    /// PIBT's priorities after a transition into `config`: one more transition away from its
+    /// last goal, or none.
+    fn waited_after(&self, config: &Config, before: &[u32]) -> Vec<u32> {
+        config
+            .iter()
+            .zip(before)
+            .enumerate()
+            .map(|(i, (&e, &w))| if self.at_rest(i, e) { 0 } else { w + 1 })
+            .collect()
+    }
+
+    /// Priority: the agents longest away from their last goals first, then by a rank fixed for
+    /// the whole search (most to do at the start first). A rank that changed with the
+    /// configuration would swap two robots' priorities back and forth, and PIBT would let them
+    /// dance round each other for ever.
+    fn order(&self, waited: &[u32]) -> Vec<u32> {
+        let mut order: Vec<u32> = (0..self.agents.len() as u32).collect();
+        order.sort_by_key(|&i| (std::cmp::Reverse(waited[i as usize]), self.rank[i as usize]));
         order
     }
 
-    fn may_enter(&self, agent: usize, v: u32) -> bool {
-        let v = v as usize;
-        self.marks[v] < self.epoch && (self.agents[agent].ignore_faults || !self.floor.locked[v])
+    fn passable(&self, agent: usize, v: u32) -> bool {
+        self.agents[agent].ignore_faults || !self.floor.locked[v as usize]
     }
 
-    fn claim(&mut self, v: u32) {
-        self.marks[v as usize] = self.epoch;
+    /// The agent on node `v` before the transition being built.
+    fn occupant(&self, v: u32) -> Option<usize> {
+        let v = v as usize;
+        (self.occupant_epoch[v] == self.epoch).then_some(self.occupant[v] as usize)
+    }
+
+    fn claimant(&self, v: u32) -> Option<usize> {
+        let v = v as usize;
+        (self.claimed_epoch[v] == self.epoch).then_some(self.claimed_by[v] as usize)
+    }
+
+    fn claim(&mut self, v: u32, agent: usize) {
+        self.claimed_by[v as usize] = agent as u32;
+        self.claimed_epoch[v as usize] = self.epoch;
+        self.next[agent] = v;
+    }
+
+    /// Starts a transition from `config`: who stands where, nothing claimed.
+    fn begin(&mut self, config: &Config) {
+        self.epoch += 1;
+        for (i, &e) in config.iter().enumerate() {
+            let v = node_of(e) as usize;
+            self.occupant[v] = i as u32;
+            self.occupant_epoch[v] = self.epoch;
+        }
+        self.next.fill(NONE);
+    }
+
+    /// PIBT for `agent`: take the free neighbour (or its own node) nearest its current goal;
+    /// an agent standing there inherits the priority and must move off it first. `false` if
+    /// it found no node but its own (where it then stays).
+    fn pibt(&mut self, config: &Config, agent: usize, pusher: Option<usize>) -> bool {
+        let here = node_of(config[agent]);
+        self.deciding[agent] = true;
+        // (links to go, links the pusher would have to go from there, a tie-break, node).
+        let mut candidates = [(FAR, 0u32, 0u64, NONE); Heading::COUNT + 1];
+        let mut count = 0;
+        {
+            let table = self.table(agent, config[agent]);
+            let pusher_table = pusher.map(|p| self.table(p, config[p]));
+            for v in std::iter::once(here).chain(self.floor.neighbours(here).map(|(v, _)| v)) {
+                let off_the_way = pusher_table.map_or(0, |t| FAR - t[v as usize]);
+                let tie = tie_break(agent, v) | u64::from(v != here) << 63;
+                candidates[count] = (table[v as usize], off_the_way, !tie, v);
+                count += 1;
+            }
+        }
+        // Nearest its goal first. On a tie: a pushed robot goes where its pusher is not going
+        // (into a side pocket, not along the pusher's corridor ahead of it), then a move before
+        // staying (so that a crowd keeps flowing), then a fixed pseudo-random order, which
+        // breaks the symmetric stand-offs a fixed node order repeats for ever (PIBT breaks
+        // them with random ties).
+        candidates[..count].sort_unstable();
+        for &(d, _, _, v) in &candidates[..count] {
+            if d == FAR || self.claimant(v).is_some() {
+                continue;
+            }
+            if v == here {
+                break;
+            }
+            if !self.passable(agent, v) {
+                continue;
+            }
+            let occupant = self.occupant(v);
+            // A swap with, or a cycle through, a robot deciding now cannot be laid out in layers.
+            if occupant.is_some_and(|k| self.deciding[k]) {
+                continue;
+            }
+            self.claim(v, agent);
+            match occupant {
+                Some(k) if self.next[k] == NONE => {
+                    if self.pibt(config, k, Some(agent)) {
+                        self.deciding[agent] = false;
+                        return true;
+                    }
+                    // It stays, so the node is its: try the next.
+                }
+                _ => {
+                    self.deciding[agent] = false;
+                    return true;
+                }
+            }
+        }
+        self.deciding[agent] = false;
+        // Its node is free, or claimed by the robot that pushed it (deciding still): it stays,
+        // and the pusher tries its next choice.
+        if self.claimant(here).is_none_or(|c| self.deciding[c]) {
+            self.claim(here, agent);
+        } else {
+            // Its node is taken by a constraint: the transition fails its check.
+            self.next[agent] = here;
+        }
+        false
     }
 
     /// The configuration after one transition from `visit` that keeps `constraint`, or none if
     /// the constraint breaks the transition rule.
     fn successor(&mut self, visit: &Visit, constraint: &Constraint) -> Option<Config> {
         let config = &visit.config;
-        self.epoch += 1;
-        for &e in config {
-            self.claim(node_of(e));
-        }
-        let mut next: Vec<Option<u32>> = vec![None; config.len()];
+        self.begin(config);
         for &(agent, v) in &constraint.bound {
             let here = node_of(config[agent]);
-            if v != here {
-                if !self.may_enter(agent, v) {
-                    return None;
-                }
-                self.claim(v);
+            if self.claimant(v).is_some() || (v != here && !self.passable(agent, v)) {
+                return None;
             }
-            next[agent] = Some(v);
+            self.claim(v, agent);
         }
         for &agent in &visit.order {
-            if next[agent].is_some() {
-                continue;
+            let agent = agent as usize;
+            if self.next[agent] == NONE {
+                self.pibt(config, agent, None);
             }
-            let here = node_of(config[agent]);
-            let table = self.table(agent, config[agent]);
-            // Stay unless a free neighbour is strictly nearer the goal.
-            let mut best = (table[here as usize], here);
-            for (v, _) in self.floor.neighbours(here) {
-                if self.may_enter(agent, v) && table[v as usize] < best.0 {
-                    best = (table[v as usize], v);
-                }
-            }
-            if best.1 != here {
-                self.claim(best.1);
-            }
-            next[agent] = Some(best.1);
         }
-        Some(
-            next.iter()
-                .zip(config)
-                .zip(self.agents)
-                .map(|((v, &e), a)| {
-                    let v = v.expect("every agent has a next node");
-                    (v << 8) | self.advance(a, reached_of(e), v) as u32
-                })
-                .collect(),
-        )
+        let next: Config = self
+            .next
+            .iter()
+            .zip(config)
+            .zip(self.agents)
+            .map(|((&v, &e), a)| (v << 8) | self.advance(a, reached_of(e), v) as u32)
+            .collect();
+        // Constraints may bind agents into swaps or cycles PIBT would not make.
+        self.one_transition(config, &next).then_some(next)
     }
 
     /// The plan layers from the start to configuration `last`.
@@ -390,33 +522,65 @@ impl Search<'_> {
         kept
     }
 
-    /// Whether one transition leads from `from` to `to`: each agent stays or moves one link
-    /// into a node nobody stands on in `from`, no two into one node, no agent into a locked
-    /// node it may not cross, and each reaches exactly the goals `to` says it has.
+    /// Whether one transition leads from `from` to `to`: each agent stays or moves one link,
+    /// no two end on one node, no agent enters a locked node it may not cross, none swaps
+    /// places with another, followers form chains (no cycle), and each reaches exactly the
+    /// goals `to` says it has. Leaves each mover's depth in its chain in `depth`.
     fn one_transition(&mut self, from: &Config, to: &Config) -> bool {
-        self.epoch += 1;
-        for &e in from {
-            self.claim(node_of(e));
-        }
+        self.begin(from);
         for (i, (&a, &b)) in from.iter().zip(to).enumerate() {
             let (u, v) = (node_of(a), node_of(b));
+            if self.claimant(v).is_some() {
+                return false;
+            }
             if u != v {
                 let linked = self.floor.neighbours(u).any(|(w, _)| w == v);
-                if !linked || !self.may_enter(i, v) {
+                if !linked || !self.passable(i, v) {
                     return false;
                 }
-                self.claim(v);
             }
+            self.claim(v, i);
             if self.advance(&self.agents[i], reached_of(a), v) != reached_of(b) {
+                return false;
+            }
+        }
+        self.depth.fill(NONE);
+        for i in 0..from.len() {
+            if self.chain_depth(from, i, from.len()).is_none() {
                 return false;
             }
         }
         true
     }
 
+    /// The depth of agent `i` in its chain of followers: 0 for one that stays or enters a node
+    /// nobody stood on, else one more than the agent it follows. `None` for a swap or a cycle
+    /// (`budget` bounds the walk, so a cycle ends it). Call after `one_transition`'s claims.
+    fn chain_depth(&mut self, from: &Config, i: usize, budget: usize) -> Option<u32> {
+        if self.depth[i] != NONE {
+            return Some(self.depth[i]);
+        }
+        let v = self.next[i];
+        let d = match self.occupant(v) {
+            _ if v == node_of(from[i]) => 0,
+            None => 0,
+            Some(k) => {
+                // The agent ahead must leave, and not onto this agent's node.
+                if self.next[k] == node_of(from[i]) || budget == 0 {
+                    return None;
+                }
+                self.chain_depth(from, k, budget - 1)? + 1
+            }
+        };
+        self.depth[i] = d;
+        Some(d)
+    }
+
     /// One transition as plan layers: the movers turn to their links (the others wait), then
-    /// all move in one layer.
-    fn layers_of(&self, from: &Config, to: &Config, paths: &mut [Vec<(u32, Heading)>]) {
+    /// move chain by chain, each follower one layer after the robot ahead of it.
+    fn layers_of(&mut self, from: &Config, to: &Config, paths: &mut [Vec<(u32, Heading)>]) {
+        let valid = self.one_transition(from, to);
+        debug_assert!(valid, "a transition of the search's own chain");
         let mut wanted: Vec<Option<Heading>> = vec![None; from.len()];
         for i in 0..from.len() {
             let (a, b) = (node_of(from[i]), node_of(to[i]));
@@ -429,15 +593,21 @@ impl Search<'_> {
             }
         }
         let turns = |i: usize, path: &Vec<(u32, Heading)>| {
-            wanted[i].map_or(0, |h| path.last().unwrap().1.turn_steps(h))
+            wanted[i].map_or(0, |h| path.last().map_or(0, |s| s.1.turn_steps(h)))
         };
-        let rotations = (0..from.len())
-            .map(|i| turns(i, &paths[i]))
-            .max()
-            .unwrap_or(0);
+        let rotations = if self.floor.rotations {
+            (0..from.len())
+                .map(|i| turns(i, &paths[i]))
+                .max()
+                .unwrap_or(0)
+        } else {
+            0
+        };
         for _ in 0..rotations {
             for (i, path) in paths.iter_mut().enumerate() {
-                let (node, heading) = *path.last().unwrap();
+                let Some(&(node, heading)) = path.last() else {
+                    continue;
+                };
                 let turned = match wanted[i] {
                     Some(h) if heading != h => turn_toward(heading, h),
                     _ => heading,
@@ -445,14 +615,36 @@ impl Search<'_> {
                 path.push((node, turned));
             }
         }
-        for (i, path) in paths.iter_mut().enumerate() {
-            let (node, heading) = *path.last().unwrap();
-            match wanted[i] {
-                Some(_) => path.push((node_of(to[i]), heading)),
-                None => path.push((node, heading)),
+        let deepest = (0..from.len())
+            .filter(|&i| wanted[i].is_some())
+            .map(|i| self.depth[i])
+            .max();
+        for layer in 0..=deepest.unwrap_or(0) {
+            for (i, path) in paths.iter_mut().enumerate() {
+                let Some(&(node, heading)) = path.last() else {
+                    continue;
+                };
+                match wanted[i] {
+                    // Without rotation steps the heading turns with the move.
+                    Some(h) if self.depth[i] == layer => path.push((
+                        node_of(to[i]),
+                        if self.floor.rotations { heading } else { h },
+                    )),
+                    _ => path.push((node, heading)),
+                }
             }
         }
     }
+}
+
+/// A pseudo-random number fixed by (agent, node): PIBT's random tie-break, made deterministic
+/// and the same from one replan to the next, so that a fleet re-planned mid-way keeps to the
+/// choices it was making.
+fn tie_break(agent: usize, node: u32) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = rustc_hash::FxHasher::default();
+    (agent, node).hash(&mut hasher);
+    hasher.finish() >> 1
 }
 
 /// One rotation step from `from` toward `to`: 90 degrees while more than 45 remain, the

@@ -27,6 +27,7 @@ pub mod complete;
 mod heuristic;
 mod reservation;
 mod search;
+mod sipp;
 mod step;
 mod verify;
 
@@ -38,7 +39,8 @@ use crate::map::{Map, NodeId, NodeIdx};
 use crate::mission::{Mission, RobotId};
 use heuristic::{Heuristics, UNREACHABLE};
 use reservation::Reservations;
-use search::{Failure, Obstacles, Query, Scratch, NO_NODE, STEP_COST};
+use search::{Failure, Obstacles, Prechecks, Query, Scratch, NO_NODE, STEP_COST};
+use sipp::IntervalSearch;
 use std::collections::VecDeque;
 
 /// How long robots not yet planned block their current node, tried in turn: the thesis's
@@ -46,10 +48,41 @@ use std::collections::VecDeque;
 /// earlier wait for, or drive round, a robot that is still parked, instead of boxing it in.
 const DEADLOCK_WINDOWS: [u32; 3] = [2, 8, u32::MAX];
 
-/// Bound on one robot's search (a few tens of milliseconds), so a walled-in robot costs little.
-const MAX_SEARCH_EXPANSIONS: u32 = 100_000;
-/// Bound on one whole replan, every order and window included (well under a second).
-const MAX_PLAN_EXPANSIONS: u64 = 4_000_000;
+/// The heuristic weight of a request that does not set one (`PlanRequest::heuristic_weight`).
+pub const DEFAULT_HEURISTIC_WEIGHT: f64 = 1.0;
+
+/// How much searching one replan may do, so that it ends in bounded time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Expansions of one robot's search.
+    pub search_expansions: u32,
+    /// Expansions of the whole replan, every order and window included.
+    pub plan_expansions: u64,
+}
+
+impl Budget {
+    /// The budget a mission's `[planner]` table sets, the defaults where it sets none.
+    pub fn of_mission(planner: &crate::mission::PlannerConfig) -> Self {
+        let defaults = Self::default();
+        Self {
+            search_expansions: planner
+                .search_expansions
+                .unwrap_or(defaults.search_expansions),
+            plan_expansions: planner.plan_expansions.unwrap_or(defaults.plan_expansions),
+        }
+    }
+}
+
+impl Default for Budget {
+    /// A few tens of milliseconds per robot, so a walled-in robot costs little, and well under a
+    /// second per replan on the shop floor.
+    fn default() -> Self {
+        Self {
+            search_expansions: 100_000,
+            plan_expansions: 4_000_000,
+        }
+    }
+}
 /// The largest extra cost of one node, in thousandths of a step (1000 steps): far above any
 /// detour on a shop floor, and low enough that no path cost overflows.
 const MAX_FAULT_EXTRA: u32 = 1_000_000;
@@ -89,6 +122,10 @@ pub struct PlanRequest {
     /// after another holds it. `false` gives the thesis's TEA*, which forbids only same-layer
     /// conflicts and swaps; kept for experiments that measure what robustness buys.
     pub one_step_robust: bool,
+    /// Turning on the spot takes steps, as on the thesis's robots (3.4.4): always on in the
+    /// product. Off, a robot moves along any link in one step, for side-by-side figures with
+    /// planners that have no headings (`agv bench mapf --headings off`).
+    pub rotations: bool,
 }
 
 impl PlanRequest {
@@ -111,7 +148,14 @@ impl PlanRequest {
                 }
             })
             .collect();
-        Self::without_faults(robots, mission.planner.fault_cost)
+        Self {
+            heuristic_weight: mission
+                .planner
+                .heuristic_weight
+                .unwrap_or(DEFAULT_HEURISTIC_WEIGHT),
+            one_step_robust: mission.planner.one_step_robust,
+            ..Self::without_faults(robots, mission.planner.fault_cost)
+        }
     }
 
     /// `robots` on a floor with no fault known yet and nothing locked: plain A* (weight 1),
@@ -122,8 +166,9 @@ impl PlanRequest {
             fault_probability: Vec::new(),
             fault_cost,
             locked: Vec::new(),
-            heuristic_weight: 1.0,
+            heuristic_weight: DEFAULT_HEURISTIC_WEIGHT,
             one_step_robust: true,
+            rotations: true,
         }
     }
 }
@@ -267,6 +312,8 @@ pub struct Planner {
     move_target: Vec<u32>,
     heuristics: Heuristics,
     scratch: Scratch,
+    intervals: IntervalSearch,
+    prechecks: Prechecks,
     reservations: Reservations,
     pending_starts: Vec<u16>,
     locked: Vec<bool>,
@@ -277,6 +324,7 @@ pub struct Planner {
     fallback_failures: VecDeque<(u64, complete::Failure)>,
     /// The complete fallback's bound (`complete::MAX_POPS`), lower for tests of many requests.
     fallback_pops: usize,
+    budget: Budget,
 }
 
 /// Fallback failures remembered (`Planner::fallback_failures`).
@@ -303,13 +351,37 @@ impl Planner {
             heuristics: Heuristics::new(nodes, &move_target),
             move_target,
             scratch: Scratch::default(),
+            intervals: IntervalSearch::default(),
+            prechecks: Prechecks::default(),
             reservations: Reservations::new(nodes),
             pending_starts: vec![0; nodes],
             locked: vec![false; nodes],
             fault_extra: vec![0; nodes],
             fallback_failures: VecDeque::new(),
             fallback_pops: complete::MAX_POPS,
+            budget: Budget::default(),
         }
+    }
+
+    /// Sets how much searching a replan may do.
+    pub fn set_budget(&mut self, budget: Budget) {
+        self.budget = budget;
+    }
+
+    /// The fewest steps `robot` needs to visit its goals in order alone on the floor (turns
+    /// counted if `rotations`), or `None` if it cannot: what benchmarks hold sums of costs and
+    /// makespans against. Leaves the tables it computes cached for the next `plan`.
+    pub fn lower_bound(&mut self, robot: &RobotRequest, rotations: bool) -> Option<u32> {
+        self.heuristics.count_rotations(rotations);
+        let Some(&first) = robot.goals.first() else {
+            return Some(0);
+        };
+        let start = robot.node.index() * Heading::COUNT + robot.heading.index();
+        let mut steps = u32::from(*self.heuristics.table(first).get(start)?);
+        for pair in robot.goals.windows(2) {
+            steps += u32::from(self.heuristics.node_distance(pair[0], pair[1]));
+        }
+        (steps < u32::from(UNREACHABLE)).then_some(steps)
     }
 
     fn nodes(&self) -> usize {
@@ -326,6 +398,7 @@ impl Planner {
     /// Plans every robot of the request (thesis TEA*, with adaptive priority).
     pub fn plan(&mut self, request: &PlanRequest) -> Result<FleetPlan, PlanError> {
         self.validate(request)?;
+        self.heuristics.count_rotations(request.rotations);
         self.locked.fill(false);
         for n in &request.locked {
             self.locked[n.index()] = true;
@@ -399,7 +472,7 @@ impl Planner {
         let mut priority_raises = 0;
         let mut last_failure = None;
         for window in DEADLOCK_WINDOWS {
-            if expansions >= MAX_PLAN_EXPANSIONS {
+            if expansions >= self.budget.plan_expansions {
                 break;
             }
             let horizon = 2 * longest_chain + 4 * initial_order.len() as u32 + 16 + window.min(16);
@@ -436,7 +509,7 @@ impl Planner {
                         last_failure = Some((order[slot], failure, horizon));
                         if slot == 0
                             || raises >= (2 * order.len()).min(MAX_RAISES_PER_WINDOW)
-                            || expansions >= MAX_PLAN_EXPANSIONS
+                            || expansions >= self.budget.plan_expansions
                         {
                             break;
                         }
@@ -521,6 +594,7 @@ impl Planner {
             move_target: &self.move_target,
             no_node: NO_NODE,
             locked: &self.locked,
+            rotations: request.rotations,
         };
         let max_pops = if request.locked.is_empty() {
             self.fallback_pops
@@ -551,6 +625,7 @@ impl Planner {
             self.reservations.hold(robots[i].node.index(), 0);
         }
         let mut paths: Vec<Option<Vec<(u32, Heading)>>> = vec![None; robots.len()];
+        let any_fault_cost = self.fault_extra.iter().any(|&e| e > 0);
         for (slot, &i) in ctx.order.iter().enumerate() {
             let robot = &robots[i];
             self.pending_starts[robot.node.index()] -= 1;
@@ -574,8 +649,11 @@ impl Planner {
                 weight_milli: ctx.weight_milli,
                 one_step_robust: ctx.request.one_step_robust,
                 diagonal_links: self.diagonal_links,
-                max_expansions: MAX_SEARCH_EXPANSIONS
-                    .min(MAX_PLAN_EXPANSIONS.saturating_sub(*expansions) as u32),
+                rotations: ctx.request.rotations,
+                max_expansions: self
+                    .budget
+                    .search_expansions
+                    .min(self.budget.plan_expansions.saturating_sub(*expansions) as u32),
             };
             let obstacles = Obstacles {
                 reservations: &self.reservations,
@@ -585,9 +663,20 @@ impl Planner {
                 fault_extra: &self.fault_extra,
             };
             let result = self
-                .scratch
-                .search(nodes, &self.move_target, &query, &obstacles);
-            *expansions += u64::from(self.scratch.expansions);
+                .prechecks
+                .check(nodes, &self.move_target, &query, &obstacles)
+                .and_then(|()| {
+                    if query.one_step_robust && (robot.ignore_faults || !any_fault_cost) {
+                        self.intervals
+                            .search(nodes, &self.move_target, &query, &obstacles)
+                    } else {
+                        self.scratch
+                            .search(nodes, &self.move_target, &query, &obstacles)
+                    }
+                });
+            *expansions += u64::from(self.scratch.expansions + self.intervals.expansions);
+            self.scratch.expansions = 0;
+            self.intervals.expansions = 0;
             let found = result.map_err(|f| (slot, f))?;
             let last = found.states.len() as u32 - 1;
             for (k, &(n, _)) in found.states.iter().enumerate() {

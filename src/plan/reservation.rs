@@ -17,6 +17,11 @@ pub struct Reservations {
     free_from: Vec<u32>,
     /// Per node: the layer from which a robot holds it to the horizon (`u32::MAX`: nobody).
     held_from: Vec<u32>,
+    /// Per node: the layers at which robots pass through it, ascending: the safe intervals of
+    /// the interval search are the gaps between them (`sipp.rs`).
+    passes: Vec<Vec<u32>>,
+    /// Nodes whose `passes` are not empty.
+    passed: Vec<u32>,
 }
 
 impl Reservations {
@@ -28,6 +33,8 @@ impl Reservations {
             written: Vec::new(),
             free_from: vec![0; nodes],
             held_from: vec![u32::MAX; nodes],
+            passes: vec![Vec::new(); nodes],
+            passed: Vec::new(),
         }
     }
 
@@ -37,6 +44,10 @@ impl Reservations {
             self.owner[i as usize] = FREE;
         }
         self.written.clear();
+        for &n in &self.passed {
+            self.passes[n as usize].clear();
+        }
+        self.passed.clear();
         self.layers = horizon as usize + 1;
         if self.owner.len() < self.layers * self.nodes {
             self.owner.resize(self.layers * self.nodes, FREE);
@@ -84,6 +95,24 @@ impl Reservations {
         self.owner[i] = slot + 1;
         self.written.push(i as u32);
         self.free_from[n] = self.free_from[n].max(k + 1);
+        let passes = &mut self.passes[n];
+        if passes.is_empty() {
+            self.passed.push(n as u32);
+        }
+        // A path reserves its layers in order, so this is mostly a push.
+        match passes.last() {
+            Some(&last) if last > k => {
+                let at = passes.partition_point(|&p| p < k);
+                passes.insert(at, k);
+            }
+            _ => passes.push(k),
+        }
+    }
+
+    /// The layers at which robots pass through node `n`, ascending (holds aside).
+    #[inline]
+    pub fn passes(&self, n: usize) -> &[u32] {
+        &self.passes[n]
     }
 
     /// Holds node `n` from layer `from` to the horizon: a robot rests on its final node.

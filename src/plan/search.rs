@@ -25,7 +25,7 @@ pub const STEP_COST: u32 = 1000;
 pub const NO_NODE: u32 = u32::MAX;
 const NO_PARENT: u32 = u32::MAX;
 /// Rotations in push order: +90, -90, +45, -45 degrees (counter-clockwise positive).
-const TURNS: [usize; 4] = [2, 6, 1, 7];
+pub(super) const TURNS: [usize; 4] = [2, 6, 1, 7];
 
 /// One reached search state. The states a search touches are few (thousands) next to the
 /// space-time it could touch (millions), so they live in a compact arena behind a hash index:
@@ -72,9 +72,6 @@ pub struct Scratch {
     open: BinaryHeap<Open>,
     /// States expanded by the last search, found or not.
     pub expansions: u32,
-    /// Per node: the walled breadth-first distance from the start (see `walled_off`).
-    distance: Vec<u32>,
-    queue: std::collections::VecDeque<u32>,
 }
 
 /// What the other robots and the fault map make of the floor for this search.
@@ -112,6 +109,64 @@ pub struct Query<'a> {
     /// heading only leads to headings that cannot move, and two of them cost what one 90-degree
     /// turn does, so the search skips them: half the rotation branching, the same plans.
     pub diagonal_links: bool,
+    /// Turning on the spot takes steps (the thesis's robots, always in the product). Off, a
+    /// robot moves along any of its node's links in one step and no rotation is planned: only
+    /// for side-by-side figures with planners that have no headings (`agv bench mapf`).
+    pub rotations: bool,
+}
+
+impl Query<'_> {
+    /// The goal index after the goals reached from `gi` by arriving at node `n` (a goal
+    /// repeated in a row counts at one arrival).
+    pub fn advance(&self, mut gi: usize, n: u32) -> usize {
+        while gi + 1 < self.goals.len() && self.goals[gi] == n {
+            gi += 1;
+        }
+        gi
+    }
+
+    /// The goal index at the start.
+    pub fn first_goal_index(&self) -> usize {
+        self.advance(0, self.start_node)
+    }
+
+    /// The first layer at which the robot may rest on its last goal for good: the node is held
+    /// by no earlier robot from then on (and, 1-robust, not one layer before either).
+    pub fn rest_free_from(&self, obs: &Obstacles) -> u32 {
+        match obs
+            .reservations
+            .free_from(self.goals[self.goals.len() - 1] as usize)
+        {
+            0 => 0,
+            t if self.one_step_robust => t + 1,
+            t => t,
+        }
+    }
+
+    /// The time-free steps from (goal index, node, heading) through the remaining goals.
+    #[inline]
+    pub fn to_go(&self, gi: usize, n: u32, h: usize) -> u32 {
+        u32::from(self.tables[gi][n as usize * Heading::COUNT + h]) + self.chain[gi]
+    }
+
+    /// A consistent lower bound on the cost to go from (goal index, node, heading) at layer
+    /// `k`, in thousandths: the larger of the time-free steps to the remaining goals and the
+    /// wait for the rest node. Without the second term a robot that must wait for its rest node
+    /// would make A* expand every detour that fits in the wait.
+    #[inline]
+    pub fn heuristic(
+        &self,
+        rest_free_from: u32,
+        gi: usize,
+        n: u32,
+        h: usize,
+        k: u32,
+    ) -> Option<u32> {
+        let d = self.tables[gi][n as usize * Heading::COUNT + h];
+        (d != UNREACHABLE).then(|| {
+            (u32::from(d) + self.chain[gi]).max(rest_free_from.saturating_sub(k)) * STEP_COST
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,6 +181,89 @@ pub enum Failure {
     Horizon,
     /// The expansion bound was hit first.
     Expansions,
+}
+
+/// The checks that fail a robot's search before it starts, whichever search runs: buffers for
+/// the walled-off flood, reused across robots.
+#[derive(Default)]
+pub struct Prechecks {
+    /// Per node: the walled breadth-first distance from the start (see `walled_off`).
+    distance: Vec<u32>,
+    queue: std::collections::VecDeque<u32>,
+}
+
+impl Prechecks {
+    /// `Err` if the robot's search cannot succeed: a goal is held for good before the robot can
+    /// get there, or robots resting for good and locks wall a goal off.
+    pub fn check(
+        &mut self,
+        nodes: usize,
+        move_target: &[u32],
+        q: &Query,
+        obs: &Obstacles,
+    ) -> Result<(), Failure> {
+        let last = q.goals.len() - 1;
+        let gi0 = q.first_goal_index();
+        // A goal held for good from layer t can only be visited before t (never, for the rest
+        // station): fail at once instead of searching the whole space-time for it.
+        let first_steps = u32::from(
+            q.tables[gi0][q.start_node as usize * Heading::COUNT + q.start_heading.index()],
+        );
+        if first_steps == u32::from(UNREACHABLE) {
+            return Err(Failure::Unreachable);
+        }
+        for gi in gi0..q.goals.len() {
+            let Some(held) = obs.reservations.held_from(q.goals[gi] as usize) else {
+                continue;
+            };
+            let earliest = first_steps + q.chain[gi0] - q.chain[gi];
+            if gi == last || earliest >= held {
+                return Err(Failure::GoalHeld);
+            }
+        }
+        if self.walled_off(nodes, move_target, q, obs) {
+            return Err(Failure::WalledOff);
+        }
+        Ok(())
+    }
+
+    /// Whether robots resting for good (and locks) wall a goal off from the start. A node is a
+    /// wall when it is locked, or held for good from a layer no later than the earliest the
+    /// robot could reach it through non-wall nodes. Sound: the first wall a real path met would
+    /// have to be entered at or after that earliest layer, when it is already held.
+    fn walled_off(
+        &mut self,
+        nodes: usize,
+        move_target: &[u32],
+        q: &Query,
+        obs: &Obstacles,
+    ) -> bool {
+        self.distance.clear();
+        self.distance.resize(nodes, u32::MAX);
+        self.queue.clear();
+        self.distance[q.start_node as usize] = 0;
+        self.queue.push_back(q.start_node);
+        while let Some(u) = self.queue.pop_front() {
+            let next = self.distance[u as usize] + 1;
+            for &v in &move_target[u as usize * Heading::COUNT..(u as usize + 1) * Heading::COUNT] {
+                if v == NO_NODE || self.distance[v as usize] != u32::MAX {
+                    continue;
+                }
+                let locked = !q.ignore_faults && obs.locked[v as usize];
+                let held = obs
+                    .reservations
+                    .held_from(v as usize)
+                    .is_some_and(|h| h <= next);
+                if !locked && !held {
+                    self.distance[v as usize] = next;
+                    self.queue.push_back(v);
+                }
+            }
+        }
+        q.goals
+            .iter()
+            .any(|&g| self.distance[g as usize] == u32::MAX)
+    }
 }
 
 pub struct Found {
@@ -146,28 +284,10 @@ impl Scratch {
             (u64::from(k) << 32) | (((gi * nodes + n as usize) * Heading::COUNT + h) as u64)
         };
         let last = goal_count - 1;
-        let advance = |mut gi: usize, n: u32| {
-            while gi < last && q.goals[gi] == n {
-                gi += 1;
-            }
-            gi
-        };
-        // The robot cannot finish before its rest node is free for good, so the heuristic is the
-        // larger of the time-free distance and the wait for that node. Both are consistent, so
-        // their maximum is; without the second term a robot that must wait for its rest node
-        // would make A* expand every detour that fits in the wait.
-        // Resting there from layer t needs the node free from t - 1 on (1-robust, see `free`).
-        let rest_free_from = match obs.reservations.free_from(q.goals[last] as usize) {
-            0 => 0,
-            t if q.one_step_robust => t + 1,
-            t => t,
-        };
-        let heuristic = |gi: usize, n: u32, h: usize, k: u32| {
-            let d = q.tables[gi][n as usize * Heading::COUNT + h];
-            (d != UNREACHABLE).then(|| {
-                (u32::from(d) + q.chain[gi]).max(rest_free_from.saturating_sub(k)) * STEP_COST
-            })
-        };
+        let advance = |gi: usize, n: u32| q.advance(gi, n);
+        let rest_free_from = q.rest_free_from(obs);
+        let heuristic =
+            |gi: usize, n: u32, h: usize, k: u32| q.heuristic(rest_free_from, gi, n, h, k);
 
         self.records.clear();
         self.index.clear();
@@ -175,27 +295,10 @@ impl Scratch {
         self.expansions = 0;
         let mut seq = 0u32;
 
-        let gi0 = advance(0, q.start_node);
+        let gi0 = q.first_goal_index();
         let Some(h0) = heuristic(gi0, q.start_node, q.start_heading.index(), 0) else {
             return Err(Failure::Unreachable);
         };
-        // A goal held for good from layer t can only be visited before t (never, for the rest
-        // station): fail at once instead of searching the whole space-time for it.
-        let first_steps = u32::from(
-            q.tables[gi0][q.start_node as usize * Heading::COUNT + q.start_heading.index()],
-        );
-        for gi in gi0..goal_count {
-            let Some(held) = obs.reservations.held_from(q.goals[gi] as usize) else {
-                continue;
-            };
-            let earliest = first_steps + q.chain[gi0] - q.chain[gi];
-            if gi == last || earliest >= held {
-                return Err(Failure::GoalHeld);
-            }
-        }
-        if self.walled_off(nodes, move_target, q, obs) {
-            return Err(Failure::WalledOff);
-        }
         let s0 = pack(0, gi0, q.start_node, q.start_heading.index());
         self.records.push(Record {
             state: s0,
@@ -280,20 +383,29 @@ impl Scratch {
                     .open
                     .push(Open::new(ng.saturating_add(weighted), ng, seq, target));
             };
-            let m = move_target[n as usize * Heading::COUNT + h];
-            if m != NO_NODE
-                && (q.ignore_faults || !obs.locked[m as usize])
-                && free(m, k1)
-                && !obs.reservations.is_swap(n as usize, m as usize, k)
-            {
-                let extra = if q.ignore_faults {
-                    0
-                } else {
-                    obs.fault_extra[m as usize]
-                };
-                push(self, advance(gi, m), m, h, STEP_COST + extra);
+            // The move along the heading; without rotation steps, along every link.
+            let headings = if q.rotations { 1 } else { Heading::COUNT };
+            for turn in 0..headings {
+                let mh = (h + turn) % Heading::COUNT;
+                let m = move_target[n as usize * Heading::COUNT + mh];
+                if m != NO_NODE
+                    && (q.ignore_faults || !obs.locked[m as usize])
+                    && free(m, k1)
+                    && !obs.reservations.is_swap(n as usize, m as usize, k)
+                {
+                    let extra = if q.ignore_faults {
+                        0
+                    } else {
+                        obs.fault_extra[m as usize]
+                    };
+                    push(self, advance(gi, m), m, mh, STEP_COST + extra);
+                }
             }
-            if free(n, k1) {
+            if !q.rotations {
+                if free(n, k1) {
+                    push(self, gi, n, h, STEP_COST);
+                }
+            } else if free(n, k1) {
                 let turns = if q.diagonal_links || h % 2 == 1 {
                     &TURNS[..]
                 } else {
@@ -307,44 +419,6 @@ impl Scratch {
         }
         self.expansions = expansions;
         Err(Failure::Horizon)
-    }
-
-    /// Whether robots resting for good (and locks) wall a goal off from the start. A node is a
-    /// wall when it is locked, or held for good from a layer no later than the earliest the
-    /// robot could reach it through non-wall nodes. Sound: the first wall a real path met would
-    /// have to be entered at or after that earliest layer, when it is already held.
-    fn walled_off(
-        &mut self,
-        nodes: usize,
-        move_target: &[u32],
-        q: &Query,
-        obs: &Obstacles,
-    ) -> bool {
-        self.distance.clear();
-        self.distance.resize(nodes, u32::MAX);
-        self.queue.clear();
-        self.distance[q.start_node as usize] = 0;
-        self.queue.push_back(q.start_node);
-        while let Some(u) = self.queue.pop_front() {
-            let next = self.distance[u as usize] + 1;
-            for &v in &move_target[u as usize * Heading::COUNT..(u as usize + 1) * Heading::COUNT] {
-                if v == NO_NODE || self.distance[v as usize] != u32::MAX {
-                    continue;
-                }
-                let locked = !q.ignore_faults && obs.locked[v as usize];
-                let held = obs
-                    .reservations
-                    .held_from(v as usize)
-                    .is_some_and(|h| h <= next);
-                if !locked && !held {
-                    self.distance[v as usize] = next;
-                    self.queue.push_back(v);
-                }
-            }
-        }
-        q.goals
-            .iter()
-            .any(|&g| self.distance[g as usize] == u32::MAX)
     }
 
     fn reconstruct(&self, mut record: u32, nodes: usize) -> Vec<(u32, Heading)> {

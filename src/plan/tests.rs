@@ -316,7 +316,8 @@ fn errors_name_the_robot_and_the_cause() {
 
 /// A corridor 1-2-3 with a siding 4 off node 2: robot 2 rests on node 2, in robot 1's way.
 /// Prioritised TEA* plans a robot at rest as a static obstacle and finds nothing; the
-/// complete fallback sends robot 2 into the siding and back.
+/// complete fallback sends robot 2 out of the way (into the siding, or ahead while robot 1
+/// waits in the siding) and back.
 #[test]
 fn the_fallback_sends_a_robot_at_rest_aside_and_back() {
     let map = grid(3, 2, &[(1, 2), (2, 3), (2, 5)]);
@@ -328,7 +329,7 @@ fn the_fallback_sends_a_robot_at_rest_aside_and_back() {
     assert!(plan.fallback);
     assert_eq!(nodes_of(&map, &plan.robots[0]).last(), Some(&3));
     let aside = nodes_of(&map, &plan.robots[1]);
-    assert!(aside.contains(&5), "{aside:?}");
+    assert!(aside.iter().any(|&n| n != 2), "{aside:?}");
     assert_eq!((aside[0], aside.last()), (2, Some(&2)));
     assert_conflict_free(&plan);
 }
@@ -417,6 +418,128 @@ pub(super) fn assert_conflict_free(plan: &FleetPlan) {
                         b.id
                     );
                 }
+            }
+        }
+    }
+}
+
+/// The interval search (`sipp.rs`) against the time-layer search (`search.rs`) on one robot's
+/// query among random moving obstacles, resting robots, robots not yet planned and locks: both
+/// are optimal, so they find paths of one length, or both fail.
+mod interval_search_matches_time_layers {
+    use super::super::heuristic::Heuristics;
+    use super::super::reservation::Reservations;
+    use super::super::search::{Obstacles, Prechecks, Query, Scratch};
+    use super::super::sipp::IntervalSearch;
+    use super::*;
+    use proptest::prelude::*;
+
+    const W: u32 = 6;
+    const H: u32 = 5;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 600, max_global_rejects: 10_000, ..ProptestConfig::default() })]
+        #[test]
+        fn same_length(
+            walks in proptest::collection::vec((0..W * H, proptest::collection::vec(0u8..5, 1..25)), 0..6),
+            rests in proptest::collection::vec((0..W * H, 0u32..12), 0..3),
+            pending in proptest::collection::vec(0..W * H, 0..3),
+            locked in proptest::collection::vec(0..W * H, 0..3),
+            start in 0..W * H, heading in 0u8..4, goals in proptest::collection::vec(0..W * H, 1..3),
+            window in prop_oneof![Just(2u32), Just(8), Just(u32::MAX)],
+            rotations in any::<bool>(),
+        ) {
+            let map = grid(W, H, &full_grid_links(W, H));
+            let nodes = map.node_count();
+            let planner = Planner::new(&map);
+            let move_target = &planner.move_target;
+            let mut heuristics = Heuristics::new(nodes, move_target);
+            heuristics.count_rotations(rotations);
+            let horizon = 60;
+            let mut reservations = Reservations::new(nodes);
+            reservations.reset(horizon);
+            // Earlier robots: random walks from random nodes (a step 4 is a wait).
+            for (slot, (from, steps)) in walks.iter().enumerate() {
+                let mut n = *from;
+                reservations.reserve(n as usize, 0, slot as u16);
+                for (k, &s) in steps.iter().enumerate() {
+                    if s < 4 {
+                        let t = move_target[n as usize * 8 + usize::from(s) * 2];
+                        if t != u32::MAX {
+                            n = t;
+                        }
+                    }
+                    reservations.reserve(n as usize, k as u32 + 1, slot as u16);
+                }
+            }
+            for &(n, from) in &rests {
+                reservations.hold(n as usize, from);
+            }
+            let mut pending_starts = vec![0u16; nodes];
+            for &n in &pending {
+                if n != start {
+                    pending_starts[n as usize] = 1;
+                }
+            }
+            let mut locked_nodes = vec![false; nodes];
+            for &n in &locked {
+                locked_nodes[n as usize] = true;
+            }
+            let fault_extra = vec![0u32; nodes];
+            let goal_nodes: Vec<NodeIdx> = goals.iter().map(|&g| NodeIdx(g)).collect();
+            for &g in &goal_nodes {
+                heuristics.table(g);
+            }
+            let tables: Vec<&[u16]> = goal_nodes.iter().map(|&g| heuristics.cached(g)).collect();
+            let mut chain = vec![0u32; goals.len()];
+            for j in (1..goals.len()).rev() {
+                let d = tables[j][goals[j - 1] as usize * 8..goals[j - 1] as usize * 8 + 8]
+                    .iter().min().copied().unwrap();
+                prop_assume!(d != u16::MAX);
+                chain[j - 1] = chain[j] + u32::from(d);
+            }
+            let query = Query {
+                start_node: start,
+                start_heading: Heading::wrapping(usize::from(heading) * 2),
+                goals: &goals,
+                tables: &tables,
+                chain: &chain,
+                ignore_faults: false,
+                horizon,
+                weight_milli: 1000,
+                one_step_robust: true,
+                diagonal_links: false,
+                rotations,
+                max_expansions: 1_000_000,
+            };
+            let obstacles = Obstacles {
+                reservations: &reservations,
+                pending_starts: &pending_starts,
+                pending_window: window,
+                locked: &locked_nodes,
+                fault_extra: &fault_extra,
+            };
+            prop_assume!(Prechecks::default().check(nodes, move_target, &query, &obstacles).is_ok());
+            let layers = Scratch::default().search(nodes, move_target, &query, &obstacles);
+            let intervals = IntervalSearch::default().search(nodes, move_target, &query, &obstacles);
+            for found in [&layers, &intervals].into_iter().flatten() {
+                // The interval search's path keeps the rules the time-layer one checks per layer.
+                for (k, &(n, _)) in found.states.iter().enumerate().skip(1) {
+                    let k = k as u32;
+                    prop_assert!(reservations.is_free(n as usize, k));
+                    prop_assert!(reservations.is_free(n as usize, k - 1));
+                    prop_assert!(k >= horizon || reservations.is_free(n as usize, k + 1));
+                    prop_assert!(k >= window || pending_starts[n as usize] == 0);
+                    let moved = found.states[k as usize - 1].0 != n;
+                    prop_assert!(!moved || !locked_nodes[n as usize]);
+                }
+            }
+            match (&layers, &intervals) {
+                (Ok(a), Ok(b)) => prop_assert_eq!(a.states.len(), b.states.len(), "{:?}\n{:?}", a.states, b.states),
+                (Err(_), Err(_)) => {}
+                _ => prop_assert!(false, "time layers {:?}, intervals {:?}",
+                    layers.as_ref().map(|f| f.states.len()).map_err(|e| *e),
+                    intervals.as_ref().map(|f| f.states.len()).map_err(|e| *e)),
             }
         }
     }

@@ -4,7 +4,7 @@
 //!
 //! Checked, for every robot: the plan starts where and as the robot stands; layers follow one
 //! another; each step is a legal action (a move along the link the heading names, a turn of
-//! one step on the spot, a wait); no move enters a locked node unless the robot ignores faults
+//! one step on the spot, a wait; without `rotations`, a move along any link); no move enters a locked node unless the robot ignores faults
 //! (Recovery Mode, thesis 5); the goals are visited in order and the path ends on the last.
 //! For every pair: never one node at one layer (a robot that has arrived holds its last node
 //! to the horizon, thesis 2.2.2.2), no swap along a link, and with `one_step_robust` no node
@@ -113,8 +113,10 @@ pub fn verify(map: &Map, request: &PlanRequest, plan: &FleetPlan) -> Result<(), 
                 });
             }
             let legal = match b.action {
+                // Without rotation steps a move sets the heading it leaves along.
                 Action::Move => {
-                    a.heading == b.heading && map.move_target(a.node, a.heading) == Some(b.node)
+                    (a.heading == b.heading || !request.rotations)
+                        && map.move_target(a.node, b.heading) == Some(b.node)
                 }
                 Action::Rotate => a.node == b.node && a.heading.turn_steps(b.heading) == 1,
                 Action::Wait => a.node == b.node && a.heading == b.heading,

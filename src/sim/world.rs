@@ -86,7 +86,7 @@ impl WorldConfig {
             // one robot may spend silent in a fault while the others wait for it.
             deadlock_after_s: DEADLOCK_AFTER_STEPS * step_time_s,
             max_time_s: 3600.0,
-            one_step_robust: true,
+            one_step_robust: mission.planner.one_step_robust,
             faults: None,
             scanner: Some(ScannerParams::default()),
         }

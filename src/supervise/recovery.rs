@@ -132,6 +132,7 @@ pub fn recovery_plan(
         locked: Vec::new(),
         heuristic_weight: 1.0,
         one_step_robust: true,
+        rotations: true,
     };
     let mut plan = planner.plan(&request)?;
     Ok(plan.robots.remove(0))
