@@ -243,7 +243,18 @@ impl Prechecks {
         self.queue.clear();
         self.distance[q.start_node as usize] = 0;
         self.queue.push_back(q.start_node);
+        // The flood stops once it has reached every goal: on an open floor that is a small
+        // part of it, and a check per robot of a large fleet must not cost a map each.
+        let mut unreached = q.goals.len();
+        for (i, g) in q.goals.iter().enumerate() {
+            if *g == q.start_node || q.goals[..i].contains(g) {
+                unreached -= 1;
+            }
+        }
         while let Some(u) = self.queue.pop_front() {
+            if unreached == 0 {
+                return false;
+            }
             let next = self.distance[u as usize] + 1;
             for &v in &move_target[u as usize * Heading::COUNT..(u as usize + 1) * Heading::COUNT] {
                 if v == NO_NODE || self.distance[v as usize] != u32::MAX {
@@ -257,6 +268,9 @@ impl Prechecks {
                 if !locked && !held {
                     self.distance[v as usize] = next;
                     self.queue.push_back(v);
+                    if q.goals.contains(&v) {
+                        unreached -= 1;
+                    }
                 }
             }
         }
