@@ -29,10 +29,12 @@
 
 use super::clock::{Tick, LOCALISATION_PERIOD_MS, TICK_S};
 use super::faults::{FaultInjector, FaultSet, FaultZone};
-use super::footprint::{footprint, overlapping_pairs, ContactCounter};
+use super::footprint::{footprint, overlapping_pairs, ContactCounter, NearIndex};
 use super::kinematics::{Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
-use super::scanner::{drive_into_turn, field_blocked, is_turning_on_the_spot, ScannerParams};
+use super::scanner::{
+    drive_into_turn, field_blocked, is_turning_on_the_spot, reach_m, ScannerParams,
+};
 use crate::geometry::{wrap_angle_rad, Point, Pose};
 use crate::map::Map;
 use crate::mission::{Mission, RobotId};
@@ -352,15 +354,20 @@ impl Floor {
                 is_turning_on_the_spot(v, w).then(|| r.body.pose.position())
             })
             .collect();
+        // Only robots within the scanner's reach can hold one another: found through an index
+        // of the centres, so a tick costs about the fleet's size, not its square.
+        let near = NearIndex::new(self.robots.iter().map(|r| r.body.pose.position()));
+        let reach = self.scanner.as_ref().map_or(0.0, |s| {
+            reach_m(body_params.length_m, body_params.width_m, s)
+        });
+        let mut nearby = Vec::new();
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let (v, w) = robot.wheels.twist(body_params.wheel_base_m);
             // The scanner acts below the control module, every tick, on the true bodies.
             let held = self.scanner.as_ref().is_some_and(|scanner| {
-                let others = bodies
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, body)| body);
+                near.within_x(robot.body.pose.position(), reach, &mut nearby);
+                nearby.retain(|&j| j != i);
+                let others = nearby.iter().map(|&j| &bodies[j]);
                 field_blocked(
                     robot.body.pose,
                     v,
@@ -374,11 +381,7 @@ impl Floor {
                     v,
                     body_params.length_m,
                     body_params.width_m,
-                    turning
-                        .iter()
-                        .enumerate()
-                        .filter(|&(j, _)| j != i)
-                        .filter_map(|(_, c)| *c),
+                    nearby.iter().filter_map(|&j| turning[j]),
                     scanner,
                 )
             });

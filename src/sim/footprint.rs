@@ -56,17 +56,80 @@ fn project(corners: &[Point; 4], axis: (f64, f64)) -> (f64, f64) {
         })
 }
 
-/// Every intersecting pair `(i, j)` with `i < j`, in ascending order.
+/// Every intersecting pair `(i, j)` with `i < j`, in ascending order. Sort and sweep: the
+/// footprints' bounding boxes in order of their left edges, each tested only against those
+/// whose boxes overlap it along x and y, so a tick of a large fleet costs about its size, not
+/// its square.
 pub fn overlapping_pairs(footprints: &[[Point; 4]]) -> Vec<(usize, usize)> {
+    let boxes: Vec<(f64, f64, f64, f64)> = footprints.iter().map(bounding_box).collect();
+    let mut by_left: Vec<usize> = (0..footprints.len()).collect();
+    by_left.sort_by(|&a, &b| boxes[a].0.total_cmp(&boxes[b].0).then(a.cmp(&b)));
     let mut pairs = Vec::new();
-    for (i, a) in footprints.iter().enumerate() {
-        for (j, b) in footprints.iter().enumerate().skip(i + 1) {
-            if footprints_intersect(a, b) {
-                pairs.push((i, j));
+    for (at, &i) in by_left.iter().enumerate() {
+        let (_, right, top, bottom) = boxes[i];
+        for &j in &by_left[at + 1..] {
+            let (left_j, _, top_j, bottom_j) = boxes[j];
+            if left_j > right {
+                break;
+            }
+            if top_j <= bottom
+                && top <= bottom_j
+                && footprints_intersect(&footprints[i], &footprints[j])
+            {
+                pairs.push((i.min(j), i.max(j)));
             }
         }
     }
+    pairs.sort_unstable();
     pairs
+}
+
+/// (left, right, top, bottom) of a footprint's corners.
+fn bounding_box(corners: &[Point; 4]) -> (f64, f64, f64, f64) {
+    corners.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(l, r, t, b), p| (l.min(p.x_m), r.max(p.x_m), t.min(p.y_m), b.max(p.y_m)),
+    )
+}
+
+/// The robots near a point, for checks that only a robot within some reach can affect (the
+/// safety scanner's field): their centres sorted along x, so a query is a binary search and a
+/// walk over the robots within the reach along x.
+#[derive(Clone, Debug, Default)]
+pub struct NearIndex {
+    /// (x, robot index), ascending.
+    by_x: Vec<(f64, usize)>,
+}
+
+impl NearIndex {
+    pub fn new(centres: impl IntoIterator<Item = Point>) -> Self {
+        let mut by_x: Vec<(f64, usize)> = centres
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| (p.x_m, i))
+            .collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        Self { by_x }
+    }
+
+    /// Every robot whose centre is within `reach_m` of `p` along x (a superset of those within
+    /// `reach_m`), in index order.
+    pub fn within_x(&self, p: Point, reach_m: f64, out: &mut Vec<usize>) {
+        out.clear();
+        let from = self.by_x.partition_point(|&(x, _)| x < p.x_m - reach_m);
+        out.extend(
+            self.by_x[from..]
+                .iter()
+                .take_while(|&&(x, _)| x <= p.x_m + reach_m)
+                .map(|&(_, i)| i),
+        );
+        out.sort_unstable();
+    }
 }
 
 /// Counts collisions as contacts: a pair that stays in contact for many ticks is one
@@ -163,6 +226,40 @@ mod tests {
         let robot = |x_m: f64| footprint(Pose::new(x_m, 0.5, FRAC_PI_2), 0.11, 0.09);
         assert!(!footprints_intersect(&robot(0.5), &robot(0.595)));
         assert!(footprints_intersect(&robot(0.5), &robot(0.585)));
+    }
+
+    proptest::proptest! {
+        /// Sort and sweep finds exactly the pairs that testing every pair finds.
+        #[test]
+        fn the_sweep_finds_every_overlapping_pair(
+            poses in proptest::collection::vec((0.0f64..1.5, 0.0f64..1.0, -4.0f64..4.0), 0..40)
+        ) {
+            let fleet: Vec<[Point; 4]> = poses
+                .iter()
+                .map(|&(x, y, theta)| footprint(Pose::new(x, y, theta), 0.11, 0.09))
+                .collect();
+            let mut every_pair = Vec::new();
+            for i in 0..fleet.len() {
+                for j in i + 1..fleet.len() {
+                    if footprints_intersect(&fleet[i], &fleet[j]) {
+                        every_pair.push((i, j));
+                    }
+                }
+            }
+            proptest::prop_assert_eq!(overlapping_pairs(&fleet), every_pair);
+            // And the index finds every centre within a reach.
+            let index = NearIndex::new(poses.iter().map(|&(x, y, _)| Point::new(x, y)));
+            let mut near = Vec::new();
+            for &(x, y, _) in &poses {
+                let p = Point::new(x, y);
+                index.within_x(p, 0.3, &mut near);
+                for (j, &(xj, yj, _)) in poses.iter().enumerate() {
+                    if p.distance_m(Point::new(xj, yj)) < 0.3 {
+                        proptest::prop_assert!(near.contains(&j));
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -56,7 +56,7 @@ pub fn field_blocked<'a>(
     params: &ScannerParams,
 ) -> bool {
     // Farther than this, centre to centre, no body can reach the field: a cheap test first.
-    let reach_m = length_m + width_m + params.field_m + params.turn_margin_m + params.side_margin_m;
+    let reach_m = reach_m(length_m, width_m, params);
     let mut others = others
         .filter(|o| centre(o).distance_m(pose.position()) < reach_m)
         .peekable();
@@ -87,6 +87,13 @@ pub fn field_blocked<'a>(
         return others.any(|o| distance_to_polygon(centre, o) < radius);
     }
     false
+}
+
+/// Centre to centre, the farthest another body or turning robot can be and still matter to
+/// `field_blocked` or `drive_into_turn`: the field's far corner (`field_m + length / 2` ahead,
+/// `width / 2` aside, plus the side margin) and the other's half-diagonal or swept radius.
+pub fn reach_m(length_m: f64, width_m: f64, params: &ScannerParams) -> f64 {
+    length_m + width_m + params.field_m + params.turn_margin_m + params.side_margin_m
 }
 
 /// Whether a body commanded to `v_mps` and `w_radps` turns on the spot (as `field_blocked` tells
