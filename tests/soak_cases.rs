@@ -345,15 +345,16 @@ fn case_473_the_centrals_recovery_timer_runs_out_first() {
     case_passes_with_its_restarts(473);
 }
 
-/// Robot 8 was held still by an empty list (its goal cut off by a lock) and fell silent: its
-/// own Recovery Mode plans from the end of the last list that had steps, the central's from
-/// the node it held it on, so the paths differ. Every node of the robot's path was held for it
-/// all the same (it is the rest of that earlier list), so no other robot was planned onto it:
-/// the case passes, and the path still counts as one the central did not predict.
+/// A retreat the central did not predict, on nodes it held for the robot all the same: the case
+/// passes, and the path still counts as one the central did not predict. (Case 4894 showed it
+/// first: robot 8, held still by an empty list, planned its Recovery Mode from the end of its
+/// last list with steps, the central from the node it held it on. Since the complete planner
+/// schedules its plans, that case's plans differ and the central predicts the retreat; case
+/// 2995 is the first of cases 1-4000 that shows it now.)
 #[test]
-fn case_4894_a_retreat_the_central_did_not_predict_but_holds_passes_and_is_counted() {
-    let verdict = verdict_with_restarts(4894, DEFAULT_RESTART_SHARE);
-    assert!(verdict.passed(), "soak case 4894: {:?}", verdict.problems);
+fn case_2995_a_retreat_the_central_did_not_predict_but_holds_passes_and_is_counted() {
+    let verdict = verdict_with_restarts(2995, DEFAULT_RESTART_SHARE);
+    assert!(verdict.passed(), "soak case 2995: {:?}", verdict.problems);
     assert_eq!(verdict.summary.recovery_mismatches, 1);
     assert_eq!(verdict.summary.recovery_paths_unguarded, 0);
 }

@@ -8,12 +8,11 @@
 //! The search runs over *configurations*: the node of every robot and how many of its goals it
 //! has reached. One transition moves any set of robots one link each, no two into one node, no
 //! two swapping along a link, and a robot may enter a node another leaves in the same
-//! transition as long as such followers form chains, not cycles. A transition becomes 1-robust
-//! plan layers (`layers_of`): the movers turn to their links (the others wait), then move chain
-//! by chain, the head of each chain first and each follower one layer after the robot ahead of
-//! it (no robot takes a node one layer after another held it, `PlanRequest::one_step_robust`).
-//! Every transition of a 1-robust plan is such a transition, so a search that runs out of
-//! configurations proves that no 1-robust plan exists with the given locks.
+//! transition as long as such followers form chains, not cycles. Every transition of a 1-robust
+//! plan is such a transition, so a search that runs out of configurations proves that no
+//! 1-robust plan exists with the given locks. The chain of configurations found becomes a plan
+//! by scheduling (`Search::paths`): it fixes the order in which robots pass each node, and each
+//! robot turns and moves as soon as that order and 1-robustness let it.
 //!
 //! LaCAM's two levels: a depth-first search over configurations, and per configuration a lazily
 //! grown breadth-first tree of constraints ("robot i goes to v next"), one popped each time the
@@ -21,7 +20,8 @@
 //! order each takes the neighbour nearest its current goal that is not taken, and a robot on
 //! that node inherits the priority and must move first (or the choice is undone). A robot's
 //! priority grows with every transition it spends away from its last goal, so none waits for
-//! ever. Every successor of a configuration is reached through some constraint, so the search is
+//! ever, and two robots that must pass each other in a one-wide aisle do so by LaCAM3's swap
+//! emulation (`Search::pibt`). Every successor of a configuration is reached through some constraint, so the search is
 //! complete; PIBT is what makes it quick.
 //!
 //! Robots without goals take part, with their node as their goal: a robot at rest steps aside
@@ -31,6 +31,7 @@
 use crate::geometry::Heading;
 use rustc_hash::FxHashMap;
 use std::collections::VecDeque;
+use std::rc::Rc;
 
 /// One robot of the fallback's problem.
 pub struct Agent {
@@ -66,6 +67,9 @@ pub const MAX_POPS: usize = 250_000;
 /// 24001-24300 every budget the full bound ran out of had locks).
 pub const MAX_POPS_WHILE_LOCKED: usize = 50_000;
 
+/// Robot entries the shortcut of a solution may test (`Search::shortcut`), about 20 ms.
+const SHORTCUT_WORK: usize = 20_000_000;
+
 /// A node never reached in a distance table.
 const FAR: u32 = u32::MAX;
 
@@ -81,31 +85,63 @@ pub struct Floor<'a> {
 }
 
 impl Floor<'_> {
-    fn neighbours(&self, n: u32) -> impl Iterator<Item = (u32, Heading)> + '_ {
-        (0..Heading::COUNT).filter_map(move |h| {
-            let t = self.move_target[n as usize * Heading::COUNT + h];
-            (t != self.no_node).then(|| (t, Heading::wrapping(h)))
-        })
+    /// The links of every node, laid out flat.
+    fn links(&self) -> Links {
+        let mut start = Vec::with_capacity(self.nodes + 1);
+        let mut to = Vec::with_capacity(self.nodes * 4);
+        for n in 0..self.nodes {
+            start.push(to.len() as u32);
+            for h in 0..Heading::COUNT {
+                let t = self.move_target[n * Heading::COUNT + h];
+                if t != self.no_node {
+                    to.push((t, Heading::wrapping(h)));
+                }
+            }
+        }
+        start.push(to.len() as u32);
+        Links { start, to }
     }
 
     /// Links from `goal`, walking only where an agent of the kind may go.
-    fn distances_to(&self, goal: u32, ignore_faults: bool) -> Vec<u32> {
-        // Links are two-way, so distances from the goal are distances to it.
+    fn distances_to(&self, links: &Links, goal: u32, ignore_faults: bool) -> Vec<u32> {
+        // Links are two-way, so distances from the goal are distances to it. The queue is a
+        // plain array: each node enters it once.
         let mut dist = vec![FAR; self.nodes];
-        let mut queue = VecDeque::from([goal]);
+        let mut queue = Vec::with_capacity(self.nodes);
+        queue.push(goal);
         dist[goal as usize] = 0;
-        while let Some(u) = queue.pop_front() {
-            for (v, _) in self.neighbours(u) {
+        let mut head = 0;
+        while let Some(&u) = queue.get(head) {
+            head += 1;
+            let next = dist[u as usize] + 1;
+            for &(v, _) in links.of(u) {
                 // As `Search::may_enter`: a locked node, the goal too, is no way for an
                 // agent that heeds faults (TEA* calls such a goal cut off).
                 let passable = ignore_faults || !self.locked[v as usize];
                 if passable && dist[v as usize] == FAR {
-                    dist[v as usize] = dist[u as usize] + 1;
-                    queue.push_back(v);
+                    dist[v as usize] = next;
+                    queue.push(v);
                 }
             }
         }
         dist
+    }
+}
+
+/// Per node, its links (the node each leads to and the heading along it), in one array: the
+/// searches ask for them more than for anything else.
+struct Links {
+    start: Vec<u32>,
+    to: Vec<(u32, Heading)>,
+}
+
+impl Links {
+    fn of(&self, n: u32) -> &[(u32, Heading)] {
+        &self.to[self.start[n as usize] as usize..self.start[n as usize + 1] as usize]
+    }
+
+    fn degree(&self, n: u32) -> usize {
+        (self.start[n as usize + 1] - self.start[n as usize]) as usize
     }
 }
 
@@ -142,9 +178,10 @@ const NONE: u32 = u32::MAX;
 
 struct Search<'a> {
     floor: &'a Floor<'a>,
+    links: Links,
     agents: &'a [Agent],
     /// Per agent, per goal: links to it from every node.
-    dist: Vec<Vec<Vec<u32>>>,
+    dist: Vec<Vec<Rc<[u32]>>>,
     /// Scratch of one transition (`epoch` marks entries as current, so nothing is cleared):
     /// per node, the agent on it before the transition ...
     occupant: Vec<u32>,
@@ -157,7 +194,7 @@ struct Search<'a> {
     next: Vec<u32>,
     deciding: Vec<bool>,
     epoch: u32,
-    /// Per agent: its depth in a chain of followers (`layers_of`), `NONE` when not known.
+    /// Per agent: its depth in a chain of followers (`Search::paths`), `NONE` when not known.
     depth: Vec<u32>,
     /// Per agent: its place among agents with equal priority (`order`).
     rank: Vec<u32>,
@@ -173,12 +210,20 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
     {
         return Err(Failure::Budget);
     }
-    let dist: Vec<Vec<Vec<u32>>> = agents
+    let links = floor.links();
+    // One table per (goal, kind of agent), shared by the agents that have it.
+    let mut tables: FxHashMap<(u32, bool), Rc<[u32]>> = FxHashMap::default();
+    let dist: Vec<Vec<Rc<[u32]>>> = agents
         .iter()
         .map(|a| {
             a.goals
                 .iter()
-                .map(|&g| floor.distances_to(g, a.ignore_faults))
+                .map(|&g| {
+                    tables
+                        .entry((g, a.ignore_faults))
+                        .or_insert_with(|| floor.distances_to(&links, g, a.ignore_faults).into())
+                        .clone()
+                })
                 .collect()
         })
         .collect();
@@ -193,6 +238,7 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
     }
     let mut search = Search {
         floor,
+        links,
         agents,
         dist,
         occupant: vec![NONE; floor.nodes],
@@ -260,7 +306,7 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
             let agent = visits[top].order[depth] as usize;
             let here = node_of(visits[top].config[agent]);
             let mut choices = vec![here];
-            choices.extend(search.floor.neighbours(here).map(|(v, _)| v));
+            choices.extend(search.links.of(here).iter().map(|&(v, _)| v));
             for v in choices {
                 let mut bound = constraint.bound.clone();
                 bound.push((agent, v));
@@ -380,8 +426,14 @@ impl Search<'_> {
     }
 
     /// PIBT for `agent`: take the free neighbour (or its own node) nearest its current goal;
-    /// an agent standing there inherits the priority and must move off it first. `false` if
-    /// it found no node but its own (where it then stays).
+    /// an agent standing there inherits the priority and must move first (or the choice is
+    /// undone). `false` if it found no node but its own (where it then stays).
+    ///
+    /// With LaCAM3's swap emulation (Okumura, "Engineering LaCAM*", AAMAS 2024): two robots
+    /// head to head in a one-wide corridor, each needing to get past the other, would push each
+    /// other back and forth for ever. When such a swap is needed and can be made further on (at
+    /// a node with a way out on the far side), the robot instead backs away from its goal and
+    /// pulls the other behind it, until the pair reaches that node and passes there.
     fn pibt(&mut self, config: &Config, agent: usize, pusher: Option<usize>) -> bool {
         let here = node_of(config[agent]);
         self.deciding[agent] = true;
@@ -391,7 +443,7 @@ impl Search<'_> {
         {
             let table = self.table(agent, config[agent]);
             let pusher_table = pusher.map(|p| self.table(p, config[p]));
-            for v in std::iter::once(here).chain(self.floor.neighbours(here).map(|(v, _)| v)) {
+            for v in std::iter::once(here).chain(self.links.of(here).iter().map(|&(v, _)| v)) {
                 let off_the_way = pusher_table.map_or(0, |t| FAR - t[v as usize]);
                 let tie = tie_break(agent, v) | u64::from(v != here) << 63;
                 candidates[count] = (table[v as usize], off_the_way, !tie, v);
@@ -404,7 +456,12 @@ impl Search<'_> {
         // breaks the symmetric stand-offs a fixed node order repeats for ever (PIBT breaks
         // them with random ties).
         candidates[..count].sort_unstable();
-        for &(d, _, _, v) in &candidates[..count] {
+        let puller = self.swap_partner(config, agent, candidates[0].3);
+        if puller.is_some() {
+            candidates[..count].reverse();
+        }
+        let first_choice = candidates[..count].iter().position(|c| c.0 != FAR);
+        for (index, &(d, _, _, v)) in candidates[..count].iter().enumerate() {
             if d == FAR || self.claimant(v).is_some() {
                 continue;
             }
@@ -420,19 +477,25 @@ impl Search<'_> {
                 continue;
             }
             self.claim(v, agent);
-            match occupant {
-                Some(k) if self.next[k] == NONE => {
-                    if self.pibt(config, k, Some(agent)) {
-                        self.deciding[agent] = false;
-                        return true;
+            let moved = match occupant {
+                Some(k) if self.next[k] == NONE => self.pibt(config, k, Some(agent)),
+                _ => true,
+            };
+            if moved {
+                // The swap: pull the partner into the node this robot leaves, if it is still
+                // undecided and the node free (it then follows this robot in its chain).
+                if let Some(p) = puller {
+                    if Some(index) == first_choice
+                        && self.next[p] == NONE
+                        && self.claimant(here).is_none()
+                    {
+                        self.claim(here, p);
                     }
-                    // It stays, so the node is its: try the next.
                 }
-                _ => {
-                    self.deciding[agent] = false;
-                    return true;
-                }
+                self.deciding[agent] = false;
+                return true;
             }
+            // It stays, so the node is its: try the next.
         }
         self.deciding[agent] = false;
         // Its node is free, or claimed by the robot that pushed it (deciding still): it stays,
@@ -442,6 +505,102 @@ impl Search<'_> {
         } else {
             // Its node is taken by a constraint: the transition fails its check.
             self.next[agent] = here;
+        }
+        false
+    }
+
+    /// The robot `agent` should swap places with by pulling it (LaCAM3's
+    /// `is_swap_required_and_possible`), given `best`, the node it would take: the robot on
+    /// `best` if the two must pass each other and can further on; or, clearing the way, a
+    /// neighbour that must pass this robot where it is going.
+    fn swap_partner(&self, config: &Config, agent: usize, best: u32) -> Option<usize> {
+        let here = node_of(config[agent]);
+        if best == here {
+            return None;
+        }
+        if let Some(j) = self.occupant(best) {
+            if j != agent
+                && self.next[j] == NONE
+                && self.swap_required(config, agent, j, here, best)
+                && self.swap_possible(config, best, here)
+            {
+                return Some(j);
+            }
+        }
+        self.links.of(here).iter().find_map(|&(u, _)| {
+            let k = self.occupant(u)?;
+            (u != best
+                && self.swap_required(config, k, agent, here, best)
+                && self.swap_possible(config, best, here))
+            .then_some(k)
+        })
+    }
+
+    /// The node past `at` (coming from `from`) a pulled pair can go on to, and how many there
+    /// are: dead ends holding a robot on its goal do not count.
+    fn ways_on(&self, config: &Config, at: u32, from: u32) -> (usize, u32) {
+        let mut ways = 0;
+        let mut last = NONE;
+        for &(u, _) in self.links.of(at) {
+            let dead_end_at_goal = self.links.degree(u) == 1
+                && self
+                    .occupant(u)
+                    .is_some_and(|k| self.table(k, config[k])[u as usize] == 0);
+            if u != from && !dead_end_at_goal {
+                ways += 1;
+                last = u;
+            }
+        }
+        (ways, last)
+    }
+
+    /// Whether `pusher` (at `pusher_at`) and `puller` (at `puller_at`, the pusher's way ahead)
+    /// must pass each other: walking on along the pusher's way finds no node to pass at before
+    /// the way stops nearing its goal, and each needs the other's side.
+    fn swap_required(
+        &self,
+        config: &Config,
+        pusher: usize,
+        puller: usize,
+        pusher_at: u32,
+        puller_at: u32,
+    ) -> bool {
+        let to_pusher_goal = self.table(pusher, config[pusher]);
+        let to_puller_goal = self.table(puller, config[puller]);
+        let (mut behind, mut ahead) = (pusher_at, puller_at);
+        while to_pusher_goal[ahead as usize] < to_pusher_goal[behind as usize] {
+            let (ways, next) = self.ways_on(config, ahead, behind);
+            if ways >= 2 {
+                // Room to pass at `ahead`: PIBT gets them by there.
+                return false;
+            }
+            if ways == 0 {
+                break;
+            }
+            (behind, ahead) = (ahead, next);
+        }
+        to_puller_goal[behind as usize] < to_puller_goal[ahead as usize]
+            && (to_pusher_goal[behind as usize] == 0
+                || to_pusher_goal[ahead as usize] < to_pusher_goal[behind as usize])
+    }
+
+    /// Whether pulling from `puller_at` away from `pusher_at` reaches a node where the pair can
+    /// pass (one with two ways on) before a dead end.
+    fn swap_possible(&self, config: &Config, pusher_at: u32, puller_at: u32) -> bool {
+        let (mut behind, mut ahead) = (pusher_at, puller_at);
+        // A corridor that closes on itself ends the walk where it began.
+        for _ in 0..self.floor.nodes {
+            if ahead == pusher_at {
+                return false;
+            }
+            let (ways, next) = self.ways_on(config, ahead, behind);
+            if ways >= 2 {
+                return true;
+            }
+            if ways == 0 {
+                return false;
+            }
+            (behind, ahead) = (ahead, next);
         }
         false
     }
@@ -475,7 +634,15 @@ impl Search<'_> {
         self.one_transition(config, &next).then_some(next)
     }
 
-    /// The plan layers from the start to configuration `last`.
+    /// The plan from the start to configuration `last`.
+    ///
+    /// The chain of configurations fixes, for every node, the order in which robots pass it;
+    /// within that order each robot goes as soon as it can (an action dependency graph, after
+    /// Hoenig et al., "Persistent and Robust Execution of MAPF Schedules in Warehouses", RA-L
+    /// 2019). A robot turns to its next link on its node, then enters the node once the robot
+    /// before it there has been gone one layer (1-robust, `PlanRequest::one_step_robust`).
+    /// Nobody waits for a transition's slowest turner, so a crowd flows as the single robots
+    /// in it can.
     fn paths(&mut self, visits: &[Visit], last: usize) -> Vec<Vec<(u32, Heading)>> {
         let mut chain = vec![last];
         while let Some(p) = visits[*chain.last().unwrap()].parent {
@@ -488,14 +655,40 @@ impl Search<'_> {
             .iter()
             .map(|a| vec![(a.node, a.heading)])
             .collect();
+        // Per node: the first layer a robot may arrive there, one after the last robot to
+        // leave it first stood on its next node.
+        let mut free_from = vec![0u32; self.floor.nodes];
+        let mut movers = Vec::new();
         for pair in chain.windows(2) {
             let (from, to) = (&visits[pair[0]].config, &visits[pair[1]].config);
-            self.layers_of(from, to, &mut paths);
-        }
-        // Each path ends at the agent's last arrival: what follows is waiting on its goal.
-        for path in &mut paths {
-            while path.len() > 1 && path[path.len() - 1] == path[path.len() - 2] {
-                path.pop();
+            let valid = self.one_transition(from, to);
+            debug_assert!(valid, "a transition of the search's own chain");
+            // The robot ahead in a chain leaves before the one behind it enters.
+            movers.clear();
+            movers.extend((0..from.len()).filter(|&i| node_of(from[i]) != node_of(to[i])));
+            movers.sort_by_key(|&i| self.depth[i]);
+            for &i in &movers {
+                let (u, v) = (node_of(from[i]), node_of(to[i]));
+                let Some(&(_, toward)) = self.links.of(u).iter().find(|&&(w, _)| w == v) else {
+                    continue;
+                };
+                let path = &mut paths[i];
+                let &(_, mut heading) = path.last().expect("a path starts at the start");
+                if self.floor.rotations {
+                    while heading != toward {
+                        heading = turn_toward(heading, toward);
+                        path.push((u, heading));
+                    }
+                } else {
+                    heading = toward;
+                }
+                let arrival = (path.len() as u32).max(free_from[v as usize]);
+                while (path.len() as u32) < arrival {
+                    let &(node, facing) = path.last().expect("not empty");
+                    path.push((node, facing));
+                }
+                path.push((v, heading));
+                free_from[u as usize] = arrival + 1;
             }
         }
         paths
@@ -504,13 +697,17 @@ impl Search<'_> {
     /// The depth-first search's chain of configurations wanders (its first solution may take
     /// thousands of transitions where tens do). From each configuration on the chain, jump to
     /// the latest one a single transition reaches, keeping the goals each robot has reached.
+    /// How far ahead it looks is bounded by `SHORTCUT_WORK`: a large fleet's chain is long and
+    /// each test costs a pass over the fleet, but it comes from PIBT moving every robot on and
+    /// seldom wanders.
     fn shortcut(&mut self, visits: &[Visit], chain: &[usize]) -> Vec<usize> {
+        let reach = (SHORTCUT_WORK / (chain.len() * self.agents.len()).max(1)).max(8);
         let mut kept = vec![chain[0]];
         let mut at = 0;
         while at + 1 < chain.len() {
             let from = &visits[chain[at]].config;
             let mut to = at + 1;
-            for later in (at + 2..chain.len()).rev() {
+            for later in (at + 2..chain.len().min(at + 1 + reach)).rev() {
                 if self.one_transition(from, &visits[chain[later]].config) {
                     to = later;
                     break;
@@ -534,7 +731,7 @@ impl Search<'_> {
                 return false;
             }
             if u != v {
-                let linked = self.floor.neighbours(u).any(|(w, _)| w == v);
+                let linked = self.links.of(u).iter().any(|&(w, _)| w == v);
                 if !linked || !self.passable(i, v) {
                     return false;
                 }
@@ -574,66 +771,6 @@ impl Search<'_> {
         };
         self.depth[i] = d;
         Some(d)
-    }
-
-    /// One transition as plan layers: the movers turn to their links (the others wait), then
-    /// move chain by chain, each follower one layer after the robot ahead of it.
-    fn layers_of(&mut self, from: &Config, to: &Config, paths: &mut [Vec<(u32, Heading)>]) {
-        let valid = self.one_transition(from, to);
-        debug_assert!(valid, "a transition of the search's own chain");
-        let mut wanted: Vec<Option<Heading>> = vec![None; from.len()];
-        for i in 0..from.len() {
-            let (a, b) = (node_of(from[i]), node_of(to[i]));
-            if a != b {
-                wanted[i] = self
-                    .floor
-                    .neighbours(a)
-                    .find(|&(v, _)| v == b)
-                    .map(|(_, h)| h);
-            }
-        }
-        let turns = |i: usize, path: &Vec<(u32, Heading)>| {
-            wanted[i].map_or(0, |h| path.last().map_or(0, |s| s.1.turn_steps(h)))
-        };
-        let rotations = if self.floor.rotations {
-            (0..from.len())
-                .map(|i| turns(i, &paths[i]))
-                .max()
-                .unwrap_or(0)
-        } else {
-            0
-        };
-        for _ in 0..rotations {
-            for (i, path) in paths.iter_mut().enumerate() {
-                let Some(&(node, heading)) = path.last() else {
-                    continue;
-                };
-                let turned = match wanted[i] {
-                    Some(h) if heading != h => turn_toward(heading, h),
-                    _ => heading,
-                };
-                path.push((node, turned));
-            }
-        }
-        let deepest = (0..from.len())
-            .filter(|&i| wanted[i].is_some())
-            .map(|i| self.depth[i])
-            .max();
-        for layer in 0..=deepest.unwrap_or(0) {
-            for (i, path) in paths.iter_mut().enumerate() {
-                let Some(&(node, heading)) = path.last() else {
-                    continue;
-                };
-                match wanted[i] {
-                    // Without rotation steps the heading turns with the move.
-                    Some(h) if self.depth[i] == layer => path.push((
-                        node_of(to[i]),
-                        if self.floor.rotations { heading } else { h },
-                    )),
-                    _ => path.push((node, heading)),
-                }
-            }
-        }
     }
 }
 
