@@ -209,7 +209,7 @@ fn broken_maps_exit_2_naming_file_and_line() {
 
 #[test]
 fn broken_missions_exit_2_naming_file_and_field() {
-    assert_fixtures_fail("missions/invalid", "toml", 14, |mission| {
+    assert_fixtures_fail("missions/invalid", "toml", 15, |mission| {
         ["plan", "--mission", mission].map(String::from).to_vec()
     });
 }

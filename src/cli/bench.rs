@@ -171,17 +171,22 @@ fn request_of(
 
 /// Plans one instance on a fresh planner, so that no table is cached from the one before.
 fn plan_instance(grid: &GridMap, request: &PlanRequest, args: &MapfArgs) -> Outcome {
-    let started = Instant::now();
-    let mut planner = Planner::new(&grid.map);
-    planner.set_budget(args.budget);
+    // The lower bounds come from a planner of their own, untimed: a dense fleet's plan does
+    // not use TEA*'s tables, and timing them would charge it for work it does not do.
+    let mut bounds_planner = Planner::new(&grid.map);
     let bounds: Vec<Option<u32>> = request
         .robots
         .iter()
-        .map(|r| planner.lower_bound(r, args.rotations))
+        .map(|r| bounds_planner.lower_bound(r, args.rotations))
         .collect();
-    let heuristic_ms = started.elapsed().as_secs_f64() * 1e3;
     let sum_bound = bounds.iter().map(|b| u64::from(b.unwrap_or(0))).sum();
     let makespan_bound = bounds.iter().map(|b| b.unwrap_or(0)).max().unwrap_or(0);
+    drop(bounds_planner);
+    let started = Instant::now();
+    let mut planner = Planner::new(&grid.map);
+    planner.set_budget(args.budget);
+    planner.prepare(request);
+    let heuristic_ms = started.elapsed().as_secs_f64() * 1e3;
     let started = Instant::now();
     let result = planner.plan(request);
     let search_ms = started.elapsed().as_secs_f64() * 1e3;

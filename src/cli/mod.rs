@@ -279,6 +279,9 @@ enum BenchCommand {
         /// Expansions of one whole plan, at most.
         #[arg(long, default_value_t = crate::plan::Budget::default().plan_expansions)]
         plan_budget: u64,
+        /// Robots with goals from which the complete planner plans first.
+        #[arg(long, default_value_t = crate::plan::DENSE_FLEET_ROBOTS)]
+        dense_fleet: u32,
     },
 }
 
@@ -328,6 +331,9 @@ struct PlannerArgs {
     /// Expansions of one whole plan, at most.
     #[arg(long)]
     plan_budget: Option<u64>,
+    /// Robots with goals from which the complete planner plans first.
+    #[arg(long)]
+    dense_fleet: Option<u32>,
 }
 
 /// On or off.
@@ -516,6 +522,7 @@ pub fn run() -> ExitCode {
                     robustness,
                     search_budget,
                     plan_budget,
+                    dense_fleet,
                 },
         } => bench::mapf(&bench::MapfArgs {
             map: &map,
@@ -527,6 +534,7 @@ pub fn run() -> ExitCode {
             budget: crate::plan::Budget {
                 search_expansions: search_budget,
                 plan_expansions: plan_budget,
+                dense_fleet_robots: dense_fleet,
             },
         }),
         Command::Calibrate {

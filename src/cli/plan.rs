@@ -62,6 +62,9 @@ pub fn run(
     if let Some(expansions) = overrides.plan_budget {
         config.plan_expansions = Some(expansions);
     }
+    if let Some(robots) = overrides.dense_fleet {
+        config.dense_fleet_robots = Some(robots);
+    }
     let request = PlanRequest::from_mission(&mission, &map);
     let mut planner = Planner::new(&map);
     planner.set_budget(crate::plan::Budget::of_mission(&mission.planner));

@@ -113,6 +113,7 @@ struct RawPlanner {
     robustness: Option<Spanned<i64>>,
     search_expansions: Option<Spanned<i64>>,
     plan_expansions: Option<Spanned<i64>>,
+    dense_fleet_robots: Option<Spanned<i64>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -384,6 +385,12 @@ impl MissionFile {
                 1_000_000_000_000,
             )?
             .map(|n| n as u64),
+            dense_fleet_robots: optional_whole(
+                &raw.planner.dense_fleet_robots,
+                "planner.dense_fleet_robots",
+                65_534,
+            )?
+            .map(|n| n as u32),
         };
         let defaults = Kinematics::default();
         let kinematics = Kinematics {

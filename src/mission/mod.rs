@@ -117,6 +117,9 @@ pub struct PlannerConfig {
     /// planner's defaults (`plan::Budget`).
     pub search_expansions: Option<u32>,
     pub plan_expansions: Option<u64>,
+    /// Robots with goals from which the complete planner plans first; `None`: the planner's
+    /// default (`plan::DENSE_FLEET_ROBOTS`).
+    pub dense_fleet_robots: Option<u32>,
 }
 
 impl Default for PlannerConfig {
@@ -127,6 +130,7 @@ impl Default for PlannerConfig {
             one_step_robust: true,
             search_expansions: None,
             plan_expansions: None,
+            dense_fleet_robots: None,
         }
     }
 }

@@ -51,13 +51,17 @@ const DEADLOCK_WINDOWS: [u32; 3] = [2, 8, u32::MAX];
 /// The heuristic weight of a request that does not set one (`PlanRequest::heuristic_weight`).
 pub const DEFAULT_HEURISTIC_WEIGHT: f64 = 1.0;
 
-/// How much searching one replan may do, so that it ends in bounded time.
+/// How much searching one replan may do, so that it ends in bounded time, and which planner
+/// goes first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {
     /// Expansions of one robot's search.
     pub search_expansions: u32,
     /// Expansions of the whole replan, every order and window included.
     pub plan_expansions: u64,
+    /// Robots with goals from which the fleet is dense: the complete planner plans it first,
+    /// and TEA* only if that finds no plan within its bound.
+    pub dense_fleet_robots: u32,
 }
 
 impl Budget {
@@ -69,6 +73,9 @@ impl Budget {
                 .search_expansions
                 .unwrap_or(defaults.search_expansions),
             plan_expansions: planner.plan_expansions.unwrap_or(defaults.plan_expansions),
+            dense_fleet_robots: planner
+                .dense_fleet_robots
+                .unwrap_or(defaults.dense_fleet_robots),
         }
     }
 }
@@ -80,6 +87,7 @@ impl Default for Budget {
         Self {
             search_expansions: 100_000,
             plan_expansions: 4_000_000,
+            dense_fleet_robots: DENSE_FLEET_ROBOTS,
         }
     }
 }
@@ -192,7 +200,8 @@ pub struct FleetPlan {
     pub priority_raises: u32,
     /// Search expansions over all robots and attempts.
     pub expansions: u64,
-    /// Made by the complete fallback (`complete`), prioritised TEA* having found no plan.
+    /// Made by the complete planner (`complete`): the fleet is dense
+    /// (`Planner::set_dense_fleet`), or prioritised TEA* found no plan.
     pub fallback: bool,
 }
 
@@ -327,6 +336,12 @@ pub struct Planner {
     budget: Budget,
 }
 
+/// Robots with goals from which a fleet counts as dense and the complete planner plans it
+/// first (`Budget::dense_fleet_robots`). Measured on the Moving AI warehouse (README, "Warehouse scale"): at 300 robots
+/// prioritised TEA* plans in 130-250 ms at 1.3x the lower bound where the complete planner
+/// takes 40 ms at 2.2-2.6x; at 400 it found no plan for 2 of 3 instances after 300 ms.
+pub const DENSE_FLEET_ROBOTS: u32 = 400;
+
 /// Fallback failures remembered (`Planner::fallback_failures`).
 const FALLBACK_FAILURES_KEPT: usize = 64;
 
@@ -366,6 +381,33 @@ impl Planner {
     /// Sets how much searching a replan may do.
     pub fn set_budget(&mut self, budget: Budget) {
         self.budget = budget;
+    }
+
+    /// Whether the fleet is dense (`Budget::dense_fleet_robots`).
+    fn is_dense(&self, request: &PlanRequest) -> bool {
+        let planned = request
+            .robots
+            .iter()
+            .filter(|r| !r.goals.is_empty())
+            .count();
+        planned >= self.budget.dense_fleet_robots.max(1) as usize
+    }
+
+    /// Computes the tables `plan` will use for `request` (TEA*'s heuristic tables for its
+    /// goals, unless the fleet is dense), so that a benchmark can time them apart. `plan`
+    /// computes whatever is missing itself.
+    pub fn prepare(&mut self, request: &PlanRequest) {
+        if self.is_dense(request) {
+            return;
+        }
+        self.heuristics.count_rotations(request.rotations);
+        for robot in &request.robots {
+            for &goal in &robot.goals {
+                if goal.index() < self.nodes() {
+                    self.heuristics.table(goal);
+                }
+            }
+        }
     }
 
     /// The fewest steps `robot` needs to visit its goals in order alone on the floor (turns
@@ -411,6 +453,14 @@ impl Planner {
             } else {
                 0
             };
+        }
+        // A dense fleet: the complete planner first. If it finds no plan within its bound,
+        // TEA* tries and explains what stops it (the complete planner's failure is remembered,
+        // so it does not run twice).
+        if self.is_dense(request) {
+            if let Ok(paths) = self.fall_back(request) {
+                return Ok(Self::complete_plan(request, paths, 0, 0));
+            }
         }
 
         let mut chain_bounds = Vec::with_capacity(request.robots.len());
@@ -531,25 +581,38 @@ impl Planner {
             return Err(error);
         }
         match self.fall_back(request) {
-            Ok(paths) => {
-                // Every robot takes part at once: the request's order is their priority.
-                let robots = request
-                    .robots
-                    .iter()
-                    .zip(paths)
-                    .enumerate()
-                    .map(|(i, (robot, states))| (robot.id, i as u32 + 1, states));
-                Ok(FleetPlan {
-                    fallback: true,
-                    ..FleetPlan::of_states(robots, priority_raises, expansions)
-                })
-            }
+            Ok(paths) => Ok(Self::complete_plan(
+                request,
+                paths,
+                priority_raises,
+                expansions,
+            )),
             Err(complete::Failure::Unsolvable { configurations }) => Err(PlanError::NoPlanExists {
                 robot: error.robot(),
                 cause: error.to_string(),
                 configurations,
             }),
             Err(complete::Failure::Budget) => Err(error),
+        }
+    }
+
+    /// A plan of the complete planner: every robot takes part at once, and the request's order
+    /// is their priority.
+    fn complete_plan(
+        request: &PlanRequest,
+        paths: complete::Paths,
+        priority_raises: u32,
+        expansions: u64,
+    ) -> FleetPlan {
+        let robots = request
+            .robots
+            .iter()
+            .zip(paths)
+            .enumerate()
+            .map(|(i, (robot, states))| (robot.id, i as u32 + 1, states));
+        FleetPlan {
+            fallback: true,
+            ..FleetPlan::of_states(robots, priority_raises, expansions)
         }
     }
 
