@@ -169,7 +169,7 @@ fn movingai_instance(robots: usize) -> Option<(Map, PlanRequest)> {
     Some((grid.map, PlanRequest::without_faults(fleet, 0.0)))
 }
 
-#[divan::bench(args = [10, 100], sample_count = 20)]
+#[divan::bench(args = [10, 100, 500, 1000], sample_count = 20)]
 fn movingai_warehouse_cold(bencher: divan::Bencher, robots: usize) {
     let Some((map, request)) = movingai_instance(robots) else {
         eprintln!("movingai_warehouse_cold: the Moving AI files are not beside the repository");

@@ -201,7 +201,7 @@ pub struct FleetPlan {
     /// Search expansions over all robots and attempts.
     pub expansions: u64,
     /// Made by the complete planner (`complete`): the fleet is dense
-    /// (`Planner::set_dense_fleet`), or prioritised TEA* found no plan.
+    /// (`Budget::dense_fleet_robots`), or prioritised TEA* found no plan.
     pub fallback: bool,
 }
 
@@ -337,9 +337,10 @@ pub struct Planner {
 }
 
 /// Robots with goals from which a fleet counts as dense and the complete planner plans it
-/// first (`Budget::dense_fleet_robots`). Measured on the Moving AI warehouse (README, "Warehouse scale"): at 300 robots
-/// prioritised TEA* plans in 130-250 ms at 1.3x the lower bound where the complete planner
-/// takes 40 ms at 2.2-2.6x; at 400 it found no plan for 2 of 3 instances after 300 ms.
+/// first (`Budget::dense_fleet_robots`). Measured on the Moving AI warehouse (README,
+/// "Warehouse scale"): at 300 robots prioritised TEA* plans in 130-250 ms at 1.3x the lower
+/// bound where the complete planner takes 40 ms at 2.2-2.6x; at 400 it found no plan for 2 of
+/// 3 instances after 300 ms.
 pub const DENSE_FLEET_ROBOTS: u32 = 400;
 
 /// Fallback failures remembered (`Planner::fallback_failures`).

@@ -544,3 +544,49 @@ mod interval_search_matches_time_layers {
         }
     }
 }
+
+/// An aisle 1-2-...-8 with a siding near each end (10 below 2, 15 below 7): robots 1 and 2
+/// stand on each other's goals in its middle. PIBT alone pushes them back and forth for ever (each
+/// reaching its goal loses its priority to the other); with the swap emulation one backs off
+/// ahead of the other to a siding's junction, where one takes the siding and they pass, in a few tens of
+/// transitions: no search needed.
+#[test]
+fn the_complete_planner_passes_two_robots_in_an_aisle_without_searching() {
+    let mut links: Vec<(u32, u32)> = (1..8).map(|n| (n, n + 1)).collect();
+    links.extend([(2, 10), (7, 15)]);
+    let map = grid(8, 2, &links);
+    let req = request(vec![
+        robot(&map, 1, 4, EAST, &[5]),
+        robot(&map, 2, 5, WEST, &[4]),
+    ]);
+    let mut planner = Planner::new(&map);
+    // PIBT with swaps takes 10 pops here; without them the search needs more than 20.
+    planner.limit_fallback(20);
+    let paths = planner
+        .search_configurations(&req)
+        .expect("PIBT with swaps plans it");
+    let ends: Vec<u32> = paths
+        .iter()
+        .map(|p| map.id(NodeIdx(p.last().unwrap().0)).0)
+        .collect();
+    assert_eq!(ends, [5, 4]);
+    let plan = Planner::complete_plan(&req, paths, 0, 0);
+    assert_conflict_free(&plan);
+}
+
+/// The complete planner's plan is scheduled, not laid out in lockstep: robot 1 must turn
+/// round before it moves (two rotation steps), robot 2, far from it, faces its way and goes
+/// at once instead of waiting for robot 1's turn.
+#[test]
+fn the_complete_planner_does_not_hold_a_robot_for_another_s_turn() {
+    let map = grid(5, 2, &full_grid_links(5, 2));
+    let req = request(vec![
+        robot(&map, 1, 2, WEST, &[3]),
+        robot(&map, 2, 9, EAST, &[10]),
+    ]);
+    let paths = Planner::new(&map).search_configurations(&req).unwrap();
+    let plan = Planner::complete_plan(&req, paths, 0, 0);
+    assert_conflict_free(&plan);
+    assert_eq!(actions_of(&plan.robots[0]), "srrm");
+    assert_eq!(actions_of(&plan.robots[1]), "sm");
+}
