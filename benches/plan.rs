@@ -182,6 +182,19 @@ fn movingai_warehouse_cold(bencher: divan::Bencher, robots: usize) {
     });
 }
 
+/// A dense fleet replanned on a warm planner, as a running central replans it: the complete
+/// planner's distance tables are kept from the first plan.
+#[divan::bench(args = [500, 1000], sample_count = 20)]
+fn movingai_warehouse_warm(bencher: divan::Bencher, robots: usize) {
+    let Some((map, request)) = movingai_instance(robots) else {
+        eprintln!("movingai_warehouse_warm: the Moving AI files are not beside the repository");
+        return;
+    };
+    let mut planner = Planner::new(&map);
+    let _ = planner.plan(&request);
+    bencher.bench_local(|| planner.plan(divan::black_box(&request)).map(|p| p.makespan));
+}
+
 /// Reading a 5,699-node map file: `warehouse-10-20-10-2-1` imported and written as map XML
 /// (439 kB), then parsed and validated as `read_map` does.
 #[divan::bench(sample_count = 20)]

@@ -31,7 +31,7 @@
 use crate::geometry::Heading;
 use rustc_hash::FxHashMap;
 use std::collections::VecDeque;
-use std::rc::Rc;
+use std::sync::Arc;
 
 /// One robot of the fallback's problem.
 pub struct Agent {
@@ -181,7 +181,7 @@ struct Search<'a> {
     links: Links,
     agents: &'a [Agent],
     /// Per agent, per goal: links to it from every node.
-    dist: Vec<Vec<Rc<[u32]>>>,
+    dist: Vec<Vec<Arc<[u32]>>>,
     /// Scratch of one transition (`epoch` marks entries as current, so nothing is cleared):
     /// per node, the agent on it before the transition ...
     occupant: Vec<u32>,
@@ -200,8 +200,43 @@ struct Search<'a> {
     rank: Vec<u32>,
 }
 
-/// Plans the agents with the complete configuration search, within `max_pops` constraint pops.
-pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, Failure> {
+/// Distance tables kept from one search to the next, per (goal, whether the agent crosses
+/// locked nodes): a central replans a dense fleet toward the same stations again and again.
+/// Tables of agents that heed locks hold only for the locks they were made under.
+#[derive(Default)]
+pub struct Tables {
+    by_goal: FxHashMap<(u32, bool), Arc<[u32]>>,
+    /// The locked nodes the tables were made under.
+    locked: Vec<bool>,
+}
+
+/// Tables kept at most (23 kB each on a 5,700-node floor): past it the cache starts again.
+const TABLES_KEPT: usize = 4096;
+
+impl Tables {
+    fn get(&mut self, floor: &Floor, links: &Links, goal: u32, ignore_faults: bool) -> Arc<[u32]> {
+        if self.locked.as_slice() != floor.locked {
+            self.by_goal.clear();
+            self.locked = floor.locked.to_vec();
+        }
+        if self.by_goal.len() >= TABLES_KEPT {
+            self.by_goal.clear();
+        }
+        self.by_goal
+            .entry((goal, ignore_faults))
+            .or_insert_with(|| floor.distances_to(links, goal, ignore_faults).into())
+            .clone()
+    }
+}
+
+/// Plans the agents with the complete configuration search, within `max_pops` constraint pops,
+/// taking distance tables from `tables` (and leaving the new ones there).
+pub fn solve(
+    floor: &Floor,
+    agents: &[Agent],
+    max_pops: usize,
+    tables: &mut Tables,
+) -> Result<Paths, Failure> {
     // Goals reached are counted in 8 bits of a configuration entry.
     if agents.is_empty()
         || agents
@@ -212,18 +247,12 @@ pub fn solve(floor: &Floor, agents: &[Agent], max_pops: usize) -> Result<Paths, 
     }
     let links = floor.links();
     // One table per (goal, kind of agent), shared by the agents that have it.
-    let mut tables: FxHashMap<(u32, bool), Rc<[u32]>> = FxHashMap::default();
-    let dist: Vec<Vec<Rc<[u32]>>> = agents
+    let dist: Vec<Vec<Arc<[u32]>>> = agents
         .iter()
         .map(|a| {
             a.goals
                 .iter()
-                .map(|&g| {
-                    tables
-                        .entry((g, a.ignore_faults))
-                        .or_insert_with(|| floor.distances_to(&links, g, a.ignore_faults).into())
-                        .clone()
-                })
+                .map(|&g| tables.get(floor, &links, g, a.ignore_faults))
                 .collect()
         })
         .collect();

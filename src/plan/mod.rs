@@ -334,6 +334,8 @@ pub struct Planner {
     /// The complete fallback's bound (`complete::MAX_POPS`), lower for tests of many requests.
     fallback_pops: usize,
     budget: Budget,
+    /// The complete planner's distance tables, kept across replans.
+    complete_tables: complete::Tables,
 }
 
 /// Robots with goals from which a fleet counts as dense and the complete planner plans it
@@ -376,6 +378,7 @@ impl Planner {
             fallback_failures: VecDeque::new(),
             fallback_pops: complete::MAX_POPS,
             budget: Budget::default(),
+            complete_tables: complete::Tables::default(),
         }
     }
 
@@ -636,7 +639,7 @@ impl Planner {
     }
 
     fn search_configurations(
-        &self,
+        &mut self,
         request: &PlanRequest,
     ) -> Result<complete::Paths, complete::Failure> {
         let agents: Vec<complete::Agent> = request
@@ -668,7 +671,7 @@ impl Planner {
         if max_pops == 0 {
             return Err(complete::Failure::Budget);
         }
-        complete::solve(&floor, &agents, max_pops)
+        complete::solve(&floor, &agents, max_pops, &mut self.complete_tables)
     }
 
     /// Plans the robots in `ctx.order`; on failure, the slot of the robot that found no path.
