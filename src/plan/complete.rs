@@ -214,11 +214,15 @@ pub struct Tables {
 const TABLES_KEPT: usize = 4096;
 
 impl Tables {
-    fn get(&mut self, floor: &Floor, links: &Links, goal: u32, ignore_faults: bool) -> Arc<[u32]> {
+    /// Drops the tables made under other locks than `floor`'s: once per search.
+    fn keep_for(&mut self, floor: &Floor) {
         if self.locked.as_slice() != floor.locked {
             self.by_goal.clear();
             self.locked = floor.locked.to_vec();
         }
+    }
+
+    fn get(&mut self, floor: &Floor, links: &Links, goal: u32, ignore_faults: bool) -> Arc<[u32]> {
         if self.by_goal.len() >= TABLES_KEPT {
             self.by_goal.clear();
         }
@@ -246,6 +250,7 @@ pub fn solve(
         return Err(Failure::Budget);
     }
     let links = floor.links();
+    tables.keep_for(floor);
     // One table per (goal, kind of agent), shared by the agents that have it.
     let dist: Vec<Vec<Arc<[u32]>>> = agents
         .iter()
