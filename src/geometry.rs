@@ -37,6 +37,41 @@ impl Point {
     }
 }
 
+/// The robots near a point, for checks that only a robot within some reach can affect (the
+/// safety scanner's field, a move about to begin): their centres sorted along x, so a query is
+/// a binary search and a walk over the robots within the reach along x.
+#[derive(Clone, Debug, Default)]
+pub struct NearIndex {
+    /// (x, robot index), ascending.
+    by_x: Vec<(f64, usize)>,
+}
+
+impl NearIndex {
+    pub fn new(centres: impl IntoIterator<Item = Point>) -> Self {
+        let mut by_x: Vec<(f64, usize)> = centres
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| (p.x_m, i))
+            .collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        Self { by_x }
+    }
+
+    /// Every robot whose centre is within `reach_m` of `p` along x (a superset of those within
+    /// `reach_m`), in index order.
+    pub fn within_x(&self, p: Point, reach_m: f64, out: &mut Vec<usize>) {
+        out.clear();
+        let from = self.by_x.partition_point(|&(x, _)| x < p.x_m - reach_m);
+        out.extend(
+            self.by_x[from..]
+                .iter()
+                .take_while(|&&(x, _)| x <= p.x_m + reach_m)
+                .map(|&(_, i)| i),
+        );
+        out.sort_unstable();
+    }
+}
+
 /// A robot pose in the map frame: position in metres, orientation in radians in the thesis
 /// convention (counter-clockwise as seen on the map, 0 = +X; since Y points down, "up" is +pi/2).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -209,7 +209,7 @@ fn broken_maps_exit_2_naming_file_and_line() {
 
 #[test]
 fn broken_missions_exit_2_naming_file_and_field() {
-    assert_fixtures_fail("missions/invalid", "toml", 15, |mission| {
+    assert_fixtures_fail("missions/invalid", "toml", 16, |mission| {
         ["plan", "--mission", mission].map(String::from).to_vec()
     });
 }
@@ -291,4 +291,112 @@ fn vision_commands_name_the_feature_and_the_install_line_when_built_without_it()
         assert!(stderr.contains("--features vision"), "{stderr}");
         assert!(stderr.contains("libopencv-contrib-dev"), "{stderr}");
     }
+}
+
+/// `agv map import --scen --mission`: a Moving AI grid and scenario become a map with stations
+/// on the agents' goal cells and a mission of its first agents, lifelong with `--lifelong-s`,
+/// which the simulated fleet runs through its shift, the same for the same seed.
+#[test]
+fn a_moving_ai_scenario_becomes_a_lifelong_mission_the_fleet_runs() {
+    let dir = std::env::temp_dir().join(format!("agv-scen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (map, mission) = (dir.join("aisles.xml"), dir.join("aisles.toml"));
+    let import = |extra: &[&str]| {
+        let mut args = vec![
+            "map",
+            "import",
+            "tests/fixtures/aisles.map",
+            "--cell-m",
+            "0.2",
+            "-o",
+            map.to_str().unwrap(),
+            "--scen",
+            "tests/fixtures/aisles.scen",
+        ];
+        args.extend_from_slice(extra);
+        agv(&args)
+    };
+    let mission_arg = mission.to_str().unwrap();
+    let out = import(&[
+        "--robots",
+        "4",
+        "--stations",
+        "6",
+        "--mission",
+        mission_arg,
+        "--lifelong-s",
+        "900",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("59 nodes, 66 links, 6 stations"), "{said}");
+    let text = std::fs::read_to_string(&mission).unwrap();
+    assert!(
+        text.contains("map = \"aisles.xml\"") && text.contains("duration_s = 900.0"),
+        "{text}"
+    );
+    // Agent 3 starts on cell (0, 6): node 6 x 13 + 0 + 1.
+    assert!(
+        text.contains("id = 3\nstart_node = 79\nheading_deg = 0\nrest = 3\n"),
+        "{text}"
+    );
+
+    let run = || {
+        let out = agv(&[
+            "run",
+            "--mission",
+            mission_arg,
+            "--seed",
+            "4",
+            "--format",
+            "json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut report: Value = serde_json::from_slice(&out.stdout).unwrap();
+        report["runs"][0].take()
+    };
+    let first = run();
+    assert_eq!(first["outcome"], "complete");
+    assert_eq!(first["collisions"], 0);
+    assert_eq!(first["exec_time_s"], 900.0);
+    let shift = &first["lifelong"];
+    let tasks = shift["tasks_done"].as_u64().unwrap();
+    // Four first tasks, then new ones all shift long: a task is a few links on this floor.
+    assert!(tasks >= 20, "{shift}");
+    assert_eq!(
+        shift["tasks_per_hour"].as_f64().unwrap(),
+        tasks as f64 * 4.0
+    );
+    assert!(shift["replans"].as_u64().unwrap() >= tasks - 4, "{shift}");
+    // The same seed, the same shift (but for the wall-clock replan times).
+    let strip = |mut run: Value| {
+        run.as_object_mut().unwrap().remove("replan_us_max");
+        for key in ["replan_ms_p50", "replan_ms_p95", "replan_ms_max"] {
+            run["lifelong"].as_object_mut().unwrap().remove(key);
+        }
+        run
+    };
+    assert_eq!(strip(first), strip(run()));
+
+    // Fewer stations than robots, and a goal cell on a wall, are refused with the reason.
+    let few = import(&["--robots", "4", "--stations", "3"]);
+    assert_eq!(few.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&few.stderr).contains("--stations: expected --robots (4)"));
+    let walled = import(&[]);
+    assert_eq!(walled.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&walled.stderr)
+            .contains("station 7: cell (1, 1) is not a free cell of the grid's largest part"),
+        "{}",
+        String::from_utf8_lossy(&walled.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -34,7 +34,7 @@ pub use operator::{OperatorError, RecoveryTimer};
 pub use track::{RobotTrack, StepDone};
 
 use crate::control::{CommandList, TargetStep};
-use crate::geometry::{Heading, Point, Pose};
+use crate::geometry::{Heading, NearIndex, Point, Pose};
 use crate::map::{Map, NodeIdx};
 pub use crate::mission::{LockMode, MoveRests, PlanningWhileLost};
 use crate::mission::{Mission, RobotId, SupervisorConfig, SupervisorMode};
@@ -77,6 +77,8 @@ pub struct CentralConfig {
     /// (`CentralEvent::Alarm`): 6 step times, half the time that makes a
     /// deadlock of the run (`sim::world::DEADLOCK_AFTER_STEPS`).
     pub watchdog_s: f64,
+    /// A lifelong mission's shift (`Mission::lifelong`): robots done are given new tasks.
+    pub lifelong: Option<crate::mission::Lifelong>,
 }
 
 impl CentralConfig {
@@ -101,6 +103,7 @@ impl CentralConfig {
                 .unwrap_or(crate::plan::DEFAULT_HEURISTIC_WEIGHT),
             plan_budget: crate::plan::Budget::of_mission(&mission.planner),
             lost_after_s: LOST_AFTER_S,
+            lifelong: mission.lifelong.clone(),
         }
     }
 }
@@ -212,6 +215,14 @@ fn in_the_way_of_move(other: Pose, from: Point, to: Point) -> bool {
         && across_m < BODY_WIDTH_M / 2.0 + reach_m + LINE_ERROR_M
 }
 
+/// From this many robots the watchdog's escalations are at most one a step time, fleet-wide.
+/// In a large fleet some robot is nearly always due, and each escalation replans the whole
+/// fleet twice (aside, then back): a 500-robot warehouse mission made 3,778 of them in its first
+/// 600 s, 70 with the limit. The soak and safety campaigns (at most 8 robots) were measured
+/// with an escalation every cycle, which they keep (on the held-out soak cases 61001-63000 the
+/// limit for every fleet failed 7 cases, none a collision, against 8 without).
+const ASIDE_LIMITED_FROM_ROBOTS: usize = 20;
+
 /// Thesis 4.2: no localisation for 3 cycles of 170 ms.
 pub const LOST_AFTER_S: f64 = 3.0 * 0.170;
 
@@ -269,6 +280,9 @@ pub enum ReplanCause {
     },
     /// The robots the watchdog sent aside go back to their goals.
     AsideOver,
+    /// A lifelong mission gave these robots, done with their tasks, a new one each: the
+    /// station's node.
+    NewTasks(Vec<(RobotId, NodeIdx)>),
 }
 
 /// What the central did, for reports, recordings and the console.
@@ -443,6 +457,9 @@ pub struct Central {
     mission_clock_offset_s: f64,
     /// No stall retry (`stalled`) before this time.
     stall_retry_at_s: f64,
+    /// In a large fleet the watchdog sends robots aside at most once a step time, fleet-wide
+    /// (`send_aside`, `ASIDE_LIMITED_FROM_ROBOTS`): not before this time.
+    aside_at_s: f64,
     /// Per robot (mission order), the progress watchdog: since when it has completed no step
     /// (its last step, or when it was last silent, done or resumed), and whether its alarm for
     /// that stall was raised.
@@ -538,6 +555,7 @@ impl Central {
             plans_refused: 0,
             mission_clock_offset_s: 0.0,
             stall_retry_at_s: 0.0,
+            aside_at_s: 0.0,
             watch: vec![Watch::default(); mission.robots.len()],
             detours: Vec::new(),
             held_at: vec![None; mission.robots.len()],
@@ -796,7 +814,9 @@ impl Central {
                         node,
                     });
                 }
-                if done.mission_done {
+                let shift_on =
+                    (self.config.lifelong.as_ref()).is_some_and(|l| now_s < l.duration_s);
+                if done.mission_done && !shift_on {
                     self.events.push(CentralEvent::MissionDone {
                         t_s: now_s,
                         robot: track.id,
@@ -804,10 +824,15 @@ impl Central {
                 }
             }
         }
+        let new_tasks = self.give_new_tasks(now_s);
         if let Some(cause) = communication_cause {
             self.communication_interventions += 1;
             // A failed replan keeps the old plans; robots the planner cannot route hold still.
             let _ = self.replan(cause, now_s);
+        } else if !new_tasks.is_empty() {
+            // The mission's own replan, not a supervisor's intervention. A failed one leaves
+            // the robots with their new goals and no plan to them: the stall retry asks again.
+            let _ = self.replan(ReplanCause::NewTasks(new_tasks), now_s);
         } else if !self.robots.iter().any(|t| t.link.is_lost())
             || self.config.supervisor.planning_while_lost == PlanningWhileLost::Connected
         {
@@ -837,7 +862,9 @@ impl Central {
         // 32 failures of 1009 against 29 without; the Planning Supervision already raises it.)
         let stuck = self.watchdog(now_s);
         self.end_detours(now_s);
-        if let Some((i, since_s)) = stuck {
+        let limited = self.robots.len() >= ASIDE_LIMITED_FROM_ROBOTS;
+        if let Some((i, since_s)) = stuck.filter(|_| !limited || now_s >= self.aside_at_s) {
+            self.aside_at_s = now_s + self.config.step_time_s;
             self.send_aside(i, since_s, now_s);
         }
         self.stop_short_of_unplanned_drives(now_s);
@@ -845,9 +872,7 @@ impl Central {
         // robot heard. A plan lets a robot enter a node one step after another left it, and
         // the Planning Supervision lets the other run a step late (condition 2); a move takes
         // time, so at that limit the two bodies would still meet at the node.
-        let holds: Vec<bool> = (0..self.robots.len())
-            .map(|i| self.node_ahead_taken(i))
-            .collect();
+        let holds = self.holds();
         for ((held_at, track), &hold) in self.held_at.iter_mut().zip(&mut self.robots).zip(&holds) {
             if held_at.is_some() && !hold {
                 track.hold_ended(now_s);
@@ -945,6 +970,40 @@ impl Central {
             })
             .collect();
         Some(per_robot)
+    }
+
+    /// A lifelong mission, within its shift: every connected robot done with its tasks is given
+    /// the next of its stream (`Lifelong::task`, numbered by the goals it has reached), on a
+    /// station no other robot is bound for or stands on. Returns the robots and their new goals.
+    fn give_new_tasks(&mut self, now_s: f64) -> Vec<(RobotId, NodeIdx)> {
+        let Some(lifelong) = self.config.lifelong.as_ref() else {
+            return Vec::new();
+        };
+        let due = |t: &RobotTrack| t.done && t.heard() && !t.is_silent() && !t.held_by_operator;
+        if now_s >= lifelong.duration_s || !self.robots.iter().any(due) {
+            return Vec::new();
+        }
+        let mut taken: BTreeSet<NodeIdx> = self
+            .robots
+            .iter()
+            .flat_map(|t| t.goals.iter().copied().chain([t.node]))
+            .collect();
+        taken.extend(self.detours.iter().map(|d| d.exit));
+        let mut given = Vec::new();
+        for track in self.robots.iter_mut().filter(|t| due(t)) {
+            let map = &self.map;
+            let refused = |s| map.station_node(s).is_none_or(|n| taken.contains(&n));
+            let Some(node) = lifelong
+                .task(track.id, track.goals_reached, refused)
+                .and_then(|s| map.station_node(s))
+            else {
+                continue;
+            };
+            taken.insert(node);
+            track.reopen(vec![node]);
+            given.push((track.id, node));
+        }
+        given
     }
 
     /// The progress watchdog: every connected robot with goals that has completed no step for
@@ -1128,9 +1187,37 @@ impl Central {
             })
     }
 
+    /// Per robot (mission order), whether it is held this cycle (`node_ahead_taken`). The
+    /// bodies and the moves under way are indexed once, so a cycle costs about linear time in
+    /// robots, not a pass over the fleet for each robot (500 robots: a quarter of a million
+    /// distance checks a cycle).
+    fn holds(&self) -> Vec<bool> {
+        let bodies = NearIndex::new(self.robots.iter().map(|r| r.pose.position()));
+        let mut moves_into: BTreeMap<NodeIdx, Vec<usize>> = BTreeMap::new();
+        for (j, other) in self.robots.iter().enumerate() {
+            if let Some(step) = other.steps.get(other.current) {
+                if step.action == crate::plan::Action::Move {
+                    moves_into.entry(step.node).or_default().push(j);
+                }
+            }
+        }
+        let mut near = Vec::new();
+        (0..self.robots.len())
+            .map(|i| self.node_ahead_taken(i, &bodies, &moves_into, &mut near))
+            .collect()
+    }
+
     /// Whether robot `i` is about to begin a move into a node that another robot's body, as
     /// last seen, is still within `NODE_CLEAR_M` of, or that takes it past such a body.
-    fn node_ahead_taken(&self, i: usize) -> bool {
+    /// `bodies` indexes every robot's last-seen centre, `moves_into` the robots whose current
+    /// step is a move, by the node it moves into; `near` is scratch.
+    fn node_ahead_taken(
+        &self,
+        i: usize,
+        bodies: &NearIndex,
+        moves_into: &BTreeMap<NodeIdx, Vec<usize>>,
+        near: &mut Vec<usize>,
+    ) -> bool {
         // Part of the supervision: `mode = "off"` runs the plans unwatched, as the thesis's
         // supervisor-off comparison does.
         if self.config.supervisor.mode == SupervisorMode::Off {
@@ -1159,12 +1246,22 @@ impl Central {
         };
         let at = self.map.position(ahead);
         let here = track.pose.position();
-        self.robots.iter().enumerate().any(|(j, other)| {
-            j != i
-                && other.heard()
+        // Every body within `NODE_CLEAR_M` of the node or in the way of the move is within
+        // this reach of the robot's centre (`in_the_way_of_move`: at most half a body behind,
+        // the move's length ahead, and a body's width, a body's reach and the line error across).
+        let reach_m =
+            here.distance_m(at) + NODE_CLEAR_M + BODY_LENGTH_M + BODY_WIDTH_M + LINE_ERROR_M;
+        bodies.within_x(here, reach_m, near);
+        let taken = |j: usize| j != i && self.robots[j].heard();
+        near.iter().any(|&j| {
+            let other = &self.robots[j];
+            taken(j)
                 && (other.pose.position().distance_m(at) < NODE_CLEAR_M
-                    || in_the_way_of_move(other.pose, here, at)
-                    || self.moving_into(j, ahead, i))
+                    || in_the_way_of_move(other.pose, here, at))
+        }) || moves_into.get(&ahead).is_some_and(|movers| {
+            movers
+                .iter()
+                .any(|&j| taken(j) && self.moving_into(j, ahead, i))
         })
     }
 
@@ -2092,16 +2189,13 @@ mod tests {
             track.current = 1;
             track.done = false;
         }
-        assert!(!central.node_ahead_taken(0), "first in mission order");
-        assert!(central.node_ahead_taken(1), "robot 1 waits for robot 0");
+        assert!(!central.holds()[0], "first in mission order");
+        assert!(central.holds()[1], "robot 1 waits for robot 0");
         // Robot 1 has left node 8 (4.5 cm on), still 13.5 cm from node 20.
         let id = central.robots[1].id;
         central.localise(id, Pose::new(0.715, 1.0, std::f64::consts::PI), 1.1);
-        assert!(
-            central.node_ahead_taken(0),
-            "robot 1 has begun: robot 0 waits"
-        );
-        assert!(!central.node_ahead_taken(1));
+        assert!(central.holds()[0], "robot 1 has begun: robot 0 waits");
+        assert!(!central.holds()[1]);
     }
 
     /// The central forgets the stations a robot tried once it has heard it again for as long

@@ -550,6 +550,7 @@ mod tests {
             heuristic_weight: 1.0,
             plan_budget: crate::plan::Budget::default(),
             lost_after_s: 0.51,
+            lifelong: None,
             stall_retry_s: 5.0,
             watchdog_s: 30.0,
         }

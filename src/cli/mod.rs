@@ -297,6 +297,25 @@ enum MapCommand {
         /// Side of one cell, metres.
         #[arg(long, default_value_t = 1.0)]
         cell_m: f64,
+        /// A Moving AI scenario (`.scen`): station i on the goal cell of its agent i (the
+        /// first `--robots` agents).
+        #[arg(long)]
+        scen: Option<PathBuf>,
+        /// How many of the scenario's agents get a robot in `--mission` (and a station).
+        #[arg(long, requires = "scen")]
+        robots: Option<usize>,
+        /// How many of the scenario's agents get a station on their goal cell: at least
+        /// `--robots` (the default), more for a lifelong mission's pool of tasks.
+        #[arg(long, requires = "scen")]
+        stations: Option<usize>,
+        /// Make `--mission` lifelong: a shift of this many simulated seconds, each robot given
+        /// a new task (a station drawn from the pool, seed 1) when it finishes one.
+        #[arg(long, requires = "mission")]
+        lifelong_s: Option<f64>,
+        /// Also write a mission: robot i starts on agent i's start cell at heading 0 and rests
+        /// at station i, as `agv bench mapf` plans them.
+        #[arg(long, requires = "scen")]
+        mission: Option<PathBuf>,
     },
     /// Split links longer than twice the target length (thesis 3.2.2, Map Decomposition Module).
     Decompose {
@@ -509,8 +528,24 @@ pub fn run() -> ExitCode {
                     input,
                     output,
                     cell_m,
+                    scen,
+                    robots,
+                    stations,
+                    mission,
+                    lifelong_s,
                 },
-        } => map::import(&input, &output, cell_m),
+        } => map::import(
+            &input,
+            &output,
+            cell_m,
+            scen.as_deref().map(|scen| map::ScenarioOut {
+                scen,
+                robots,
+                stations,
+                mission: mission.as_deref(),
+                lifelong_s,
+            }),
+        ),
         Command::Bench {
             command:
                 BenchCommand::Mapf {

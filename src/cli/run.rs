@@ -82,8 +82,53 @@ struct RunReport {
     robot_done_s: BTreeMap<u32, Option<f64>>,
     /// The alarms the run raised (`console::alarms`), as the console shows them.
     alarms: Vec<AlarmReport>,
+    /// A lifelong mission's throughput and replan times.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lifelong: Option<LifelongReport>,
     #[serde(skip)]
     failed: bool,
+}
+
+/// The figures of a lifelong mission's shift. The replan times are wall clock (this machine's,
+/// not a function of the seed): each the whole tick that replanned, as `replan_us_max`.
+#[derive(Serialize, Clone)]
+struct LifelongReport {
+    shift_s: f64,
+    /// Goals reached by every robot over the shift (the first tasks of the mission file
+    /// included).
+    tasks_done: u32,
+    tasks_per_hour: f64,
+    replans: usize,
+    replan_ms_p50: f64,
+    replan_ms_p95: f64,
+    replan_ms_max: f64,
+}
+
+impl LifelongReport {
+    fn new(shift_s: f64, tasks_done: u32, mut replan_us: Vec<u64>) -> Self {
+        replan_us.sort_unstable();
+        // The nearest-rank percentile: the smallest time at least `p` of the replans took.
+        let percentile = |p: f64| {
+            let rank =
+                ((p * replan_us.len() as f64).ceil() as usize).clamp(1, replan_us.len().max(1));
+            replan_us
+                .get(rank - 1)
+                .map_or(0.0, |&us| us as f64 / 1000.0)
+        };
+        Self {
+            shift_s,
+            tasks_done,
+            tasks_per_hour: if shift_s > 0.0 {
+                f64::from(tasks_done) * 3600.0 / shift_s
+            } else {
+                0.0
+            },
+            replans: replan_us.len(),
+            replan_ms_p50: percentile(0.5),
+            replan_ms_p95: percentile(0.95),
+            replan_ms_max: percentile(1.0),
+        }
+    }
 }
 
 #[derive(Serialize, Clone)]
@@ -230,6 +275,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
         let mut alarms = Alarms::new();
         let mut replan_us_max = 0u128;
+        let mut replan_us = Vec::new();
         let run_started = Instant::now();
         while !world.is_over() {
             let tick_started = Instant::now();
@@ -247,7 +293,9 @@ pub fn run(args: RunArgs) -> Result<()> {
                 .iter()
                 .any(|e| matches!(e, CentralEvent::Replanned { .. }));
             if replanned {
-                replan_us_max = replan_us_max.max(tick_started.elapsed().as_micros());
+                let us = tick_started.elapsed().as_micros();
+                replan_us_max = replan_us_max.max(us);
+                replan_us.push(u64::try_from(us).unwrap_or(u64::MAX));
             }
             // The alarms the console would raise, for the report and the record.
             let mut raised = Vec::new();
@@ -351,9 +399,13 @@ pub fn run(args: RunArgs) -> Result<()> {
                 text: a.text.clone(),
             })
             .collect();
+        let lifelong = (mission.lifelong.as_ref()).map(|l| {
+            LifelongReport::new(s.exec_time_s.min(l.duration_s), s.goals_reached, replan_us)
+        });
         runs.push(RunReport {
             seed,
             alarms: alarm_reports,
+            lifelong,
             outcome: s.outcome.name(),
             failed: s.outcome.is_failure(),
             stuck_robots,
@@ -475,6 +527,22 @@ fn table(name: &str, runs: &[RunReport], summary: &Summary) -> String {
             r.tasks_completed * 100.0,
             run.outcome
         );
+    }
+    for run in runs {
+        if let Some(l) = &run.lifelong {
+            let _ = writeln!(
+                out,
+                "seed {}: lifelong shift of {}: {} tasks, {:.0} tasks/hour; {} replans, p50 {:.1} ms, p95 {:.1} ms, max {:.1} ms",
+                run.seed,
+                minutes(l.shift_s),
+                l.tasks_done,
+                l.tasks_per_hour,
+                l.replans,
+                l.replan_ms_p50,
+                l.replan_ms_p95,
+                l.replan_ms_max
+            );
+        }
     }
     let mean = |name: &str| summary.figures.get(name).map_or(0.0, |s| s.mean);
     let _ = writeln!(

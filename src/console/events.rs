@@ -100,6 +100,13 @@ pub fn cause_text(map: &Map, cause: &ReplanCause) -> (Module, String) {
             Module::Planning,
             "watchdog: the robots sent aside go back".into(),
         ),
+        ReplanCause::NewTasks(tasks) => {
+            let given: Vec<String> = tasks
+                .iter()
+                .map(|(r, n)| format!("{r} to {}", node_name(map, *n)))
+                .collect();
+            (Module::Mission, format!("new tasks: {}", given.join(", ")))
+        }
     }
 }
 

@@ -612,6 +612,13 @@ fn cause_value(map: &Map, cause: &ReplanCause) -> Value {
                 .collect::<Vec<_>>(),
         }),
         ReplanCause::AsideOver => serde_json::json!({"kind": "watchdog", "what": "aside_over"}),
+        ReplanCause::NewTasks(tasks) => serde_json::json!({
+            "kind": "lifelong", "what": "new_tasks",
+            "tasks": tasks
+                .iter()
+                .map(|(r, n)| serde_json::json!({"robot": r.0, "node": map.id(*n).0}))
+                .collect::<Vec<_>>(),
+        }),
     }
 }
 

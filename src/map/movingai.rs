@@ -7,7 +7,7 @@
 //!
 //! Node ids are `row * width + column + 1`, so the cell of a node is read back from its id.
 
-use super::graph::{Map, MapBuilder, NodeId, NodeIdx};
+use super::graph::{Map, MapBuilder, NodeId, NodeIdx, StationId};
 use crate::geometry::Point;
 use std::path::{Path, PathBuf};
 
@@ -60,6 +60,18 @@ fn passable(c: u8) -> bool {
 /// Parses a `.map` file's text into a 4-connected graph, `cell_m` metres per cell; `path`
 /// only labels errors.
 pub fn parse_grid(text: &str, path: &Path, cell_m: f64) -> Result<GridMap, MovingAiError> {
+    parse_grid_with_stations(text, path, cell_m, &[])
+}
+
+/// As `parse_grid`, with station `i + 1` on cell `stations[i]` (column, row): the grids have no
+/// stations of their own, and a mission names its robots' goals by station. Each cell must be
+/// a free cell of the largest part, and no two the same.
+pub fn parse_grid_with_stations(
+    text: &str,
+    path: &Path,
+    cell_m: f64,
+    stations: &[(u32, u32)],
+) -> Result<GridMap, MovingAiError> {
     let err = |line: usize, message: String| MovingAiError {
         path: path.to_owned(),
         line: u32::try_from(line).unwrap_or(u32::MAX),
@@ -158,6 +170,19 @@ pub fn parse_grid(text: &str, path: &Path, cell_m: f64) -> Result<GridMap, Movin
                 builder.link(id(x, y), id(x, y + 1)).map_err(graph_err)?;
             }
         }
+    }
+    for (i, &(x, y)) in stations.iter().enumerate() {
+        let station = StationId(u32::try_from(i + 1).unwrap_or(u32::MAX));
+        if x >= width || y >= height || !keep[(y * width + x) as usize] {
+            return Err(err(
+                0,
+                format!(
+                    "station {}: cell ({x}, {y}) is not a free cell of the grid's largest part",
+                    station.0
+                ),
+            ));
+        }
+        builder.station(station, id(x, y)).map_err(graph_err)?;
     }
     let map = builder.build().map_err(graph_err)?;
     Ok(GridMap {

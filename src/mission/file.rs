@@ -3,8 +3,8 @@
 //! names the file, the field and, where it can, the line.
 
 use super::{
-    Kinematics, LockMode, Mission, MoveRests, PlannerConfig, PlanningWhileLost, RobotId, RobotTask,
-    SupervisorConfig, SupervisorMode,
+    Kinematics, Lifelong, LockMode, Mission, MoveRests, PlannerConfig, PlanningWhileLost, RobotId,
+    RobotTask, SupervisorConfig, SupervisorMode,
 };
 use crate::geometry::Heading;
 use crate::map::{read_map, Map, MapError, MapErrorKind, NodeId, NodeIdx, StationId};
@@ -48,6 +48,16 @@ struct RawMission {
     kinematics: RawKinematics,
     #[serde(default)]
     robots: Vec<Spanned<RawRobot>>,
+    lifelong: Option<Spanned<RawLifelong>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLifelong {
+    duration_s: Spanned<f64>,
+    #[serde(default)]
+    seed: Option<Spanned<i64>>,
+    stations: Option<Vec<Spanned<u32>>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -606,6 +616,10 @@ impl MissionFile {
                 rest_is_nearest,
             });
         }
+        let lifelong = match &raw.lifelong {
+            None => None,
+            Some(table) => Some(self.lifelong(map, table, robots.len())?),
+        };
         Ok(Mission {
             name: raw.name.clone(),
             source: self.path.clone(),
@@ -615,6 +629,52 @@ impl MissionFile {
             planner,
             kinematics,
             robots,
+            lifelong,
+        })
+    }
+
+    /// The `[lifelong]` table: a shift longer than zero and a pool of known stations, more of
+    /// them than robots.
+    fn lifelong(
+        &self,
+        map: &Map,
+        table: &Spanned<RawLifelong>,
+        robots: usize,
+    ) -> Result<Lifelong, MissionError> {
+        let raw = table.get_ref();
+        let duration_s = self.number_in_range(
+            &Some(raw.duration_s.clone()),
+            "lifelong.duration_s",
+            0.0,
+            false,
+        )?;
+        let seed = self.whole_in_range(&raw.seed, "lifelong.seed", 1, 0..=i64::MAX)? as u64;
+        let mut stations = Vec::new();
+        match &raw.stations {
+            None => stations.extend(map.stations().keys().copied()),
+            Some(list) => {
+                for (i, s) in list.iter().enumerate() {
+                    stations.push(self.station(map, s, &format!("lifelong.stations[{i}]"))?.0);
+                }
+            }
+        }
+        stations.sort();
+        stations.dedup();
+        if stations.len() <= robots {
+            return self.error(
+                Some(table.span()),
+                "lifelong.stations",
+                format!(
+                    "expected more task stations than the mission's {robots} robots (a robot \
+                     must always find one no other is bound for or stands on), found {}",
+                    stations.len()
+                ),
+            );
+        }
+        Ok(Lifelong {
+            duration_s,
+            seed,
+            stations,
         })
     }
 }
@@ -680,6 +740,43 @@ rest = "nearest"
 
     fn error_of(text: &str) -> String {
         resolve(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_lifelong_table_takes_a_shift_a_seed_and_a_pool_larger_than_the_fleet() {
+        assert_eq!(resolve(GOOD).unwrap().lifelong, None);
+        let every = resolve(&format!("{GOOD}\n[lifelong]\nduration_s = 600.0\n")).unwrap();
+        let shift = every.lifelong.unwrap();
+        assert_eq!((shift.duration_s, shift.seed), (600.0, 1));
+        assert_eq!(shift.stations, (1..=6).map(StationId).collect::<Vec<_>>());
+        let some =
+            format!("{GOOD}\n[lifelong]\nduration_s = 60.0\nseed = 9\nstations = [5, 2, 5, 6]\n");
+        let shift = resolve(&some).unwrap().lifelong.unwrap();
+        assert_eq!(shift.seed, 9);
+        assert_eq!(
+            shift.stations,
+            vec![StationId(2), StationId(5), StationId(6)]
+        );
+        let few = error_of(&format!(
+            "{GOOD}\n[lifelong]\nduration_s = 60.0\nstations = [5, 6]\n"
+        ));
+        assert!(
+            few.contains("lifelong.stations")
+                && few.contains("more task stations than the mission's 2 robots")
+                && few.ends_with("found 2"),
+            "{few}"
+        );
+        let unknown = error_of(&format!(
+            "{GOOD}\n[lifelong]\nduration_s = 60.0\nstations = [5, 9]\n"
+        ));
+        assert!(unknown.contains("lifelong.stations[1]"), "{unknown}");
+        let zero = error_of(&format!("{GOOD}\n[lifelong]\nduration_s = 0.0\n"));
+        assert!(
+            zero.contains("lifelong.duration_s") && zero.contains("expected a number > 0"),
+            "{zero}"
+        );
+        let missing = error_of(&format!("{GOOD}\n[lifelong]\nseed = 2\n"));
+        assert!(missing.contains("duration_s"), "{missing}");
     }
 
     #[test]

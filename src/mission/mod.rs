@@ -2,8 +2,10 @@
 //! rests, and the supervisor, planner and kinematic parameters of the run (thesis 4.1, 4.2, 5).
 
 mod file;
+mod lifelong;
 
 pub use file::{load_mission, parse_mission, LoadError, MissionError, MissionFile};
+pub use lifelong::Lifelong;
 
 use crate::geometry::Heading;
 use crate::map::{NodeIdx, StationId};
@@ -190,4 +192,6 @@ pub struct Mission {
     pub planner: PlannerConfig,
     pub kinematics: Kinematics,
     pub robots: Vec<RobotTask>,
+    /// A lifelong mission's shift: robots are given new tasks until it is over.
+    pub lifelong: Option<Lifelong>,
 }

@@ -29,12 +29,13 @@
 
 use super::clock::{Tick, LOCALISATION_PERIOD_MS, TICK_S};
 use super::faults::{FaultInjector, FaultSet, FaultZone};
-use super::footprint::{footprint, overlapping_pairs, ContactCounter, NearIndex};
+use super::footprint::{footprint, overlapping_pairs, ContactCounter};
 use super::kinematics::{Body, BodyParams, WheelCommand};
 use super::noise::{Noise, NoiseParams};
 use super::scanner::{
     drive_into_turn, field_blocked, is_turning_on_the_spot, reach_m, ScannerParams,
 };
+use crate::geometry::NearIndex;
 use crate::geometry::{wrap_angle_rad, Point, Pose};
 use crate::map::Map;
 use crate::mission::{Mission, RobotId};
@@ -516,6 +517,7 @@ mod tests {
             planner: PlannerConfig::default(),
             kinematics: Kinematics::default(),
             robots,
+            lifelong: None,
         }
     }
 

@@ -97,41 +97,6 @@ fn bounding_box(corners: &[Point; 4]) -> (f64, f64, f64, f64) {
     )
 }
 
-/// The robots near a point, for checks that only a robot within some reach can affect (the
-/// safety scanner's field): their centres sorted along x, so a query is a binary search and a
-/// walk over the robots within the reach along x.
-#[derive(Clone, Debug, Default)]
-pub struct NearIndex {
-    /// (x, robot index), ascending.
-    by_x: Vec<(f64, usize)>,
-}
-
-impl NearIndex {
-    pub fn new(centres: impl IntoIterator<Item = Point>) -> Self {
-        let mut by_x: Vec<(f64, usize)> = centres
-            .into_iter()
-            .enumerate()
-            .map(|(i, p)| (p.x_m, i))
-            .collect();
-        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        Self { by_x }
-    }
-
-    /// Every robot whose centre is within `reach_m` of `p` along x (a superset of those within
-    /// `reach_m`), in index order.
-    pub fn within_x(&self, p: Point, reach_m: f64, out: &mut Vec<usize>) {
-        out.clear();
-        let from = self.by_x.partition_point(|&(x, _)| x < p.x_m - reach_m);
-        out.extend(
-            self.by_x[from..]
-                .iter()
-                .take_while(|&&(x, _)| x <= p.x_m + reach_m)
-                .map(|&(_, i)| i),
-        );
-        out.sort_unstable();
-    }
-}
-
 /// Counts collisions as contacts: a pair that stays in contact for many ticks is one
 /// collision, and it counts again only after the robots have separated for at least one tick.
 #[derive(Clone, Debug, Default)]
@@ -177,6 +142,7 @@ impl ContactCounter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::NearIndex;
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
     fn close(a: Point, x_m: f64, y_m: f64) -> bool {

@@ -222,6 +222,8 @@ pub struct RunSummary {
     pub plans_refused: u32,
     /// Command lists a robot applied after a newer one (must be 0).
     pub lists_out_of_order: u32,
+    /// Goals every robot reached, over the run (a lifelong mission's throughput).
+    pub goals_reached: u32,
     /// How the run ended.
     pub outcome: Outcome,
     /// The robots that had not finished, in mission order.
@@ -278,7 +280,12 @@ struct CentralRestarts {
 }
 
 impl World {
-    pub fn new(map: Map, mission: &Mission, config: WorldConfig) -> Result<Self, PlanError> {
+    pub fn new(map: Map, mission: &Mission, mut config: WorldConfig) -> Result<Self, PlanError> {
+        // A lifelong mission ends with its shift, however long: the time limit is for missions
+        // that should have ended.
+        if let Some(lifelong) = &mission.lifelong {
+            config.max_time_s = config.max_time_s.max(lifelong.duration_s);
+        }
         let floor = Floor::new(&map, mission, &config.floor());
         let robots = mission
             .robots
@@ -461,7 +468,10 @@ impl World {
     }
 
     pub fn is_over(&self) -> bool {
-        self.central.all_done() || self.deadlocked || self.time_s() >= self.config.max_time_s
+        self.central.all_done()
+            || self.deadlocked
+            || self.shift_over()
+            || self.time_s() >= self.config.max_time_s
     }
 
     /// Advances the world by one 10 ms tick.
@@ -845,7 +855,15 @@ impl World {
             .robots()
             .iter()
             .zip(&self.goals_per_robot)
-            .map(|(t, &tasks)| t.tasks_done(tasks))
+            .map(|(t, &tasks)| {
+                // A lifelong robot is never done: its share is the mission file's first tasks
+                // it has reached (the tasks drawn after them are `goals_reached`).
+                if self.central.config().lifelong.is_some() {
+                    t.goals_reached.min(tasks)
+                } else {
+                    t.tasks_done(tasks)
+                }
+            })
             .sum();
         f64::from(done) / f64::from(self.goals_total)
     }
@@ -858,18 +876,28 @@ impl World {
         self.summary()
     }
 
+    /// Whether a lifelong mission's shift is over: the run ends there, as a mission does once
+    /// every robot rests.
+    pub fn shift_over(&self) -> bool {
+        (self.central.config().lifelong.as_ref()).is_some_and(|l| self.time_s() >= l.duration_s)
+    }
+
     pub fn summary(&self) -> RunSummary {
         let tracks = self.central.robots();
         let collisions = self.floor.collisions();
+        let shift_over = self.shift_over();
         let outcome = Outcome::judge(
             collisions,
-            self.central.all_done(),
+            self.central.all_done()
+                || (shift_over && !self.deadlocked && !tracks.iter().any(|t| t.is_silent())),
             tracks.iter().any(|t| t.is_silent()),
             self.deadlocked,
         );
         let stuck: Vec<StuckRobot> = tracks
             .iter()
-            .filter(|t| !t.done || t.is_silent())
+            // At the end of a shift every robot is at work: only the silent ones are stuck
+            // (and all of them, if the fleet deadlocked).
+            .filter(|t| (!t.done && (!shift_over || self.deadlocked)) || t.is_silent())
             .map(|t| StuckRobot {
                 robot: t.id,
                 node: t.node,
@@ -895,7 +923,7 @@ impl World {
             collisions,
             deadlocks: u32::from(self.deadlocked),
             tasks_completed: self.tasks_completed(),
-            finished: self.central.all_done(),
+            finished: self.central.all_done() || (shift_over && !self.deadlocked),
             interventions_communication: self.central.communication_interventions(),
             recovery_activations: self.central.recovery_activations(),
             recovered_robots: self.central.recovered_robots() as u32,
@@ -912,6 +940,7 @@ impl World {
             fault_crossings: self.floor.fault_crossings(),
             plans_refused: self.plans_refused_before + self.central.plans_refused(),
             lists_out_of_order: self.lists_out_of_order,
+            goals_reached: tracks.iter().map(|t| t.goals_reached).sum(),
         }
     }
 }

@@ -67,6 +67,7 @@ pub fn random_mission(map: &Map, rng: &mut Rng, max_robots: usize) -> Mission {
         planner: PlannerConfig::default(),
         kinematics: Kinematics::default(),
         robots: tasks,
+        lifelong: None,
     }
 }
 

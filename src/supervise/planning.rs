@@ -10,6 +10,7 @@ use crate::geometry::Point;
 use crate::map::{Map, NodeIdx};
 use crate::mission::{RobotId, SupervisorConfig, SupervisorMode};
 use crate::plan::{Action, PlanStep, Step};
+use std::collections::BTreeMap;
 
 /// A robot this close to its step's node has arrived (the thesis's TOL_FINDIST, 3.4.4); farther,
 /// on a move step, it is crossing a link.
@@ -154,12 +155,24 @@ pub fn check(map: &Map, config: &SupervisorConfig, fleet: &[RobotProgress]) -> V
 /// Plans are 1-robust, so no plan hands a node over from one step to the next: any robot still
 /// on the node a robot is heading for is out of its plan.
 fn node_occupied(active: &[&RobotProgress], fleet: &[RobotProgress]) -> Vec<Trigger> {
+    // The first two robots on each node, in fleet order: one of them is not the robot asking
+    // (a lookup per robot rather than a pass over the fleet for each).
+    let mut on_node: BTreeMap<NodeIdx, [Option<&RobotProgress>; 2]> = BTreeMap::new();
+    for o in fleet {
+        let first_two = on_node.entry(o.node).or_default();
+        if let Some(free) = first_two.iter_mut().find(|s| s.is_none()) {
+            *free = Some(o);
+        }
+    }
     let mut triggers = Vec::new();
     for r in active {
         let Some(step) = r.current_step() else {
             continue;
         };
-        if let Some(other) = fleet.iter().find(|o| o.id != r.id && o.node == step.node) {
+        let other = on_node
+            .get(&step.node)
+            .and_then(|first_two| first_two.iter().flatten().find(|o| o.id != r.id));
+        if let Some(other) = other {
             triggers.push(Trigger::NodeOccupied {
                 robot: r.id,
                 other: other.id,
