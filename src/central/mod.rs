@@ -814,8 +814,7 @@ impl Central {
                         node,
                     });
                 }
-                let shift_on =
-                    (self.config.lifelong.as_ref()).is_some_and(|l| now_s < l.duration_s);
+                let shift_on = (self.config.lifelong.as_ref()).is_some_and(|l| l.on_shift(now_s));
                 if done.mission_done && !shift_on {
                     self.events.push(CentralEvent::MissionDone {
                         t_s: now_s,
@@ -980,7 +979,7 @@ impl Central {
             return Vec::new();
         };
         let due = |t: &RobotTrack| t.done && t.heard() && !t.is_silent() && !t.held_by_operator;
-        if now_s >= lifelong.duration_s || !self.robots.iter().any(due) {
+        if !lifelong.on_shift(now_s) || !self.robots.iter().any(due) {
             return Vec::new();
         }
         let mut taken: BTreeSet<NodeIdx> = self

@@ -20,6 +20,11 @@ pub struct Lifelong {
 }
 
 impl Lifelong {
+    /// Whether the shift is still on at `now_s` (simulated seconds since the mission began).
+    pub fn on_shift(&self, now_s: f64) -> bool {
+        now_s < self.duration_s
+    }
+
     /// The station of `robot`'s task number `task` (counted from 0 for the first task drawn):
     /// the stream's draw, or the first station after it in `stations` (wrapping round) that
     /// `taken` does not refuse; `None` if it refuses them all.

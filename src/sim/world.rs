@@ -879,7 +879,7 @@ impl World {
     /// Whether a lifelong mission's shift is over: the run ends there, as a mission does once
     /// every robot rests.
     pub fn shift_over(&self) -> bool {
-        (self.central.config().lifelong.as_ref()).is_some_and(|l| self.time_s() >= l.duration_s)
+        (self.central.config().lifelong.as_ref()).is_some_and(|l| !l.on_shift(self.time_s()))
     }
 
     pub fn summary(&self) -> RunSummary {
